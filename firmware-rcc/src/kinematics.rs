@@ -1,0 +1,1 @@
+//! Closed-form kinematics (see shared/spec/mechanics.md).
