@@ -1,3 +1,20 @@
 //! Simulated boards for the agents (PWM, direction and enable pins, encoders, clock, CAN port) and
 //! the bus transports: an in-process bus with CAN semantics and SocketCAN.
+//!
+//! Every transport implements the firmware's own [`agent_core::board::CanTransport`] (what an agent
+//! sees) and [`BusPort`] (what the plant and the host runners need on top: a bounded wait), so the
+//! same agent code runs unchanged on either bus, and on the MCU's FDCAN later.
 #![forbid(unsafe_code)]
+
+pub mod board;
+pub mod buslen;
+pub mod error;
+pub mod inproc;
+pub mod port;
+pub mod socketcan_port;
+
+pub use board::{SimBoard, SimEncoder, SimPin, SimPwm};
+pub use error::TransportError;
+pub use inproc::{FaultInjection, InProcessBus, InProcessPort};
+pub use port::BusPort;
+pub use socketcan_port::{SocketCanPort, SocketCanStats};
