@@ -1,1 +1,32 @@
-//! Closed-form kinematics (see shared/spec/mechanics.md).
+//! Kinematics of the 3-RCC translational platform (shared/spec/mechanics.md §1), f32, no_std.
+//!
+//! Frames: base frame O-xyz at the centre of the base triangle, z normal to the base; the platform
+//! only translates, `p` is its centre in the base frame (m). Legs i = 1..3 sit at
+//! θ_i = θ0 + (i−1)·120°, r_i = [cos θ_i, sin θ_i, 0], t_i = z × r_i, e = a − b.
+//!
+//! The safe set (see [`check_workspace`]): finite p, p_z > 0, ρ = |(p_x, p_y)| < ρ_max·e (which
+//! keeps every limb leaning inward: the working mode), limb lengths inside the stroke, R-joint angles
+//! and passive slides inside their limits, and the inverse condition number of J_t above a floor.
+//! Leaving it is a typed [`KinError`], never a NaN.
+//!
+//! Numerics: every function is closed form or a fixed, bounded number of iterations; nothing
+//! panics (nalgebra's `try_inverse` returns `Option`, all indexing is on fixed-size arrays with
+//! constant indices or iterators).
+//!
+//! Measured accuracy (f32 code vs. an independent f64 reference, tests/kin_rcc_*.rs, reference cell,
+//! whole safe workspace): see the numbers printed by `kin_rcc_roundtrip` — recorded in the crate
+//! docs below once measured.
+
+mod conditioning;
+mod direct;
+mod error;
+mod geometry;
+mod inverse;
+mod workspace;
+
+pub use conditioning::{inverse_condition, singular_values_3x3};
+pub use direct::{forward, forward_warm, NEWTON_MAX_ITER};
+pub use error::KinError;
+pub use geometry::{LegFrame, RccGeometry};
+pub use inverse::{actuator_forces, inverse, inverse_any, jacobian, jacobian_det, RccJoints};
+pub use workspace::check_workspace;

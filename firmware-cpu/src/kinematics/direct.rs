@@ -1,0 +1,143 @@
+//! Direct kinematics of the 3-CPU wrist: the closed form selecting the working mode (init and
+//! recovery) and a warm-started Newton iteration on the Euler angles (control loop).
+use super::{
+    CpuGeometry, KinError, euler_from_rotation, inverse::jacobian_det_ratio, inverse::jacobian_euler,
+    rotation_from_euler, workspace::check_workspace,
+};
+use libm::{atan2f, sqrtf};
+use nalgebra::{Matrix3, Vector3};
+
+/// Upper bound of Newton iterations per call.
+pub const NEWTON_MAX_ITER: usize = 6;
+/// Newton stops once the slide residual is below this (m); f32 rounding of a(R) is ~2e-8.
+const RESIDUAL_TOL: f32 = 1.0e-7;
+/// Slack for rounding when testing |sin| ≤ 1 and cos²β ∈ (0, 1].
+const SLACK: f32 = 1.0e-6;
+
+fn check_slides(g: &CpuGeometry, a: &[f32; 3]) -> Result<(), KinError> {
+    if !a.iter().all(|v| v.is_finite()) || !g.c.is_finite() || !g.d.is_finite() {
+        return Err(KinError::NonFinite);
+    }
+    for (leg, ai) in (0u8..).zip(a.iter()) {
+        if !(*ai >= g.stroke.0 && *ai <= g.stroke.1) {
+            return Err(KinError::StrokeLimit { leg });
+        }
+    }
+    Ok(())
+}
+
+fn slides(g: &CpuGeometry, r: &Matrix3<f32>) -> Vector3<f32> {
+    Vector3::new(g.c - g.d * r.m12, g.c - g.d * r.m23, g.c - g.d * r.m31)
+}
+
+/// All real closed-form solutions [α, β, γ] (rad, with cos β > 0) of the slides `a`: up to 8.
+/// With k_i = (c − a_i)/d: R₁₂ = k₁, R₂₃ = k₂, R₃₁ = k₃, and C = cos²β solves
+/// (C − k₁²)(C − k₂²)(1 − C) − (k₁k₂ − k₃C)² = 0. Its constant term vanishes (k₁²k₂² − (k₁k₂)²),
+/// so C = 0 (β = ±90°, spurious: introduced by clearing the 1/C denominators) factors out and
+/// the rest is the quadratic C² − (1 + k₁² + k₂² − k₃²) C + (k₁² + k₂² + k₁²k₂² − 2k₁k₂k₃) = 0.
+pub fn forward_candidates(
+    g: &CpuGeometry,
+    a: &[f32; 3],
+) -> Result<[Option<Vector3<f32>>; 8], KinError> {
+    check_slides(g, a)?;
+    let k = [(g.c - a[0]) / g.d, (g.c - a[1]) / g.d, (g.c - a[2]) / g.d];
+    if !k.iter().all(|v| v.is_finite() && v.abs() <= 1.0) {
+        return Err(KinError::NoSolution);
+    }
+    let (k1, k2, k3) = (k[0], k[1], k[2]);
+    let (aa, bb) = (k1 * k1, k2 * k2);
+    let p = 1.0 + aa + bb - k3 * k3;
+    let q = aa + bb + aa * bb - 2.0 * k1 * k2 * k3;
+    let disc = p * p - 4.0 * q;
+    let mut out = [None; 8];
+    if disc < -SLACK {
+        return Ok(out);
+    }
+    let big = 0.5 * (p + sqrtf(disc.max(0.0)));
+    // Vieta for the small root: no cancellation.
+    let small = if big > 0.0 { q / big } else { 0.0 };
+    let mut slot = out.iter_mut();
+    for cc in [big, small] {
+        if !(cc > SLACK && cc <= 1.0 + SLACK) {
+            continue;
+        }
+        let cb = sqrtf(cc.min(1.0));
+        let (sg, sa) = (-k1 / cb, -k2 / cb);
+        if !(sg.abs() <= 1.0 + SLACK && sa.abs() <= 1.0 + SLACK) {
+            continue;
+        }
+        let (sg, sa) = (sg.clamp(-1.0, 1.0), sa.clamp(-1.0, 1.0));
+        let (ca0, cg0) = (sqrtf(1.0 - sa * sa), sqrtf(1.0 - sg * sg));
+        for (ca, cg) in [(ca0, cg0), (ca0, -cg0), (-ca0, cg0), (-ca0, -cg0)] {
+            let den = ca * cg;
+            if den == 0.0 {
+                continue;
+            }
+            let sb = (k1 * k2 / cc - k3) / den;
+            // Consistency with sβ² = 1 − C (loose: it only rejects extraneous sign pairs).
+            if !((sb * sb + cc - 1.0).abs() <= 1.0e-3) {
+                continue;
+            }
+            if let Some(s) = slot.next() {
+                *s = Some(Vector3::new(atan2f(sa, ca), atan2f(sb, cb), atan2f(sg, cg)));
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Robust direct kinematics (init and recovery): the closed-form solution in the working mode
+/// (det J_s > 0, |α|, |β|, |γ| < 90°), polished by Newton, checked against the safe set.
+pub fn forward(g: &CpuGeometry, a: &[f32; 3]) -> Result<Matrix3<f32>, KinError> {
+    let cands = forward_candidates(g, a)?;
+    let half_pi = core::f32::consts::FRAC_PI_2;
+    let mut best: Option<(f32, Matrix3<f32>)> = None;
+    for e in cands.iter().flatten() {
+        if !(e.iter().all(|v| v.abs() < half_pi)) {
+            continue;
+        }
+        let r = rotation_from_euler(e);
+        let det = jacobian_det_ratio(&r);
+        if det > 0.0 && best.is_none_or(|(b, _)| det > b) {
+            best = Some((det, r));
+        }
+    }
+    let (_, r0) = best.ok_or(KinError::NoSolution)?;
+    forward_warm(g, a, &r0)
+}
+
+/// Warm-started Newton on the Euler angles, e ← e + (J_s T)⁻¹ (a − a(e)), from `guess` (e.g.
+/// the last tick's orientation), at most [`NEWTON_MAX_ITER`] iterations; the result is checked
+/// against the safe set. `NotConverged` if the slide residual stays above 0.1 µm.
+pub fn forward_warm(
+    g: &CpuGeometry,
+    a: &[f32; 3],
+    guess: &Matrix3<f32>,
+) -> Result<Matrix3<f32>, KinError> {
+    check_slides(g, a)?;
+    if !guess.iter().all(|v| v.is_finite()) {
+        return Err(KinError::NonFinite);
+    }
+    let target = Vector3::new(a[0], a[1], a[2]);
+    let mut e = euler_from_rotation(guess);
+    let mut r = rotation_from_euler(&e);
+    let mut converged = false;
+    for _ in 0..NEWTON_MAX_ITER {
+        let res = target - slides(g, &r);
+        if res.amax() <= RESIDUAL_TOL {
+            converged = true;
+            break;
+        }
+        let inv = jacobian_euler(g, &e).try_inverse().ok_or(KinError::Singular)?;
+        e += inv * res;
+        if !e.iter().all(|v| v.is_finite()) {
+            return Err(KinError::NotConverged);
+        }
+        r = rotation_from_euler(&e);
+    }
+    if !converged && !((target - slides(g, &r)).amax() <= RESIDUAL_TOL) {
+        return Err(KinError::NotConverged);
+    }
+    check_workspace(g, &r)?;
+    Ok(r)
+}

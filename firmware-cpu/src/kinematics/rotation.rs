@@ -1,0 +1,77 @@
+//! Rotation matrices, the paper's Euler angles (R = R_x(α) R_y(β) R_z(γ)) and axis-angle errors.
+use libm::{atan2f, cosf, sinf, sqrtf};
+use nalgebra::{Matrix3, Vector3};
+
+/// R = R_x(α) R_y(β) R_z(γ) from e = [α, β, γ] (rad).
+pub fn rotation_from_euler(e: &Vector3<f32>) -> Matrix3<f32> {
+    let (sa, ca) = (sinf(e.x), cosf(e.x));
+    let (sb, cb) = (sinf(e.y), cosf(e.y));
+    let (sg, cg) = (sinf(e.z), cosf(e.z));
+    Matrix3::new(
+        cb * cg,
+        -cb * sg,
+        sb,
+        ca * sg + sa * sb * cg,
+        ca * cg - sa * sb * sg,
+        -sa * cb,
+        sa * sg - ca * sb * cg,
+        sa * cg + ca * sb * sg,
+        ca * cb,
+    )
+}
+
+/// [α, β, γ] (rad) with β ∈ [−90°, 90°]; at β = ±90° (gimbal lock) γ is set to 0. Never NaN for
+/// finite input (atan2 only).
+pub fn euler_from_rotation(r: &Matrix3<f32>) -> Vector3<f32> {
+    let cb = sqrtf(r.m11 * r.m11 + r.m12 * r.m12);
+    let beta = atan2f(r.m13, cb);
+    if cb > 1.0e-6 {
+        Vector3::new(atan2f(-r.m23, r.m33), beta, atan2f(-r.m12, r.m11))
+    } else {
+        // R = R_x(α ± γ) ...: put everything into α.
+        Vector3::new(atan2f(r.m32, r.m22), beta, 0.0)
+    }
+}
+
+/// Unit quaternion (w, x, y, z) with w ≥ 0 of a rotation matrix (Shepperd's method: divides by
+/// the largest of the four candidates, so it is well conditioned everywhere).
+fn quaternion(r: &Matrix3<f32>) -> (f32, f32, f32, f32) {
+    let tr = r.m11 + r.m22 + r.m33;
+    let (w, x, y, z) = if tr >= r.m11 && tr >= r.m22 && tr >= r.m33 {
+        let s = 2.0 * sqrtf((1.0 + tr).max(0.0));
+        (0.25 * s, (r.m32 - r.m23) / s, (r.m13 - r.m31) / s, (r.m21 - r.m12) / s)
+    } else if r.m11 >= r.m22 && r.m11 >= r.m33 {
+        let s = 2.0 * sqrtf((1.0 + r.m11 - r.m22 - r.m33).max(0.0));
+        ((r.m32 - r.m23) / s, 0.25 * s, (r.m12 + r.m21) / s, (r.m13 + r.m31) / s)
+    } else if r.m22 >= r.m33 {
+        let s = 2.0 * sqrtf((1.0 + r.m22 - r.m11 - r.m33).max(0.0));
+        ((r.m13 - r.m31) / s, (r.m12 + r.m21) / s, 0.25 * s, (r.m23 + r.m32) / s)
+    } else {
+        let s = 2.0 * sqrtf((1.0 + r.m33 - r.m11 - r.m22).max(0.0));
+        ((r.m21 - r.m12) / s, (r.m13 + r.m31) / s, (r.m23 + r.m32) / s, 0.25 * s)
+    };
+    if w < 0.0 { (-w, -x, -y, -z) } else { (w, x, y, z) }
+}
+
+/// Axis-angle vector θ·n (rad) of a rotation matrix, θ ∈ [0, π]. Uses atan2, so no acos
+/// domain problems near 0 or π.
+fn axis_angle(r: &Matrix3<f32>) -> Vector3<f32> {
+    let (w, x, y, z) = quaternion(r);
+    let vn = sqrtf(x * x + y * y + z * z);
+    if !(vn > 0.0) {
+        return Vector3::zeros();
+    }
+    let theta = 2.0 * atan2f(vn, w);
+    Vector3::new(x, y, z) * (theta / vn)
+}
+
+/// Orientation error for control: the axis-angle vector of R R_dᵀ, in the fixed frame
+/// (rad). Rotating R_d by this vector gives R. Zero iff R = R_d; finite for finite rotations.
+pub fn orientation_error(r: &Matrix3<f32>, r_d: &Matrix3<f32>) -> Vector3<f32> {
+    axis_angle(&(r * r_d.transpose()))
+}
+
+/// Rotation angle of R from home (rad, [0, π]).
+pub fn rotation_angle(r: &Matrix3<f32>) -> f32 {
+    axis_angle(r).norm()
+}

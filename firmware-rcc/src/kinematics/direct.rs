@@ -1,0 +1,103 @@
+//! Direct kinematics of the 3-RCC platform: a bracketed root of the monotone f(t) for
+//! initialisation/recovery, and a warm-started Newton iteration for the control loop.
+use super::{KinError, RccGeometry, inverse::inverse_any, inverse::jacobian, workspace::check_workspace};
+use libm::sqrtf;
+use nalgebra::Vector3;
+
+/// Upper bound of Newton iterations per call (each: one IK, one J_t, one 3×3 inverse).
+pub const NEWTON_MAX_ITER: usize = 6;
+/// Bisection steps on t = p_z² ∈ [0, min d²]: 2⁻⁴⁰ of a 0.25 m² bracket is below f32 resolution.
+const BISECTION_STEPS: usize = 40;
+/// Newton stops once the limb-length residual is below this (m); f32 rounding of d(p) is ~3e-8.
+const RESIDUAL_TOL: f32 = 2.0e-7;
+
+fn check_lengths(g: &RccGeometry, d: &[f32; 3]) -> Result<(), KinError> {
+    if !d.iter().all(|v| v.is_finite()) {
+        return Err(KinError::NonFinite);
+    }
+    for (leg, di) in (0u8..).zip(d.iter()) {
+        if !(*di >= g.stroke.0 && *di <= g.stroke.1) {
+            return Err(KinError::StrokeLimit { leg });
+        }
+    }
+    Ok(())
+}
+
+/// f(t) = Σ sqrt(d_i² − t) − 3e, strictly decreasing on [0, min d²].
+fn f(d2: &[f32; 3], e3: f32, t: f32) -> f32 {
+    d2.iter().map(|v| sqrtf((v - t).max(0.0))).sum::<f32>() - e3
+}
+
+/// Robust direct kinematics (init and recovery): the unique working-mode root of f(t) by
+/// bisection, then Newton polishing, then the safe-set check. `NoSolution` if the lengths admit
+/// no working-mode pose (Σd < 3e or 3e < Σ sqrt(d_i² − min d²)).
+pub fn forward(g: &RccGeometry, d: &[f32; 3]) -> Result<Vector3<f32>, KinError> {
+    check_lengths(g, d)?;
+    let e = g.e();
+    let d2 = [d[0] * d[0], d[1] * d[1], d[2] * d[2]];
+    let tmax = d2.iter().fold(f32::INFINITY, |m, v| m.min(*v));
+    let e3 = 3.0 * e;
+    if !(f(&d2, e3, 0.0) > 0.0) || !(f(&d2, e3, tmax) <= 0.0) {
+        return Err(KinError::NoSolution);
+    }
+    let (mut lo, mut hi) = (0.0f32, tmax);
+    for _ in 0..BISECTION_STEPS {
+        let mid = 0.5 * (lo + hi);
+        if f(&d2, e3, mid) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let t = 0.5 * (lo + hi);
+    let pz = sqrtf(t);
+    // s_i = e − sqrt(d_i² − t); p_xy = (2/3) Σ s_i r_i because Σ r_i r_iᵀ = (3/2) I_xy.
+    let legs = g.legs();
+    let mut p = Vector3::new(0.0, 0.0, pz);
+    for (l, v) in legs.iter().zip(d2.iter()) {
+        let s = e - sqrtf((v - t).max(0.0));
+        p.x += (2.0 / 3.0) * s * l.r.x;
+        p.y += (2.0 / 3.0) * s * l.r.y;
+    }
+    forward_warm(g, d, &p)
+}
+
+/// Warm-started Newton p ← p + J_t⁻¹ (d − d(p)) from `guess` (e.g. the last tick's pose), at
+/// most [`NEWTON_MAX_ITER`] iterations; the result is checked against the safe set.
+/// `NotConverged` if the residual is not below 0.2 µm, `Singular` if J_t cannot be inverted.
+pub fn forward_warm(
+    g: &RccGeometry,
+    d: &[f32; 3],
+    guess: &Vector3<f32>,
+) -> Result<Vector3<f32>, KinError> {
+    check_lengths(g, d)?;
+    if !guess.iter().all(|v| v.is_finite()) {
+        return Err(KinError::NonFinite);
+    }
+    let target = Vector3::new(d[0], d[1], d[2]);
+    let mut p = *guess;
+    let mut converged = false;
+    for _ in 0..NEWTON_MAX_ITER {
+        let j = inverse_any(g, &p).map_err(|_| KinError::NotConverged)?;
+        let r = target - Vector3::new(j.d[0], j.d[1], j.d[2]);
+        if r.amax() <= RESIDUAL_TOL {
+            converged = true;
+            break;
+        }
+        let jt = jacobian(g, &p).map_err(|_| KinError::NotConverged)?;
+        let inv = jt.try_inverse().ok_or(KinError::Singular)?;
+        p += inv * r;
+        if !p.iter().all(|v| v.is_finite()) {
+            return Err(KinError::NotConverged);
+        }
+    }
+    if !converged {
+        let j = inverse_any(g, &p).map_err(|_| KinError::NotConverged)?;
+        let r = target - Vector3::new(j.d[0], j.d[1], j.d[2]);
+        if !(r.amax() <= RESIDUAL_TOL) {
+            return Err(KinError::NotConverged);
+        }
+    }
+    check_workspace(g, &p)?;
+    Ok(p)
+}

@@ -1,0 +1,101 @@
+//! Closed-form inverse kinematics, Jacobian J_t and force map of the 3-RCC platform.
+use super::{KinError, RccGeometry, inverse_condition, workspace::check_workspace};
+use libm::{atan2f, sqrtf};
+use nalgebra::{Matrix3, Vector3};
+
+/// Joint coordinates of the three legs (index 0 = leg at θ0).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RccJoints {
+    /// Actuated limb lengths d_i (m).
+    pub d: [f32; 3],
+    /// R-joint angles φ_i (limb elevation above the base plane, rad).
+    pub phi: [f32; 3],
+    /// Passive platform slides q_i along t_i (m).
+    pub q: [f32; 3],
+}
+
+fn finite3(p: &Vector3<f32>) -> bool {
+    p.iter().all(|v| v.is_finite())
+}
+
+/// Per-leg horizontal lever w_i = e − s_i (> 0 in the working mode) and q_i.
+fn levers(g: &RccGeometry, p: &Vector3<f32>) -> ([f32; 3], [f32; 3]) {
+    let legs = g.legs();
+    let e = g.e();
+    let mut w = [0.0; 3];
+    let mut q = [0.0; 3];
+    for ((wi, qi), l) in w.iter_mut().zip(q.iter_mut()).zip(legs.iter()) {
+        *wi = e - (p.x * l.r.x + p.y * l.r.y);
+        *qi = p.x * l.t.x + p.y * l.t.y;
+    }
+    (w, q)
+}
+
+/// Closed-form IK wherever the working-mode formulas are defined (p finite, p_z > 0, every limb
+/// leaning inward), without the stroke/joint/conditioning limits. For designers' queries and
+/// the guard itself; the control path uses [`inverse`].
+pub fn inverse_any(g: &RccGeometry, p: &Vector3<f32>) -> Result<RccJoints, KinError> {
+    if !finite3(p) || !g.e().is_finite() {
+        return Err(KinError::NonFinite);
+    }
+    let (w, q) = levers(g, p);
+    if p.z <= 0.0 || w.iter().any(|wi| *wi <= 0.0) {
+        return Err(KinError::OutsideWorkspace);
+    }
+    let mut d = [0.0; 3];
+    let mut phi = [0.0; 3];
+    for ((di, fi), wi) in d.iter_mut().zip(phi.iter_mut()).zip(w.iter()) {
+        *di = sqrtf(wi * wi + p.z * p.z);
+        *fi = atan2f(p.z, *wi);
+    }
+    Ok(RccJoints { d, phi, q })
+}
+
+/// Inverse kinematics inside the safe set: limb lengths, R-joint angles, passive slides.
+pub fn inverse(g: &RccGeometry, p: &Vector3<f32>) -> Result<RccJoints, KinError> {
+    check_workspace(g, p)?;
+    inverse_any(g, p)
+}
+
+/// J_t at p (rows are the limb unit vectors u_i, ḋ = J_t ṗ), wherever the working-mode IK is
+/// defined (see [`inverse_any`]); no conditioning check (use [`inverse_condition`]).
+pub fn jacobian(g: &RccGeometry, p: &Vector3<f32>) -> Result<Matrix3<f32>, KinError> {
+    let j = inverse_any(g, p)?;
+    let (w, _) = levers(g, p);
+    let legs = g.legs();
+    let row = |k: usize| {
+        let (l, wi, di) = match k {
+            0 => (&legs[0], w[0], j.d[0]),
+            1 => (&legs[1], w[1], j.d[1]),
+            _ => (&legs[2], w[2], j.d[2]),
+        };
+        // u_i = (p + b r_i − a r_i)/d_i = [−w_i r_i + p_z z]/d_i
+        Vector3::new(-wi * l.r.x / di, -wi * l.r.y / di, p.z / di)
+    };
+    let (u0, u1, u2) = (row(0), row(1), row(2));
+    Ok(Matrix3::from_rows(&[u0.transpose(), u1.transpose(), u2.transpose()]))
+}
+
+/// det J_t at p (sign depends on the leg order; positive for the reference order).
+pub fn jacobian_det(g: &RccGeometry, p: &Vector3<f32>) -> Result<f32, KinError> {
+    Ok(jacobian(g, p)?.determinant())
+}
+
+/// Actuator (limb) forces f_a = J_t⁻ᵀ F balancing the platform force F (N, base frame),
+/// i.e. F = J_tᵀ f_a. Refused where J_t is worse conditioned than the geometry's floor.
+pub fn actuator_forces(
+    g: &RccGeometry,
+    p: &Vector3<f32>,
+    f: &Vector3<f32>,
+) -> Result<Vector3<f32>, KinError> {
+    if !finite3(f) {
+        return Err(KinError::NonFinite);
+    }
+    let j = jacobian(g, p)?;
+    if !(inverse_condition(&j) >= g.inv_cond_min) {
+        return Err(KinError::Singular);
+    }
+    let jt_inv = j.transpose().try_inverse().ok_or(KinError::Singular)?;
+    let fa = jt_inv * f;
+    if finite3(&fa) { Ok(fa) } else { Err(KinError::Singular) }
+}

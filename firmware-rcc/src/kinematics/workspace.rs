@@ -1,0 +1,34 @@
+//! The safe set of the 3-RCC platform: workspace, stroke, joint limits, conditioning.
+use super::{KinError, RccGeometry, inverse::inverse_any, inverse::jacobian, inverse_condition};
+use libm::sqrtf;
+use nalgebra::Vector3;
+
+/// Ok iff p is in the safe set. Checks, in order: finite input (`NonFinite`); p_z > 0 and
+/// ρ < rho_ratio·e (`OutsideWorkspace`); limb strokes (`StrokeLimit`); φ and q limits
+/// (`JointLimit`); 1/cond(J_t) ≥ inv_cond_min (`Singular`).
+pub fn check_workspace(g: &RccGeometry, p: &Vector3<f32>) -> Result<(), KinError> {
+    if !p.iter().all(|v| v.is_finite()) {
+        return Err(KinError::NonFinite);
+    }
+    let rho = sqrtf(p.x * p.x + p.y * p.y);
+    if !(p.z > 0.0) || !(rho < g.rho_ratio * g.e()) {
+        return Err(KinError::OutsideWorkspace);
+    }
+    let j = inverse_any(g, p)?;
+    for (leg, d) in (0u8..).zip(j.d.iter()) {
+        if !(*d >= g.stroke.0 && *d <= g.stroke.1) {
+            return Err(KinError::StrokeLimit { leg });
+        }
+    }
+    for (leg, (phi, q)) in (0u8..).zip(j.phi.iter().zip(j.q.iter())) {
+        let phi_ok = *phi >= g.phi_limits.0 && *phi <= g.phi_limits.1;
+        if !phi_ok || !(q.abs() <= g.q_max) {
+            return Err(KinError::JointLimit { leg });
+        }
+    }
+    let jt = jacobian(g, p)?;
+    if !(inverse_condition(&jt) >= g.inv_cond_min) {
+        return Err(KinError::Singular);
+    }
+    Ok(())
+}
