@@ -1,6 +1,7 @@
 //! A transport-neutral CAN FD frame and the encode/decode of [`Message`]s into it.
 
 use crate::ids::{MessageId, Node};
+use crate::layout::WireSize;
 use crate::messages::*;
 use serde::Serialize;
 
@@ -11,8 +12,15 @@ pub const MAX_FD_PAYLOAD: usize = 64;
 pub const FD_LENGTHS: [usize; 16] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 12, 16, 20, 24, 32, 48, 64];
 
 /// Smallest valid CAN FD length ≥ `n` (`None` above 64).
-pub fn fd_padded_len(n: usize) -> Option<usize> {
-    FD_LENGTHS.iter().copied().find(|&l| l >= n)
+pub const fn fd_padded_len(n: usize) -> Option<usize> {
+    let mut i = 0;
+    while i < FD_LENGTHS.len() {
+        if FD_LENGTHS[i] >= n {
+            return Some(FD_LENGTHS[i]);
+        }
+        i += 1;
+    }
+    None
 }
 
 /// One CAN FD frame with an 11-bit identifier. Transport adapters (SocketCAN, the in-process bus,
@@ -54,7 +62,10 @@ impl Frame {
             return Err(FrameError::InvalidLength(data.len()));
         }
         let mut buf = [0u8; MAX_FD_PAYLOAD];
-        buf[..data.len()].copy_from_slice(data);
+        // Cannot fail after the length check; written without indexing so no panic path exists.
+        for (dst, src) in buf.iter_mut().zip(data) {
+            *dst = *src;
+        }
         Ok(Self {
             id,
             len: data.len() as u8,
@@ -82,6 +93,8 @@ pub enum EncodeError {
     InvalidNode,
     /// Serialization failed (the payload would not fit a frame).
     Serialize,
+    /// A field is outside the range its signal allows (|duty| > 1, activation outside \[0, 1\]).
+    OutOfRange,
 }
 
 /// Why a frame could not be decoded. Decoding never panics.
@@ -89,15 +102,58 @@ pub enum EncodeError {
 pub enum DecodeError {
     /// The identifier is not in the plan.
     UnknownId(u16),
-    /// The payload is shorter than the message.
+    /// The payload is shorter than the message's frame length.
     Truncated { id: u16 },
     /// The payload has non-zero bytes after the message (padding must be zero).
     TrailingBytes { id: u16 },
-    /// An enum or bool field has a value outside its range.
+    /// An enum or bool field has a value outside its range, or an encoding is not canonical.
     Malformed { id: u16 },
     /// A float field is NaN or infinite.
     NonFinite { id: u16 },
+    /// The payload is longer than the message's frame length (a frame is exactly the message
+    /// zero-padded to the next valid FD length).
+    TooLong { id: u16 },
+    /// A field is outside the range its signal allows (|duty| > 1).
+    OutOfRange { id: u16 },
 }
+
+impl core::fmt::Display for FrameError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match *self {
+            FrameError::IdOutOfRange(id) => write!(f, "identifier {id:#X} does not fit 11 bits"),
+            FrameError::InvalidLength(n) => write!(f, "{n} bytes is not a valid CAN FD length"),
+        }
+    }
+}
+
+impl core::fmt::Display for EncodeError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(match self {
+            EncodeError::NonFinite => "a float field is NaN or infinite",
+            EncodeError::InvalidNode => "the node is not a valid sender of this message",
+            EncodeError::Serialize => "the message does not fit a frame",
+            EncodeError::OutOfRange => "a field is outside its signal's range",
+        })
+    }
+}
+
+impl core::fmt::Display for DecodeError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match *self {
+            DecodeError::UnknownId(id) => write!(f, "identifier {id:#05X} is not in the plan"),
+            DecodeError::Truncated { id } => write!(f, "frame {id:#05X}: payload too short"),
+            DecodeError::TrailingBytes { id } => write!(f, "frame {id:#05X}: non-zero padding"),
+            DecodeError::Malformed { id } => write!(f, "frame {id:#05X}: malformed field"),
+            DecodeError::NonFinite { id } => write!(f, "frame {id:#05X}: non-finite float"),
+            DecodeError::TooLong { id } => write!(f, "frame {id:#05X}: payload too long"),
+            DecodeError::OutOfRange { id } => write!(f, "frame {id:#05X}: field out of range"),
+        }
+    }
+}
+
+impl core::error::Error for FrameError {}
+impl core::error::Error for EncodeError {}
+impl core::error::Error for DecodeError {}
 
 /// Fixed-width little-endian `[i32; 3]` (postcard would otherwise varint-encode them).
 pub(crate) mod fixint_i32x3 {
@@ -116,9 +172,54 @@ pub(crate) mod fixint_i32x3 {
     }
 }
 
+/// An activation value in \[0, 1\] as a little-endian u16 count of 1/65535. Encoding rounds to
+/// the nearest count (a value outside \[0, 1\] is rejected before serialisation; `as` saturates
+/// anyway), decoding is exact in f32 and re-encodes to the same count.
+pub(crate) mod unit_u16 {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub const SCALE: f32 = 65535.0;
+
+    pub fn to_count(v: f32) -> u16 {
+        (v * SCALE + 0.5) as u16
+    }
+
+    pub fn from_count(c: u16) -> f32 {
+        f32::from(c) / SCALE
+    }
+
+    pub fn serialize<S: Serializer>(v: &f32, s: S) -> Result<S::Ok, S::Error> {
+        postcard::fixint::le::serialize(&to_count(*v), s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f32, D::Error> {
+        #[derive(Serialize, Deserialize)]
+        struct Le(#[serde(with = "postcard::fixint::le")] u16);
+        let Le(c) = Le::deserialize(d)?;
+        Ok(from_count(c))
+    }
+}
+
 /// Which messages carry floats that must be finite.
 trait Finite {
     fn finite(&self) -> bool;
+}
+
+/// Which messages carry fields with a range narrower than their wire type.
+trait InRange {
+    fn in_range(&self) -> bool;
+}
+
+impl InRange for ActuatorCommand {
+    fn in_range(&self) -> bool {
+        self.duty.iter().all(|d| (-1.0..=1.0).contains(d))
+    }
+}
+
+impl InRange for Telemetry {
+    fn in_range(&self) -> bool {
+        (0.0..=1.0).contains(&self.activation)
+    }
 }
 
 fn all_finite(v: &[f32]) -> bool {
@@ -200,7 +301,9 @@ impl Message {
         }
     }
 
-    /// Encodes into a CAN FD frame, zero-padded to a valid FD length.
+    /// Encodes into a CAN FD frame, zero-padded to a valid FD length. Refuses values the decoder
+    /// would reject (non-finite floats, out-of-range duty or activation), so a frame this returns
+    /// always decodes back to the message.
     pub fn encode(&self) -> Result<Frame, EncodeError> {
         let id = self.id()?;
         let finite = match self {
@@ -214,8 +317,16 @@ impl Message {
         if !finite {
             return Err(EncodeError::NonFinite);
         }
+        let in_range = match self {
+            Message::Actuator(_, m) => m.in_range(),
+            Message::Telemetry(_, m) => m.in_range(),
+            _ => true,
+        };
+        if !in_range {
+            return Err(EncodeError::OutOfRange);
+        }
         let mut buf = [0u8; MAX_FD_PAYLOAD];
-        let n = match self {
+        match self {
             Message::EmergencyStop(m) => ser(m, &mut buf)?,
             Message::SupervisorCommand(m) => ser(m, &mut buf)?,
             Message::ScenarioParams(m) => ser(m, &mut buf)?,
@@ -226,16 +337,16 @@ impl Message {
             Message::Status(_, m) => ser(m, &mut buf)?,
             Message::Heartbeat(_, m) => ser(m, &mut buf)?,
             Message::Telemetry(_, m) => ser(m, &mut buf)?,
-        };
-        let len = fd_padded_len(n).ok_or(EncodeError::Serialize)?;
+        }
         Ok(Frame {
             id: id.raw(),
-            len: len as u8,
+            len: id.frame_len() as u8,
             data: buf,
         })
     }
 
-    /// Decodes and validates a frame.
+    /// Decodes and validates a frame: the payload must be exactly the message's frame length, the
+    /// message's bytes canonical, the padding zero, floats finite and ranged fields in range.
     pub fn decode(frame: &Frame) -> Result<Message, DecodeError> {
         use MessageId as I;
         let raw = frame.id();
@@ -247,8 +358,8 @@ impl Message {
             I::ScenarioParams => Message::ScenarioParams(finite(raw, de(raw, b)?)?),
             I::SensorRcc => Message::Sensor(Node::Rcc, de(raw, b)?),
             I::SensorCpu => Message::Sensor(Node::Cpu, de(raw, b)?),
-            I::ActuatorRcc => Message::Actuator(Node::Rcc, finite(raw, de(raw, b)?)?),
-            I::ActuatorCpu => Message::Actuator(Node::Cpu, finite(raw, de(raw, b)?)?),
+            I::ActuatorRcc => Message::Actuator(Node::Rcc, ranged(raw, de(raw, b)?)?),
+            I::ActuatorCpu => Message::Actuator(Node::Cpu, ranged(raw, de(raw, b)?)?),
             I::HolePose => Message::HolePose(finite(raw, de(raw, b)?)?),
             I::PegState => Message::PegState(finite(raw, de(raw, b)?)?),
             I::StatusRcc => Message::Status(Node::Rcc, de(raw, b)?),
@@ -256,20 +367,33 @@ impl Message {
             I::HeartbeatPlant => Message::Heartbeat(Node::Plant, de(raw, b)?),
             I::HeartbeatRcc => Message::Heartbeat(Node::Rcc, de(raw, b)?),
             I::HeartbeatCpu => Message::Heartbeat(Node::Cpu, de(raw, b)?),
-            I::TelemetryRcc => Message::Telemetry(Node::Rcc, finite(raw, de(raw, b)?)?),
-            I::TelemetryCpu => Message::Telemetry(Node::Cpu, finite(raw, de(raw, b)?)?),
+            I::TelemetryRcc => Message::Telemetry(Node::Rcc, ranged(raw, de(raw, b)?)?),
+            I::TelemetryCpu => Message::Telemetry(Node::Cpu, ranged(raw, de(raw, b)?)?),
         })
     }
 }
 
-fn ser<T: Serialize>(m: &T, buf: &mut [u8; MAX_FD_PAYLOAD]) -> Result<usize, EncodeError> {
-    postcard::to_slice(m, buf)
-        .map(|s| s.len())
-        .map_err(|_| EncodeError::Serialize)
+fn ser<T: Serialize + WireSize>(m: &T, buf: &mut [u8; MAX_FD_PAYLOAD]) -> Result<(), EncodeError> {
+    // `MaxSize` proves (layout.rs) this cannot overflow the buffer; the length check keeps the
+    // layout table honest at run time as well.
+    match postcard::to_slice(m, buf) {
+        Ok(s) if s.len() == T::SIZE => Ok(()),
+        _ => Err(EncodeError::Serialize),
+    }
 }
 
-fn de<'a, T: serde::Deserialize<'a>>(id: u16, b: &'a [u8]) -> Result<T, DecodeError> {
+fn de<'a, T: serde::Deserialize<'a> + WireSize>(id: u16, b: &'a [u8]) -> Result<T, DecodeError> {
+    if b.len() < T::FRAME_LEN {
+        return Err(DecodeError::Truncated { id });
+    }
+    if b.len() > T::FRAME_LEN {
+        return Err(DecodeError::TooLong { id });
+    }
     match postcard::take_from_bytes::<T>(b) {
+        // A non-canonical varint (e.g. 0x80 0x00 for 0) would shift the layout: reject it.
+        Ok((_, rest)) if b.len().checked_sub(rest.len()) != Some(T::SIZE) => {
+            Err(DecodeError::Malformed { id })
+        }
         Ok((v, rest)) => {
             if rest.iter().any(|&x| x != 0) {
                 Err(DecodeError::TrailingBytes { id })
@@ -277,7 +401,6 @@ fn de<'a, T: serde::Deserialize<'a>>(id: u16, b: &'a [u8]) -> Result<T, DecodeEr
                 Ok(v)
             }
         }
-        Err(postcard::Error::DeserializeUnexpectedEnd) => Err(DecodeError::Truncated { id }),
         Err(_) => Err(DecodeError::Malformed { id }),
     }
 }
@@ -287,5 +410,16 @@ fn finite<T: Finite>(id: u16, m: T) -> Result<T, DecodeError> {
         Ok(m)
     } else {
         Err(DecodeError::NonFinite { id })
+    }
+}
+
+/// Finite and in range (the range check on a NaN would also fail, but NonFinite is the better
+/// diagnosis).
+fn ranged<T: Finite + InRange>(id: u16, m: T) -> Result<T, DecodeError> {
+    let m = finite(id, m)?;
+    if m.in_range() {
+        Ok(m)
+    } else {
+        Err(DecodeError::OutOfRange { id })
     }
 }

@@ -13,7 +13,17 @@
 //! | 0x500  | telemetry                     | telemetry stream                          |
 
 /// Which machine (or the plant/supervisor) a frame is from or for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Hash,
+    serde::Serialize,
+    serde::Deserialize,
+    postcard::experimental::max_size::MaxSize,
+)]
 pub enum Node {
     /// The plant simulator / cell supervisor.
     Plant,

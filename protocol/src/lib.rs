@@ -7,10 +7,13 @@
 #![no_std]
 #![forbid(unsafe_code)]
 
+pub mod dbc;
 pub mod frame;
 pub mod ids;
+pub mod layout;
 pub mod messages;
 
 pub use frame::{DecodeError, EncodeError, Frame, MAX_FD_PAYLOAD};
 pub use ids::MessageId;
+pub use layout::WireSize;
 pub use messages::*;

@@ -1,5 +1,6 @@
 //! Wire types. Field order is the byte order on the wire; see the DBC for offsets.
 
+use postcard::experimental::max_size::MaxSize;
 use serde::{Deserialize, Serialize};
 
 pub use crate::ids::Node;
@@ -7,7 +8,7 @@ pub use crate::ids::Node;
 /// Carried by every message: the simulation tick it belongs to, and an alive counter that the
 /// sender increments (wrapping) on every frame of that message ID, so that lost, repeated or stale
 /// frames are detectable by the receiver.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, MaxSize)]
 pub struct Header {
     /// Control tick (1 tick = one control period; the plant owns the clock).
     #[serde(with = "postcard::fixint::le")]
@@ -17,7 +18,7 @@ pub struct Header {
 }
 
 /// Why an agent (or the plant) is in fault / safe stop. `None` when healthy.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, MaxSize)]
 #[repr(u8)]
 pub enum FaultReason {
     #[default]
@@ -40,7 +41,7 @@ pub enum FaultReason {
 }
 
 /// Supervisory state of an agent.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, MaxSize)]
 #[repr(u8)]
 pub enum AgentState {
     #[default]
@@ -53,7 +54,7 @@ pub enum AgentState {
 }
 
 /// Assembly phase in the paper's terms (Fig. 6), as the agent estimates it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, MaxSize)]
 #[repr(u8)]
 pub enum Phase {
     #[default]
@@ -68,7 +69,7 @@ pub enum Phase {
 }
 
 /// Supervisor commands.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, MaxSize)]
 #[repr(u8)]
 pub enum Command {
     /// Enable drives and hold the current pose (idle → ready).
@@ -82,7 +83,7 @@ pub enum Command {
 }
 
 /// Activation-function shape for the PID → impedance switch.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, MaxSize)]
 #[repr(u8)]
 pub enum ActivationKind {
     /// The paper's step at the switch distance.
@@ -95,7 +96,7 @@ pub enum ActivationKind {
 }
 
 /// 0x000: highest priority; any node may send it; every agent goes to safe stop.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, MaxSize)]
 pub struct EmergencyStop {
     pub header: Header,
     pub source: Node,
@@ -103,14 +104,14 @@ pub struct EmergencyStop {
 }
 
 /// 0x010: supervisor → agents.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, MaxSize)]
 pub struct SupervisorCommand {
     pub header: Header,
     pub command: Command,
 }
 
 /// 0x020: the scenario parameters the agents need (sent before `Start`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, MaxSize)]
 pub struct ScenarioParams {
     pub header: Header,
     /// Mutual z distance at which fine motion starts \[m\].
@@ -127,7 +128,7 @@ pub struct ScenarioParams {
 }
 
 /// 0x100 / 0x101: plant → agent, the actuators' encoder counts.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, MaxSize)]
 pub struct SensorReadings {
     pub header: Header,
     #[serde(with = "crate::frame::fixint_i32x3")]
@@ -138,7 +139,7 @@ pub struct SensorReadings {
 
 /// 0x110 / 0x111: agent → plant, per-actuator current command as a signed fraction of the drive's
 /// peak current (PWM duty with the sign from the direction pin), and the drive enable.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, MaxSize)]
 pub struct ActuatorCommand {
     pub header: Header,
     pub duty: [f32; 3],
@@ -147,7 +148,7 @@ pub struct ActuatorCommand {
 
 /// 0x200: wrist → translator. Where the wrist's kinematics says the hole mouth is, in the world
 /// frame (nominal geometry).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, MaxSize)]
 pub struct HolePose {
     pub header: Header,
     /// Hole mouth centre, world frame \[m\].
@@ -160,7 +161,7 @@ pub struct HolePose {
 }
 
 /// 0x210: translator → wrist.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, MaxSize)]
 pub struct PegState {
     pub header: Header,
     /// Peg tip centre, world frame \[m\].
@@ -172,7 +173,7 @@ pub struct PegState {
 }
 
 /// 0x300 / 0x301: agent status.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, MaxSize)]
 pub struct AgentStatus {
     pub header: Header,
     pub state: AgentState,
@@ -188,21 +189,24 @@ pub struct AgentStatus {
 }
 
 /// 0x400..0x402: liveness.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, MaxSize)]
 pub struct Heartbeat {
     pub header: Header,
     pub state: AgentState,
 }
 
 /// 0x500 / 0x501: telemetry stream (task-frame error and actuator effort).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, MaxSize)]
 pub struct Telemetry {
     pub header: Header,
     /// Task-frame error: position \[m\] (translator) or axis-angle \[rad\] (wrist).
     pub error: [f32; 3],
     /// Actuator force commands \[N\].
     pub effort: [f32; 3],
-    /// Activation value f ∈ \[0, 1\] (0 = PID, 1 = impedance).
+    /// Activation value f ∈ \[0, 1\] (0 = PID, 1 = impedance). On the wire as a u16 fraction
+    /// (resolution 1/65535 ≈ 1.5e-5) so the message fits 32 bytes; values outside \[0, 1\] are
+    /// rejected on encode.
+    #[serde(with = "crate::frame::unit_u16")]
     pub activation: f32,
 }
 
@@ -222,4 +226,28 @@ pub enum Message {
     Status(Node, AgentStatus),
     Heartbeat(Node, Heartbeat),
     Telemetry(Node, Telemetry),
+}
+
+/// Every variant of each wire enum, in discriminant order (index = the byte on the wire). The DBC's
+/// value tables and the tests are generated from these, so a new variant is picked up everywhere.
+macro_rules! all_variants {
+    ($($t:ident: [$($v:ident),* $(,)?];)*) => {
+        $(impl $t {
+            /// Every variant, in wire order.
+            pub const ALL: &'static [$t] = &[$($t::$v),*];
+        })*
+    };
+}
+
+all_variants! {
+    FaultReason: [
+        None, PlantSilent, PeerSilent, StaleFrame, RepeatedFrame, StrokeLimit, VelocityLimit,
+        ForceLimit, Singularity, NonFinite, Unreachable, EmergencyStop, BadParameter, DriveFault,
+        HoleNotFound, Timeout,
+    ];
+    AgentState: [Idle, Ready, GrossMotion, FineMotion, Inserted, Fault];
+    Phase: [None, Approach, Switch, ChamferCrossing, OnePoint, TwoPoint, LineContact, Seated];
+    Command: [Arm, Start, Stop, Reset];
+    ActivationKind: [Step, Smoothstep, Cosine];
+    Node: [Plant, Rcc, Cpu];
 }

@@ -1,0 +1,575 @@
+//! The byte layout of every message: one signal table per wire type, in field order.
+//!
+//! This table is the single source of truth for three things:
+//! - each message's exact encoded size ([`WireSize::SIZE`]), checked at compile time to fit 32
+//!   bytes and a valid CAN FD length (`const` assertions at the bottom of this file);
+//! - the decoder's length check (a frame must be exactly the padded size);
+//! - the DBC file ([`crate::dbc`]), whose start bits are the running byte offsets below.
+//!
+//! The tests check the table against what postcard actually writes (every encoded message is
+//! exactly `SIZE` bytes; decoding sample frames bit by bit through the parsed DBC gives the values
+//! postcard decodes).
+//!
+//! Postcard encodes `u8`, `i8`, `bool` as one byte, `f32` as 4 bytes little-endian, fixed arrays
+//! element by element without a length, unit enums as a varint discriminant (one byte, as every
+//! enum here has ≤ 127 variants), and integers marked `fixint::le` as little-endian fixed width.
+//! So every message is a fixed sequence of little-endian fields:
+//!
+//! | message (IDs)                  | bytes | padded | fields (byte offset)                                                         |
+//! |--------------------------------|------:|-------:|------------------------------------------------------------------------------|
+//! | EmergencyStop (0x000)          | 7     | 8      | tick u32 (0), alive u8 (4), source (5), reason (6)                           |
+//! | SupervisorCommand (0x010)      | 6     | 6      | header (0..5), command (5)                                                   |
+//! | ScenarioParams (0x020)         | 23    | 24     | header, switch_distance f32 (5), blend_width (9), insertion_force (13), insertion_depth (17), activation (21), watchdog_ticks u8 (22) |
+//! | SensorReadings (0x100, 0x101)  | 18    | 20     | header, counts i32×3 (5, 9, 13), drive_fault bool (17)                       |
+//! | ActuatorCommand (0x110, 0x111) | 18    | 20     | header, duty f32×3 (5, 9, 13), enable bool (17)                              |
+//! | HolePose (0x200)               | 31    | 32     | header, mouth f32×3 (5..17), axis f32×3 (17..29), state (29), aligned (30)   |
+//! | PegState (0x210)               | 23    | 24     | header, tip f32×3 (5..17), distance_z f32 (17), state (21), phase (22)       |
+//! | AgentStatus (0x300, 0x301)     | 14    | 16     | header, state (5), phase (6), fault (7), missed u16 (8), stale u16 (10), rejected u16 (12) |
+//! | Heartbeat (0x400..0x402)       | 6     | 6      | header, state (5)                                                            |
+//! | Telemetry (0x500, 0x501)       | 31    | 32     | header, error f32×3 (5..17), effort f32×3 (17..29), activation u16/65535 (29) |
+//!
+//! (The header is `tick` u32 at 0 and `alive` u8 at 4 in every message.) Padding bytes are zero.
+
+use crate::frame::{MAX_FD_PAYLOAD, fd_padded_len};
+use crate::ids::{MessageId, Node};
+use crate::messages::*;
+use postcard::experimental::max_size::MaxSize;
+
+/// The wire representation of one signal.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SignalKind {
+    /// IEEE 754 single, little-endian.
+    F32,
+    /// Unsigned byte.
+    U8,
+    /// Little-endian fixed-width u16.
+    U16,
+    /// Little-endian fixed-width u32.
+    U32,
+    /// Little-endian fixed-width two's-complement i32.
+    I32,
+    /// One byte, 0 or 1.
+    Bool,
+    /// One byte: the index of a variant of the named enum.
+    Enum(EnumKind),
+    /// A value in \[0, 1\] as a little-endian u16 count of 1/65535.
+    UnitU16,
+}
+
+/// The wire enums (for the DBC's value tables).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EnumKind {
+    Node,
+    FaultReason,
+    AgentState,
+    Phase,
+    Command,
+    ActivationKind,
+}
+
+impl SignalKind {
+    /// Encoded size in bytes.
+    pub const fn bytes(self) -> usize {
+        match self {
+            SignalKind::F32 | SignalKind::U32 | SignalKind::I32 => 4,
+            SignalKind::U16 | SignalKind::UnitU16 => 2,
+            SignalKind::U8 | SignalKind::Bool | SignalKind::Enum(_) => 1,
+        }
+    }
+}
+
+/// Physical range a signal is validated against (published as the DBC's `[min|max]`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Range {
+    /// The whole range of the wire type (floats: any finite value).
+    Full,
+    /// \[−1, 1\] (actuator duty).
+    PlusMinusOne,
+    /// \[0, 1\] (activation).
+    Unit,
+}
+
+/// One field on the wire.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Signal {
+    /// DBC signal name (unique within its message).
+    pub name: &'static str,
+    pub kind: SignalKind,
+    pub range: Range,
+    /// Physical unit ("" when dimensionless).
+    pub unit: &'static str,
+    /// One-line description (the DBC comment).
+    pub comment: &'static str,
+}
+
+impl Signal {
+    const fn new(
+        name: &'static str,
+        kind: SignalKind,
+        unit: &'static str,
+        comment: &'static str,
+    ) -> Self {
+        Self {
+            name,
+            kind,
+            range: Range::Full,
+            unit,
+            comment,
+        }
+    }
+
+    const fn range(self, range: Range) -> Self {
+        Self { range, ..self }
+    }
+}
+
+/// Sum of the signals' sizes.
+pub const fn wire_size(signals: &[Signal]) -> usize {
+    let mut n = 0;
+    let mut i = 0;
+    while i < signals.len() {
+        n += signals[i].kind.bytes();
+        i += 1;
+    }
+    n
+}
+
+/// A wire type with a fixed layout.
+pub trait WireSize {
+    /// The fields, in wire order.
+    const SIGNALS: &'static [Signal];
+    /// Exact encoded size in bytes.
+    const SIZE: usize = wire_size(Self::SIGNALS);
+    /// The CAN FD frame length the message is sent with (SIZE zero-padded to a valid FD length).
+    const FRAME_LEN: usize = match fd_padded_len(Self::SIZE) {
+        Some(n) => n,
+        None => MAX_FD_PAYLOAD,
+    };
+}
+
+use SignalKind as K;
+
+const TICK: Signal = Signal::new(
+    "tick",
+    K::U32,
+    "tick",
+    "Control tick the frame belongs to (1 tick = 1 ms)",
+);
+const ALIVE: Signal = Signal::new("alive", K::U8, "", "Per-ID rolling counter (wraps)");
+const STATE: Signal = Signal::new(
+    "state",
+    K::Enum(EnumKind::AgentState),
+    "",
+    "Supervisory state of the sender",
+);
+const PHASE: Signal = Signal::new(
+    "phase",
+    K::Enum(EnumKind::Phase),
+    "",
+    "Assembly phase as the sender estimates it",
+);
+
+const fn f32s(name: &'static str, unit: &'static str, comment: &'static str) -> Signal {
+    Signal::new(name, K::F32, unit, comment)
+}
+
+impl WireSize for EmergencyStop {
+    const SIGNALS: &'static [Signal] = &[
+        TICK,
+        ALIVE,
+        Signal::new(
+            "source",
+            K::Enum(EnumKind::Node),
+            "",
+            "Node that raised the stop",
+        ),
+        Signal::new("reason", K::Enum(EnumKind::FaultReason), "", "Why"),
+    ];
+}
+
+impl WireSize for SupervisorCommand {
+    const SIGNALS: &'static [Signal] = &[
+        TICK,
+        ALIVE,
+        Signal::new(
+            "command",
+            K::Enum(EnumKind::Command),
+            "",
+            "Supervisor command",
+        ),
+    ];
+}
+
+impl WireSize for ScenarioParams {
+    const SIGNALS: &'static [Signal] = &[
+        TICK,
+        ALIVE,
+        f32s(
+            "switch_distance",
+            "m",
+            "Mutual z distance at which fine motion starts",
+        ),
+        f32s("blend_width", "m", "Width of the smooth activation blend"),
+        f32s(
+            "insertion_force",
+            "N",
+            "Programmed insertion force along the hole axis",
+        ),
+        f32s(
+            "insertion_depth",
+            "m",
+            "Depth at which the insertion is complete",
+        ),
+        Signal::new(
+            "activation",
+            K::Enum(EnumKind::ActivationKind),
+            "",
+            "Activation-function shape",
+        ),
+        Signal::new(
+            "watchdog_ticks",
+            K::U8,
+            "tick",
+            "Silence longer than this is a fault",
+        ),
+    ];
+}
+
+impl WireSize for SensorReadings {
+    const SIGNALS: &'static [Signal] = &[
+        TICK,
+        ALIVE,
+        Signal::new(
+            "counts_0",
+            K::I32,
+            "count",
+            "Actuator 1 encoder counts from its zero",
+        ),
+        Signal::new(
+            "counts_1",
+            K::I32,
+            "count",
+            "Actuator 2 encoder counts from its zero",
+        ),
+        Signal::new(
+            "counts_2",
+            K::I32,
+            "count",
+            "Actuator 3 encoder counts from its zero",
+        ),
+        Signal::new("drive_fault", K::Bool, "", "A drive reports a fault"),
+    ];
+}
+
+impl WireSize for ActuatorCommand {
+    const SIGNALS: &'static [Signal] = &[
+        TICK,
+        ALIVE,
+        f32s("duty_0", "", "Actuator 1 current command, fraction of peak")
+            .range(Range::PlusMinusOne),
+        f32s("duty_1", "", "Actuator 2 current command, fraction of peak")
+            .range(Range::PlusMinusOne),
+        f32s("duty_2", "", "Actuator 3 current command, fraction of peak")
+            .range(Range::PlusMinusOne),
+        Signal::new("enable", K::Bool, "", "Drive enable"),
+    ];
+}
+
+impl WireSize for HolePose {
+    const SIGNALS: &'static [Signal] = &[
+        TICK,
+        ALIVE,
+        f32s("mouth_x", "m", "Hole mouth centre, world x"),
+        f32s("mouth_y", "m", "Hole mouth centre, world y"),
+        f32s("mouth_z", "m", "Hole mouth centre, world z"),
+        f32s("axis_x", "", "Unit hole axis (out of the hole), world x"),
+        f32s("axis_y", "", "Unit hole axis (out of the hole), world y"),
+        f32s("axis_z", "", "Unit hole axis (out of the hole), world z"),
+        STATE,
+        Signal::new(
+            "aligned",
+            K::Bool,
+            "",
+            "Hole axis aligned with the peg's nominal axis",
+        ),
+    ];
+}
+
+impl WireSize for PegState {
+    const SIGNALS: &'static [Signal] = &[
+        TICK,
+        ALIVE,
+        f32s("tip_x", "m", "Peg tip centre, world x"),
+        f32s("tip_y", "m", "Peg tip centre, world y"),
+        f32s("tip_z", "m", "Peg tip centre, world z"),
+        f32s(
+            "distance_z",
+            "m",
+            "Mutual distance along the hole axis (above the mouth > 0)",
+        ),
+        STATE,
+        PHASE,
+    ];
+}
+
+impl WireSize for AgentStatus {
+    const SIGNALS: &'static [Signal] = &[
+        TICK,
+        ALIVE,
+        STATE,
+        PHASE,
+        Signal::new(
+            "fault",
+            K::Enum(EnumKind::FaultReason),
+            "",
+            "Fault reason (None when healthy)",
+        ),
+        Signal::new(
+            "missed_frames",
+            K::U16,
+            "frame",
+            "Frames missed (saturating)",
+        ),
+        Signal::new("stale_frames", K::U16, "frame", "Stale frames (saturating)"),
+        Signal::new(
+            "rejected_frames",
+            K::U16,
+            "frame",
+            "Frames rejected by the decoder (saturating)",
+        ),
+    ];
+}
+
+impl WireSize for Heartbeat {
+    const SIGNALS: &'static [Signal] = &[TICK, ALIVE, STATE];
+}
+
+impl WireSize for Telemetry {
+    const SIGNALS: &'static [Signal] = &[
+        TICK,
+        ALIVE,
+        f32s(
+            "error_0",
+            "m|rad",
+            "Task-frame error 1 (translator: m, wrist: axis-angle rad)",
+        ),
+        f32s("error_1", "m|rad", "Task-frame error 2"),
+        f32s("error_2", "m|rad", "Task-frame error 3"),
+        f32s("effort_0", "N", "Actuator 1 force command"),
+        f32s("effort_1", "N", "Actuator 2 force command"),
+        f32s("effort_2", "N", "Actuator 3 force command"),
+        Signal::new(
+            "activation",
+            K::UnitU16,
+            "",
+            "Activation f (0 = PID, 1 = impedance)",
+        )
+        .range(Range::Unit),
+    ];
+}
+
+/// What the DBC says about one identifier.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct MessageLayout {
+    pub id: MessageId,
+    /// DBC message name.
+    pub name: &'static str,
+    /// Exact encoded size.
+    pub size: usize,
+    /// CAN FD frame length (padded).
+    pub frame_len: usize,
+    /// The node that sends it; `None` when any node may.
+    pub sender: Option<Node>,
+    /// The nodes that act on it.
+    pub receivers: &'static [Node],
+    pub signals: &'static [Signal],
+    pub comment: &'static str,
+}
+
+const fn layout<T: WireSize>(
+    id: MessageId,
+    name: &'static str,
+    sender: Option<Node>,
+    receivers: &'static [Node],
+    comment: &'static str,
+) -> MessageLayout {
+    MessageLayout {
+        id,
+        name,
+        size: T::SIZE,
+        frame_len: T::FRAME_LEN,
+        sender,
+        receivers,
+        signals: T::SIGNALS,
+        comment,
+    }
+}
+
+const AGENTS: &[Node] = &[Node::Rcc, Node::Cpu];
+const ALL_NODES: &[Node] = &[Node::Plant, Node::Rcc, Node::Cpu];
+const PLANT: &[Node] = &[Node::Plant];
+const RCC: &[Node] = &[Node::Rcc];
+const CPU: &[Node] = &[Node::Cpu];
+
+impl MessageId {
+    /// The layout of the message sent with this identifier.
+    pub const fn layout(self) -> MessageLayout {
+        use MessageId as I;
+        use Node::{Cpu, Plant, Rcc};
+        match self {
+            I::EmergencyStop => layout::<EmergencyStop>(
+                self,
+                "EmergencyStop",
+                None,
+                ALL_NODES,
+                "Any node: every agent goes to safe stop",
+            ),
+            I::SupervisorCommand => layout::<SupervisorCommand>(
+                self,
+                "SupervisorCommand",
+                Some(Plant),
+                AGENTS,
+                "Supervisor command to both agents",
+            ),
+            I::ScenarioParams => layout::<ScenarioParams>(
+                self,
+                "ScenarioParams",
+                Some(Plant),
+                AGENTS,
+                "Scenario parameters (sent before Start)",
+            ),
+            I::SensorRcc => layout::<SensorReadings>(
+                self,
+                "SensorRcc",
+                Some(Plant),
+                RCC,
+                "Encoder counts of the 3-RCC actuators",
+            ),
+            I::SensorCpu => layout::<SensorReadings>(
+                self,
+                "SensorCpu",
+                Some(Plant),
+                CPU,
+                "Encoder counts of the 3-CPU actuators",
+            ),
+            I::ActuatorRcc => layout::<ActuatorCommand>(
+                self,
+                "ActuatorRcc",
+                Some(Rcc),
+                PLANT,
+                "3-RCC drive commands",
+            ),
+            I::ActuatorCpu => layout::<ActuatorCommand>(
+                self,
+                "ActuatorCpu",
+                Some(Cpu),
+                PLANT,
+                "3-CPU drive commands",
+            ),
+            I::HolePose => layout::<HolePose>(
+                self,
+                "HolePose",
+                Some(Cpu),
+                &[Rcc, Plant],
+                "Hole mouth pose from the wrist",
+            ),
+            I::PegState => layout::<PegState>(
+                self,
+                "PegState",
+                Some(Rcc),
+                &[Cpu, Plant],
+                "Peg state from the translator",
+            ),
+            I::StatusRcc => layout::<AgentStatus>(
+                self,
+                "StatusRcc",
+                Some(Rcc),
+                &[Plant, Cpu],
+                "3-RCC agent status",
+            ),
+            I::StatusCpu => layout::<AgentStatus>(
+                self,
+                "StatusCpu",
+                Some(Cpu),
+                &[Plant, Rcc],
+                "3-CPU agent status",
+            ),
+            I::HeartbeatPlant => layout::<Heartbeat>(
+                self,
+                "HeartbeatPlant",
+                Some(Plant),
+                AGENTS,
+                "Plant liveness",
+            ),
+            I::HeartbeatRcc => layout::<Heartbeat>(
+                self,
+                "HeartbeatRcc",
+                Some(Rcc),
+                &[Plant, Cpu],
+                "3-RCC liveness",
+            ),
+            I::HeartbeatCpu => layout::<Heartbeat>(
+                self,
+                "HeartbeatCpu",
+                Some(Cpu),
+                &[Plant, Rcc],
+                "3-CPU liveness",
+            ),
+            I::TelemetryRcc => {
+                layout::<Telemetry>(self, "TelemetryRcc", Some(Rcc), PLANT, "3-RCC telemetry")
+            }
+            I::TelemetryCpu => {
+                layout::<Telemetry>(self, "TelemetryCpu", Some(Cpu), PLANT, "3-CPU telemetry")
+            }
+        }
+    }
+
+    /// The CAN FD frame length this identifier's message is sent with.
+    pub const fn frame_len(self) -> usize {
+        self.layout().frame_len
+    }
+}
+
+/// Bus-load target for one message.
+pub const MAX_MESSAGE_SIZE: usize = 32;
+
+// Compile-time size proofs. For each wire type:
+// - the structural upper bound postcard derives from the field types (`MaxSize`, pessimistic:
+//   it counts fixint fields as varints) fits one frame, so serialising into the 64-byte frame
+//   buffer cannot fail;
+// - the exact size from the layout table is no larger than that bound and fits 32 bytes, and
+//   padding it gives a valid FD length (the tests check every encoded message is exactly SIZE).
+macro_rules! prove_sizes {
+    ($($t:ty),* $(,)?) => {
+        $(const _: () = {
+            assert!(<$t as MaxSize>::POSTCARD_MAX_SIZE <= MAX_FD_PAYLOAD);
+            assert!(<$t as WireSize>::SIZE <= <$t as MaxSize>::POSTCARD_MAX_SIZE);
+            assert!(<$t as WireSize>::SIZE <= MAX_MESSAGE_SIZE);
+            assert!(fd_padded_len(<$t as WireSize>::SIZE).is_some());
+            assert!(<$t as WireSize>::FRAME_LEN <= MAX_MESSAGE_SIZE);
+        };)*
+    };
+}
+
+prove_sizes!(
+    EmergencyStop,
+    SupervisorCommand,
+    ScenarioParams,
+    SensorReadings,
+    ActuatorCommand,
+    HolePose,
+    PegState,
+    AgentStatus,
+    Heartbeat,
+    Telemetry,
+);
+
+// Every wire enum fits the one-byte varint the layout assumes.
+const _: () = {
+    assert!(FaultReason::ALL.len() <= 127);
+    assert!(AgentState::ALL.len() <= 127);
+    assert!(Phase::ALL.len() <= 127);
+    assert!(Command::ALL.len() <= 127);
+    assert!(ActivationKind::ALL.len() <= 127);
+    assert!(Node::ALL.len() <= 127);
+};
