@@ -65,3 +65,155 @@ impl<P: SetDutyCycle, D: OutputPin, E: OutputPin> Drive<P, D, E> {
         }
     }
 }
+
+/// Largest number of received frames handed to the agent in one tick.
+pub const RX_CAPACITY: usize = 16;
+
+/// Most `receive` calls per tick: bounds the work even when the bus floods. Frames left in the
+/// transport are picked up next tick.
+pub const RX_DRAIN_LIMIT: usize = 2 * RX_CAPACITY;
+
+/// The peripherals one agent's board provides: three actuator drives, three encoders, a CAN port.
+pub struct BoardIo<P, D, E, Enc, Can> {
+    pub drives: [Drive<P, D, E>; 3],
+    pub encoders: [Enc; 3],
+    pub can: Can,
+}
+
+/// What happened on the board during one tick (all counts are of this tick only).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct TickReport {
+    /// Frames handed to the agent.
+    pub rx_frames: u8,
+    /// Frames received but dropped because the buffer was full (the lowest-priority ones, i.e.
+    /// highest identifiers, are the ones dropped).
+    pub rx_dropped: u8,
+    /// Receive calls that returned an error (draining stops at the first one).
+    pub rx_errors: u8,
+    /// True if the drain limit was reached: more frames may be waiting.
+    pub rx_limit_reached: bool,
+    /// Frames transmitted.
+    pub tx_frames: u8,
+    /// Frames the transport refused (queue full or bus error); the others were still sent.
+    pub tx_errors: u8,
+}
+
+/// Board faults that stop a tick. On any of them the drives have been disabled (best effort).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BoardError<EncE, CanE> {
+    /// Encoder `index` could not be read; the agent was not ticked.
+    Encoder { index: u8, error: EncE },
+    /// Drive `index` refused its command.
+    Drive { index: u8, error: DriveError },
+    /// Never produced by `run_tick` (transmit errors are counted in the report); kept so callers
+    /// that want to escalate a count can do so with the transport's error type.
+    Transmit(CanE),
+}
+
+/// Keeps a received frame in a bounded buffer; when full, the lowest-priority frame (highest CAN
+/// identifier, as bus arbitration would rank it) is the one dropped. Returns true if a frame was
+/// dropped.
+fn keep_frame(buf: &mut heapless::Vec<Frame, RX_CAPACITY>, frame: Frame) -> bool {
+    match buf.push(frame) {
+        Ok(()) => false,
+        Err(frame) => {
+            let worst = buf
+                .iter()
+                .enumerate()
+                .max_by_key(|(_, f)| f.id())
+                .map(|(i, f)| (i, f.id()));
+            if let Some((i, id)) = worst
+                && frame.id() < id
+                && let Some(slot) = buf.get_mut(i)
+            {
+                *slot = frame;
+            }
+            true
+        }
+    }
+}
+
+fn disable_all<P: SetDutyCycle, D: OutputPin, E: OutputPin>(drives: &mut [Drive<P, D, E>; 3]) {
+    for d in drives.iter_mut() {
+        // Best effort: a failing drive must not keep the others from being disabled.
+        let _ = d.apply(0.0, false);
+    }
+}
+
+/// One board tick: read the encoders, drain the received frames (bounded), tick the agent, apply
+/// its drive commands and transmit its frames.
+pub fn run_tick<P, D, E, Enc, Can, A>(
+    io: &mut BoardIo<P, D, E, Enc, Can>,
+    agent: &mut A,
+    now_us: u64,
+) -> Result<TickReport, BoardError<Enc::Error, Can::Error>>
+where
+    P: SetDutyCycle,
+    D: OutputPin,
+    E: OutputPin,
+    Enc: Encoder,
+    Can: CanTransport,
+    A: crate::io::Agent,
+{
+    let mut report = TickReport::default();
+    let mut counts = [0i32; 3];
+    for (i, (enc, c)) in io.encoders.iter_mut().zip(counts.iter_mut()).enumerate() {
+        match enc.count() {
+            Ok(v) => *c = v,
+            Err(error) => {
+                disable_all(&mut io.drives);
+                return Err(BoardError::Encoder {
+                    index: i as u8,
+                    error,
+                });
+            }
+        }
+    }
+
+    let mut rx: heapless::Vec<Frame, RX_CAPACITY> = heapless::Vec::new();
+    let mut calls = 0;
+    loop {
+        if calls >= RX_DRAIN_LIMIT {
+            report.rx_limit_reached = true;
+            break;
+        }
+        calls += 1;
+        match io.can.receive() {
+            Ok(Some(f)) => {
+                if keep_frame(&mut rx, f) {
+                    report.rx_dropped = report.rx_dropped.saturating_add(1);
+                }
+            }
+            Ok(None) => break,
+            Err(_) => {
+                report.rx_errors = report.rx_errors.saturating_add(1);
+                break;
+            }
+        }
+    }
+    report.rx_frames = rx.len() as u8;
+
+    let out = agent.tick(&crate::io::TickInput {
+        now_us,
+        counts,
+        rx: &rx,
+    });
+
+    for (i, (drive, duty)) in io.drives.iter_mut().zip(out.duty.iter()).enumerate() {
+        if let Err(error) = drive.apply(*duty, out.enable) {
+            disable_all(&mut io.drives);
+            return Err(BoardError::Drive {
+                index: i as u8,
+                error,
+            });
+        }
+    }
+
+    for f in out.tx.iter() {
+        match io.can.transmit(f) {
+            Ok(()) => report.tx_frames = report.tx_frames.saturating_add(1),
+            Err(_) => report.tx_errors = report.tx_errors.saturating_add(1),
+        }
+    }
+    Ok(report)
+}

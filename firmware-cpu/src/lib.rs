@@ -2,4 +2,9 @@
 #![no_std]
 #![forbid(unsafe_code)]
 
+pub mod agent;
+pub mod config;
 pub mod kinematics;
+
+pub use agent::CpuAgent;
+pub use config::CpuConfig;

@@ -1,0 +1,175 @@
+//! Configuration types shared by both agents. Every gain and limit is a parameter with a
+//! documented unit; each agent's `config` module gives the reference cell's defaults and why.
+
+use protocol::ActivationKind;
+
+/// Diagonal task-space gains for one control mode, per task axis (x, y, z of the task frame).
+/// Units: translator N/m, N/(m·s), N·s/m; wrist N·m/rad, N·m/(rad·s), N·m·s/rad.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TaskGains {
+    /// Stiffness K_P.
+    pub kp: [f32; 3],
+    /// Integral gain K_I (0 disables the integrator on that axis).
+    pub ki: [f32; 3],
+    /// Damping K_D.
+    pub kd: [f32; 3],
+}
+
+impl TaskGains {
+    /// Gains of a mass-spring-damper with stiffness `kp`, damping ratio `zeta` on the (reflected)
+    /// task-space mass `m_eq`: K_D = 2ζ√(K m_eq).
+    pub fn with_damping_ratio(kp: [f32; 3], ki: [f32; 3], m_eq: [f32; 3], zeta: f32) -> Self {
+        let mut kd = [0.0; 3];
+        for ((d, k), m) in kd.iter_mut().zip(kp.iter()).zip(m_eq.iter()) {
+            *d = critical_damping(*k, *m, zeta);
+        }
+        Self { kp, ki, kd }
+    }
+
+    /// True if every gain is finite and non-negative.
+    pub fn is_valid(&self) -> bool {
+        self.kp
+            .iter()
+            .chain(self.ki.iter())
+            .chain(self.kd.iter())
+            .all(|g| g.is_finite() && *g >= 0.0)
+    }
+}
+
+/// D = 2ζ√(K m): the damping that gives ratio ζ to stiffness K acting on mass m.
+pub fn critical_damping(k: f32, m: f32, zeta: f32) -> f32 {
+    2.0 * zeta * libm::sqrtf((k * m).max(0.0))
+}
+
+/// Velocity/acceleration limits of a set-point trajectory (m/s, m/s² or rad/s, rad/s²).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MotionLimits {
+    pub v_max: f32,
+    pub a_max: f32,
+}
+
+impl MotionLimits {
+    pub fn is_valid(&self) -> bool {
+        self.v_max.is_finite() && self.a_max.is_finite() && self.v_max > 0.0 && self.a_max > 0.0
+    }
+}
+
+/// The activation function f that blends PID (f = 0) into impedance (f = 1) as the mutual z
+/// distance falls below the switch distance. The scenario's `ScenarioParams` overrides it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActivationParams {
+    pub kind: ActivationKind,
+    /// Mutual z distance where fine motion starts \[m\] (paper: 0.01).
+    pub switch_distance_m: f32,
+    /// Width of the smooth blends below the switch distance \[m\] (unused by `Step`).
+    pub blend_width_m: f32,
+}
+
+impl Default for ActivationParams {
+    fn default() -> Self {
+        Self {
+            kind: ActivationKind::Step,
+            switch_distance_m: 0.01,
+            blend_width_m: 0.004,
+        }
+    }
+}
+
+impl ActivationParams {
+    pub fn is_valid(&self) -> bool {
+        self.switch_distance_m.is_finite()
+            && self.switch_distance_m > 0.0
+            && self.blend_width_m.is_finite()
+            && (self.blend_width_m > 0.0 || self.kind == ActivationKind::Step)
+    }
+}
+
+/// What a safe stop does with the drives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SafeStop {
+    /// De-energise the drives (duty 0, enable low). The safe default for a fault.
+    #[default]
+    Disable,
+    /// Hold the pose at the fault (position loop + gravity compensation) when the kinematics is
+    /// still valid; falls back to `Disable` when it is not.
+    Hold,
+}
+
+/// Supervision: timing, watchdogs and what a fault does.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SupervisionConfig {
+    /// Control period \[µs\] (the plant's tick).
+    pub period_us: u32,
+    /// Plant or peer silence longer than this many ticks is a fault (Franka: 20 ms at 1 kHz).
+    pub watchdog_ticks: u8,
+    /// This many consecutive ticks whose sensor frame is stale or repeated is a fault.
+    pub max_stale_ticks: u8,
+    /// What the drives do in fault.
+    pub safe_stop: SafeStop,
+    /// Status frame every N ticks (and on every state change).
+    pub status_every: u16,
+    /// Heartbeat every N ticks.
+    pub heartbeat_every: u16,
+    /// Telemetry every N ticks (0 = never).
+    pub telemetry_every: u16,
+}
+
+impl Default for SupervisionConfig {
+    fn default() -> Self {
+        Self {
+            period_us: 1000,
+            watchdog_ticks: 20,
+            max_stale_ticks: 3,
+            safe_stop: SafeStop::Disable,
+            status_every: 10,
+            heartbeat_every: 10,
+            telemetry_every: 1,
+        }
+    }
+}
+
+impl SupervisionConfig {
+    pub fn is_valid(&self) -> bool {
+        self.period_us > 0
+            && self.watchdog_ticks > 0
+            && self.max_stale_ticks > 0
+            && self.status_every > 0
+            && self.heartbeat_every > 0
+    }
+
+    /// Control period \[s\].
+    pub fn dt(&self) -> f32 {
+        self.period_us as f32 * 1e-6
+    }
+}
+
+/// The drives: force ↔ duty scaling and the force limit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriveConfig {
+    /// Actuator thrust at duty 1 (peak current) \[N\]: 1.91 N·m · 2π·0.9 / 5 mm ≈ 2160 N.
+    pub peak_force_n: f32,
+    /// Commands above this are clamped \[N\].
+    pub force_limit_n: f32,
+    /// Clamped for this many consecutive ticks is a `ForceLimit` fault.
+    pub force_saturation_ticks: u16,
+}
+
+impl Default for DriveConfig {
+    fn default() -> Self {
+        Self {
+            peak_force_n: 2160.0,
+            force_limit_n: 1500.0,
+            force_saturation_ticks: 50,
+        }
+    }
+}
+
+impl DriveConfig {
+    pub fn is_valid(&self) -> bool {
+        self.peak_force_n.is_finite()
+            && self.peak_force_n > 0.0
+            && self.force_limit_n.is_finite()
+            && self.force_limit_n > 0.0
+            && self.force_limit_n <= self.peak_force_n
+    }
+}

@@ -1,0 +1,53 @@
+//! The sans-IO boundary of an agent: what one control tick takes in and gives out. The board layer
+//! ([`crate::board`]) owns the peripherals; the agent only ever sees these values.
+
+use protocol::{AgentState, FaultReason, Frame, Phase};
+
+/// Most frames an agent sends in one tick (cooperation, status, heartbeat, telemetry, with room).
+pub const MAX_TX_FRAMES: usize = 8;
+
+/// Everything an agent is given for one control tick.
+#[derive(Debug, Clone, Copy)]
+pub struct TickInput<'a> {
+    /// Simulation time of this tick \[µs\] (the plant owns the clock; nothing reads a wall clock).
+    pub now_us: u64,
+    /// Encoder counts of the three actuators, from each actuator's zero.
+    pub counts: [i32; 3],
+    /// Frames received since the previous tick, in arrival order.
+    pub rx: &'a [Frame],
+}
+
+/// What an agent commands for one tick.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TickOutput {
+    /// Current command per actuator as a signed fraction of the drive's peak current, in
+    /// \[-1, 1\]. Always finite.
+    pub duty: [f32; 3],
+    /// Drive enable (false: drives de-energised, duty ignored).
+    pub enable: bool,
+    /// Frames to transmit this tick (the board sends them in order).
+    pub tx: heapless::Vec<Frame, MAX_TX_FRAMES>,
+}
+
+impl TickOutput {
+    /// Drives off, nothing to send.
+    pub fn disabled() -> Self {
+        Self {
+            duty: [0.0; 3],
+            enable: false,
+            tx: heapless::Vec::new(),
+        }
+    }
+}
+
+/// A control agent: one call per control period.
+pub trait Agent {
+    /// Runs one control tick. Never panics; the returned duties are finite and within \[-1, 1\].
+    fn tick(&mut self, input: &TickInput<'_>) -> TickOutput;
+    /// Supervisory state after the last tick.
+    fn state(&self) -> AgentState;
+    /// Assembly phase estimate after the last tick.
+    fn phase(&self) -> Phase;
+    /// Why the agent is in fault (`FaultReason::None` when healthy).
+    fn fault(&self) -> FaultReason;
+}

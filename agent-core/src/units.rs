@@ -1,0 +1,74 @@
+//! Encoder counts → actuator positions.
+//!
+//! Why `fixed` here: with a 5 mm lead and 2^14 counts/rev one count is exactly 5·2^-14 mm, so
+//! `counts · lead_µm / 2^bits` is exact in binary fixed point (a multiply and a shift, no
+//! division, no rounding) over the whole i32 count range, and the result is bit-identical on the
+//! host and the MCU. f32 would round at every count beyond 2^24 µm·counts and a float product
+//! hides where precision is lost. The exact value is converted to f32 metres once, for the
+//! control math (f32 is the right tool there: the M4F has a single-precision FPU while fixed
+//! division calls a 64-bit software routine).
+
+use fixed::types::I48F16;
+
+/// Why a scale cannot be built.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ScaleError {
+    /// Lead 0, counts-per-rev exponent above 24, or a non-finite/out-of-range zero offset.
+    BadParameter,
+}
+
+/// Linear actuator scaling: q = q_zero + counts · lead / 2^counts_per_rev_log2.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct CountScale {
+    lead_um: i64,
+    bits: u32,
+    /// Zero offset in µm (fixed point).
+    zero_um: I48F16,
+}
+
+impl CountScale {
+    /// `lead_um`: screw lead \[µm\]; `counts_per_rev_log2`: encoder resolution as a power of two;
+    /// `q_zero_m`: actuator position at count 0 \[m\].
+    pub fn new(lead_um: u32, counts_per_rev_log2: u8, q_zero_m: f32) -> Result<Self, ScaleError> {
+        if lead_um == 0 || counts_per_rev_log2 > 24 || !q_zero_m.is_finite() {
+            return Err(ScaleError::BadParameter);
+        }
+        let zero_um = I48F16::checked_from_num(q_zero_m * 1.0e6).ok_or(ScaleError::BadParameter)?;
+        Ok(Self {
+            lead_um: i64::from(lead_um),
+            bits: u32::from(counts_per_rev_log2),
+            zero_um,
+        })
+    }
+
+    /// The reference actuator: 5 mm lead, 2^14 counts/rev.
+    pub fn reference(q_zero_m: f32) -> Result<Self, ScaleError> {
+        Self::new(5000, 14, q_zero_m)
+    }
+
+    /// Position for `counts`, exact in fixed point \[µm\]. |counts·lead| < 2^63 always (i32 × u32),
+    /// and the quotient by 2^bits keeps 16 fraction bits ≥ bits − 8… so for bits ≤ 16 it is
+    /// exact; saturates rather than overflowing.
+    pub fn position_um(&self, counts: i32) -> I48F16 {
+        // counts·lead / 2^bits as a Q48.16 number: (counts·lead) << (16 − bits) when bits ≤ 16.
+        let raw = i64::from(counts).saturating_mul(self.lead_um);
+        let bits_q = if self.bits <= 16 {
+            raw.checked_shl(16 - self.bits)
+                .filter(|v| v >> (16 - self.bits) == raw)
+                .unwrap_or(if raw < 0 { i64::MIN } else { i64::MAX })
+        } else {
+            raw >> (self.bits - 16)
+        };
+        I48F16::from_bits(bits_q).saturating_add(self.zero_um)
+    }
+
+    /// Position for `counts` \[m\], f32 for the control math.
+    pub fn position_m(&self, counts: i32) -> f32 {
+        self.position_um(counts).to_num::<f32>() * 1.0e-6
+    }
+
+    /// One count \[m\].
+    pub fn resolution_m(&self) -> f32 {
+        self.lead_um as f32 * 1.0e-6 / (1u32 << self.bits) as f32
+    }
+}
