@@ -9,12 +9,14 @@
 pub mod board;
 pub mod buslen;
 pub mod error;
+pub mod host;
 pub mod inproc;
 pub mod port;
 pub mod socketcan_port;
 
 pub use board::{SimBoard, SimEncoder, SimPin, SimPwm};
 pub use error::TransportError;
+pub use host::{AgentHost, HostError};
 pub use inproc::{FaultInjection, InProcessBus, InProcessPort};
 pub use port::BusPort;
-pub use socketcan_port::{SocketCanPort, SocketCanStats};
+pub use socketcan_port::{SocketCanPort, SocketCanStats, is_unavailable};

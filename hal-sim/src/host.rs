@@ -1,0 +1,420 @@
+//! Hosts one agent on a simulated board: the agent's firmware code runs unchanged through
+//! `agent_core::board::run_tick` over a [`SimBoard`] and a CAN port.
+//!
+//! The host adds what the board hardware would: the FDCAN acceptance filter (an agent does not
+//! receive the other machine's control-loop frames), the latching of the plant's sensor frame
+//! into the encoder registers, and the `Actuator` frame built from the drive registers after each
+//! tick, sent after the agent's own frames.
+//!
+//! Lockstep on any transport: at tick k the agent is handed the plant's frames for ticks ≤ k and
+//! its peer's frames for ticks < k (frames that arrive early are held), so what the agent sees
+//! does not depend on process scheduling: the same run gives the same frames in-process and over
+//! a real bus.
+
+use crate::board::{SimBoard, SimDrive, SimEncoder};
+use crate::error::TransportError;
+use crate::port::BusPort;
+use agent_core::board::{BoardError, BoardIo, CanTransport, TickReport, run_tick};
+use agent_core::io::Agent;
+use core::convert::Infallible;
+use protocol::{Frame, Header, Message, MessageId, Node};
+use std::collections::VecDeque;
+use std::time::Duration;
+
+/// Frames further in the future than this are not held (a corrupted tick field must not park a
+/// frame forever): they go to the agent at once, whose checks reject them.
+const HOLD_LIMIT_TICKS: u32 = 2;
+
+/// Most frames held between ticks; beyond this the oldest are released (bounded memory).
+const HOLD_CAPACITY: usize = 256;
+
+/// Why a hosted tick failed.
+#[derive(Debug, thiserror::Error)]
+pub enum HostError {
+    #[error("transport: {0}")]
+    Transport(#[from] TransportError),
+    #[error("board: {0}")]
+    Board(String),
+    #[error("actuator frame does not encode: {0:?}")]
+    Encode(protocol::EncodeError),
+}
+
+/// Which node sends a message ID (the plant also acts as the cell supervisor).
+pub fn sender_of(id: u16) -> Option<Node> {
+    use MessageId as M;
+    Some(match MessageId::from_raw(id)? {
+        M::EmergencyStop => return None,
+        M::SupervisorCommand | M::ScenarioParams | M::SensorRcc | M::SensorCpu => Node::Plant,
+        M::HeartbeatPlant => Node::Plant,
+        M::ActuatorRcc | M::PegState | M::StatusRcc | M::HeartbeatRcc | M::TelemetryRcc => {
+            Node::Rcc
+        }
+        M::ActuatorCpu | M::HolePose | M::StatusCpu | M::HeartbeatCpu | M::TelemetryCpu => {
+            Node::Cpu
+        }
+    })
+}
+
+fn sensor_id(node: Node) -> u16 {
+    match node {
+        Node::Cpu => MessageId::SensorCpu.raw(),
+        _ => MessageId::SensorRcc.raw(),
+    }
+}
+
+/// The acceptance filter of `node`'s CAN controller.
+pub fn accepts(node: Node, id: u16) -> bool {
+    use MessageId as M;
+    match MessageId::from_raw(id) {
+        Some(M::ActuatorRcc | M::ActuatorCpu) => false,
+        Some(M::SensorRcc) => node == Node::Rcc,
+        Some(M::SensorCpu) => node == Node::Cpu,
+        // Unknown IDs pass: the agent's decoder counts them as rejected.
+        _ => true,
+    }
+}
+
+/// The agent's view of the bus: frames released for the current tick.
+pub struct GatedPort<C> {
+    inner: C,
+    ready: VecDeque<Frame>,
+}
+
+impl<C: BusPort> CanTransport for GatedPort<C> {
+    type Error = TransportError;
+
+    fn transmit(&mut self, frame: &Frame) -> Result<(), TransportError> {
+        self.inner.transmit(frame)
+    }
+
+    fn receive(&mut self) -> Result<Option<Frame>, TransportError> {
+        Ok(self.ready.pop_front())
+    }
+}
+
+/// One agent on its simulated board.
+pub struct AgentHost<A, C> {
+    node: Node,
+    agent: A,
+    board: SimBoard,
+    io: BoardIo<
+        crate::board::SimPwm,
+        crate::board::SimPin,
+        crate::board::SimPin,
+        SimEncoder,
+        GatedPort<C>,
+    >,
+    held: VecDeque<(Option<u32>, Frame)>,
+    period_us: u32,
+    actuator_alive: u8,
+    latest_sensor_tick: Option<u32>,
+    last_tick: Option<u32>,
+    rx_errors: u64,
+}
+
+impl<A: Agent, C: BusPort> AgentHost<A, C> {
+    /// Hosts `agent` as machine `node` on `port`; one tick is `period_us`.
+    pub fn new(node: Node, agent: A, port: C, period_us: u32) -> Self {
+        let board = SimBoard::new();
+        let drives: [SimDrive; 3] = board.drives();
+        let io = BoardIo {
+            drives,
+            encoders: board.encoders(),
+            can: GatedPort {
+                inner: port,
+                ready: VecDeque::new(),
+            },
+        };
+        Self {
+            node,
+            agent,
+            board,
+            io,
+            held: VecDeque::new(),
+            period_us,
+            actuator_alive: 0,
+            latest_sensor_tick: None,
+            last_tick: None,
+            rx_errors: 0,
+        }
+    }
+
+    pub fn node(&self) -> Node {
+        self.node
+    }
+
+    pub fn agent(&self) -> &A {
+        &self.agent
+    }
+
+    pub fn board(&self) -> &SimBoard {
+        &self.board
+    }
+
+    /// The raw port (e.g. to wait on it).
+    pub fn port_mut(&mut self) -> &mut C {
+        &mut self.io.can.inner
+    }
+
+    /// The last tick run.
+    pub fn last_tick(&self) -> Option<u32> {
+        self.last_tick
+    }
+
+    /// Receive errors seen (bus error frames, foreign frames).
+    pub fn rx_errors(&self) -> u64 {
+        self.rx_errors
+    }
+
+    /// Moves everything the port has into the hold queue. Returns the newest sensor tick for this
+    /// node seen so far.
+    pub fn poll(&mut self) -> Option<u32> {
+        loop {
+            match self.io.can.inner.receive() {
+                Ok(Some(f)) => self.hold(f),
+                Ok(None) => break,
+                Err(_) => self.rx_errors += 1,
+            }
+        }
+        self.latest_sensor_tick
+    }
+
+    /// Waits up to `timeout` for this node's sensor frame of a tick ≥ `tick`. Returns the newest
+    /// sensor tick seen (which may be older than `tick` on timeout).
+    pub fn wait_sensor(&mut self, tick: u32, timeout: Duration) -> Option<u32> {
+        let deadline = std::time::Instant::now() + timeout;
+        loop {
+            if self.poll().is_some_and(|t| t >= tick) {
+                return self.latest_sensor_tick;
+            }
+            let now = std::time::Instant::now();
+            if now >= deadline {
+                return self.latest_sensor_tick;
+            }
+            match self.io.can.inner.receive_timeout(deadline - now) {
+                Ok(Some(f)) => self.hold(f),
+                Ok(None) => {}
+                Err(_) => self.rx_errors += 1,
+            }
+        }
+    }
+
+    fn hold(&mut self, f: Frame) {
+        if !accepts(self.node, f.id()) {
+            return;
+        }
+        let tick = Message::decode(&f).ok().map(|m| m.header().tick);
+        if f.id() == sensor_id(self.node)
+            && let Some(t) = tick
+        {
+            self.latest_sensor_tick = Some(self.latest_sensor_tick.map_or(t, |l| l.max(t)));
+        }
+        if self.held.len() >= HOLD_CAPACITY
+            && let Some((_, old)) = self.held.pop_front()
+        {
+            self.io.can.ready.push_back(old);
+        }
+        self.held.push_back((tick, f));
+    }
+
+    /// Runs tick `k`: releases the frames due at k, latches this node's sensor frame for k into
+    /// the encoders (without one the registers keep their last values, as a missed sample
+    /// would), ticks the agent, sends its frames and then the `Actuator` frame.
+    pub fn tick(&mut self, k: u32) -> Result<TickReport, HostError> {
+        self.poll();
+        let mut keep = VecDeque::with_capacity(self.held.len());
+        for (tick, f) in self.held.drain(..) {
+            let from_plant = sender_of(f.id()) == Some(Node::Plant);
+            let due = match tick {
+                None => true,
+                Some(t) if t > k.saturating_add(HOLD_LIMIT_TICKS) => true,
+                Some(t) if sender_of(f.id()).is_none() => t <= k,
+                Some(t) => {
+                    if from_plant {
+                        t <= k
+                    } else {
+                        t < k
+                    }
+                }
+            };
+            if !due {
+                keep.push_back((tick, f));
+                continue;
+            }
+            if f.id() == sensor_id(self.node)
+                && let Ok(Message::Sensor(_, s)) = Message::decode(&f)
+                && s.header.tick == k
+            {
+                self.board.apply_sensor(&s, self.period_us);
+            }
+            self.io.can.ready.push_back(f);
+        }
+        self.held = keep;
+
+        let now_us = u64::from(k) * u64::from(self.period_us);
+        let report = run_tick(&mut self.io, &mut self.agent, now_us).map_err(board_error)?;
+        // Anything the agent left unread (drain limit) stays for the next tick.
+        self.last_tick = Some(k);
+
+        let header = Header {
+            tick: k,
+            alive: self.actuator_alive,
+        };
+        self.actuator_alive = self.actuator_alive.wrapping_add(1);
+        let cmd = self.board.actuator_command(header);
+        let frame = Message::Actuator(self.node, cmd)
+            .encode()
+            .map_err(HostError::Encode)?;
+        self.io.can.inner.transmit(&frame)?;
+        Ok(report)
+    }
+}
+
+fn board_error(e: BoardError<Infallible, TransportError>) -> HostError {
+    HostError::Board(format!("{e:?}"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::inproc::InProcessBus;
+    use agent_core::io::{TickInput, TickOutput};
+    use protocol::{AgentState, FaultReason, Phase, SensorReadings};
+
+    /// Records what it is given; commands duty = counts[0] / 1000.
+    #[derive(Default)]
+    struct Probe {
+        seen: Vec<(u64, [i32; 3], Vec<u16>)>,
+    }
+
+    impl Agent for Probe {
+        fn tick(&mut self, input: &TickInput<'_>) -> TickOutput {
+            self.seen.push((
+                input.now_us,
+                input.counts,
+                input.rx.iter().map(|f| f.id()).collect(),
+            ));
+            let mut out = TickOutput::disabled();
+            out.duty = [input.counts[0] as f32 / 1000.0, 0.0, 0.0];
+            out.enable = true;
+            let peg = Message::PegState(protocol::PegState {
+                header: Header {
+                    tick: (input.now_us / 1000) as u32,
+                    alive: 0,
+                },
+                tip: [0.0; 3],
+                distance_z: 0.0,
+                state: AgentState::Idle,
+                phase: Phase::None,
+            });
+            let _ = out.tx.push(peg.encode().unwrap());
+            out
+        }
+        fn state(&self) -> AgentState {
+            AgentState::Idle
+        }
+        fn phase(&self) -> Phase {
+            Phase::None
+        }
+        fn fault(&self) -> FaultReason {
+            FaultReason::None
+        }
+    }
+
+    fn sensor(node: Node, tick: u32, c0: i32) -> Frame {
+        Message::Sensor(
+            node,
+            SensorReadings {
+                header: Header { tick, alive: 0 },
+                counts: [c0, 2, 3],
+                drive_fault: false,
+            },
+        )
+        .encode()
+        .unwrap()
+    }
+
+    #[test]
+    fn a_tick_latches_the_sensor_frame_and_sends_the_actuator_frame() {
+        let bus = InProcessBus::default();
+        let mut plant = bus.attach("plant");
+        let mut host = AgentHost::new(Node::Rcc, Probe::default(), bus.attach("rcc"), 1000);
+        plant.transmit(&sensor(Node::Rcc, 5, 500)).unwrap();
+        plant.transmit(&sensor(Node::Cpu, 5, 9)).unwrap();
+        bus.deliver();
+        host.tick(5).unwrap();
+        bus.deliver();
+        let (now, counts, rx) = &host.agent().seen[0];
+        assert_eq!(*now, 5000);
+        assert_eq!(*counts, [500, 2, 3]);
+        assert_eq!(
+            rx,
+            &vec![0x100],
+            "the other machine's sensor frame is filtered"
+        );
+        let got: Vec<Frame> = std::iter::from_fn(|| plant.receive().unwrap()).collect();
+        // Both were pending in the same round: arbitration puts the actuator frame first.
+        assert_eq!(got.len(), 2);
+        assert_eq!(got[1].id(), MessageId::PegState.raw());
+        match Message::decode(&got[0]).unwrap() {
+            Message::Actuator(Node::Rcc, a) => {
+                assert_eq!(a.header.tick, 5);
+                assert!((a.duty[0] - 0.5).abs() < 1e-3);
+                assert!(a.enable);
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn peer_frames_of_the_same_tick_wait_for_the_next_tick() {
+        let bus = InProcessBus::default();
+        let mut plant = bus.attach("plant");
+        let mut rcc = AgentHost::new(Node::Rcc, Probe::default(), bus.attach("rcc"), 1000);
+        let mut cpu = AgentHost::new(Node::Cpu, Probe::default(), bus.attach("cpu"), 1000);
+        for k in 0..3 {
+            plant.transmit(&sensor(Node::Rcc, k, 1)).unwrap();
+            plant.transmit(&sensor(Node::Cpu, k, 1)).unwrap();
+            bus.deliver();
+            rcc.tick(k).unwrap();
+            // Deliver rcc's frames before cpu ticks: cpu must still not see tick-k peer frames.
+            bus.deliver();
+            cpu.tick(k).unwrap();
+            bus.deliver();
+            while plant.receive().unwrap().is_some() {}
+        }
+        let peg = MessageId::PegState.raw();
+        let cpu_seen: Vec<bool> = cpu
+            .agent()
+            .seen
+            .iter()
+            .map(|s| s.2.contains(&peg))
+            .collect();
+        assert_eq!(cpu_seen, vec![false, true, true]);
+    }
+
+    #[test]
+    fn without_a_sensor_frame_the_encoders_keep_their_last_values() {
+        let bus = InProcessBus::default();
+        let mut plant = bus.attach("plant");
+        let mut host = AgentHost::new(Node::Rcc, Probe::default(), bus.attach("rcc"), 1000);
+        plant.transmit(&sensor(Node::Rcc, 0, 7)).unwrap();
+        bus.deliver();
+        host.tick(0).unwrap();
+        host.tick(1).unwrap();
+        assert_eq!(host.agent().seen[1].0, 1000);
+        assert_eq!(host.agent().seen[1].1, [7, 2, 3]);
+    }
+
+    #[test]
+    fn frames_far_in_the_future_are_not_held_forever() {
+        let bus = InProcessBus::default();
+        let mut plant = bus.attach("plant");
+        let mut host = AgentHost::new(Node::Rcc, Probe::default(), bus.attach("rcc"), 1000);
+        plant.transmit(&sensor(Node::Rcc, 1_000_000, 7)).unwrap();
+        bus.deliver();
+        host.tick(0).unwrap();
+        assert_eq!(host.agent().seen[0].2, vec![0x100]);
+        assert_eq!(host.agent().seen[0].1, [0, 0, 0], "not latched: wrong tick");
+    }
+}
