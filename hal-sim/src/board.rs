@@ -201,12 +201,8 @@ mod tests {
         assert!(c.enable);
         // Duty resolution is 1/8500.
         let want = [0.5, -0.25, 1.0];
-        for i in 0..3 {
-            assert!(
-                (c.duty[i] - want[i]).abs() <= 0.5 / 8500.0 + 1e-7,
-                "{i}: {}",
-                c.duty[i]
-            );
+        for (got, want) in c.duty.iter().zip(want) {
+            assert!((got - want).abs() <= 0.5 / 8500.0 + 1e-7, "{got} vs {want}");
         }
     }
 
