@@ -17,7 +17,7 @@
 //!
 //! | message (IDs)                  | bytes | padded | fields (byte offset)                                                         |
 //! |--------------------------------|------:|-------:|------------------------------------------------------------------------------|
-//! | EmergencyStop (0x000)          | 7     | 8      | tick u32 (0), alive u8 (4), source (5), reason (6)                           |
+//! | EmergencyStop (0x000)          | 7     | 7      | tick u32 (0), alive u8 (4), source (5), reason (6)                           |
 //! | SupervisorCommand (0x010)      | 6     | 6      | header (0..5), command (5)                                                   |
 //! | ScenarioParams (0x020)         | 23    | 24     | header, switch_distance f32 (5), blend_width (9), insertion_force (13), insertion_depth (17), activation (21), watchdog_ticks u8 (22) |
 //! | SensorReadings (0x100, 0x101)  | 18    | 20     | header, counts i32×3 (5, 9, 13), drive_fault bool (17)                       |

@@ -13,7 +13,7 @@ pub mod ids;
 pub mod layout;
 pub mod messages;
 
-pub use frame::{DecodeError, EncodeError, Frame, MAX_FD_PAYLOAD};
+pub use frame::{DecodeError, EncodeError, Frame, FrameError, MAX_FD_PAYLOAD};
 pub use ids::MessageId;
 pub use layout::WireSize;
 pub use messages::*;
