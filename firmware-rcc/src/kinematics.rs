@@ -17,6 +17,9 @@
 //! whole safe workspace): see the numbers printed by `kin_rcc_roundtrip` — recorded in the crate
 //! docs below once measured.
 
+// Guards are written `!(x <= limit)` on purpose: a NaN fails them and becomes a typed error.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 mod conditioning;
 mod direct;
 mod error;
@@ -25,8 +28,8 @@ mod inverse;
 mod workspace;
 
 pub use conditioning::{inverse_condition, singular_values_3x3};
-pub use direct::{forward, forward_warm, NEWTON_MAX_ITER};
+pub use direct::{NEWTON_MAX_ITER, forward, forward_warm};
 pub use error::KinError;
 pub use geometry::{LegFrame, RccGeometry};
-pub use inverse::{actuator_forces, inverse, inverse_any, jacobian, jacobian_det, RccJoints};
+pub use inverse::{RccJoints, actuator_forces, inverse, inverse_any, jacobian, jacobian_det};
 pub use workspace::check_workspace;

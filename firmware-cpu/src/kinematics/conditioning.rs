@@ -1,32 +1,57 @@
-//! (Same closed form as firmware_rcc::kinematics::conditioning; the two agents share no kinematics crate.)
-//! Conditioning of a 3×3 matrix from the closed-form eigenvalues of JᵀJ (bounded work, no
-//! iteration, no panic). The smallest eigenvalue of JᵀJ carries a relative error of about
-//! ε·cond², so the inverse condition number is accurate to ~1e-3 for cond ≤ 100 in f32: ample for
-//! a guard threshold.
-use libm::{acosf, cosf, sqrtf};
+//! (Same code as firmware_rcc::kinematics::conditioning; the two agents share no kinematics crate.)
+//! Conditioning of a 3×3 matrix: singular values as square roots of the eigenvalues of M = JᵀJ,
+//! found by cyclic Jacobi rotations with a fixed number of sweeps (bounded work, no panic).
+//! Jacobi is used rather than the closed-form cubic because the latter loses half the digits at
+//! repeated eigenvalues (the 3-RCC at ρ = 0 has one); Jacobi gives each eigenvalue of M to
+//! ~ε·‖M‖, i.e. σ_min to a relative ~ε·cond²/2 (2e-5 at cond 20).
+use libm::sqrtf;
 use nalgebra::Matrix3;
+
+/// Sweeps of 3 rotations each; Jacobi converges quadratically, 3×3 in f32 needs about 4.
+const SWEEPS: usize = 6;
+
+/// One Jacobi rotation zeroing a_pq; r is the third index. Returns (a_pp, a_qq, a_rp, a_rq).
+fn rotate(app: f32, aqq: f32, apq: f32, arp: f32, arq: f32) -> (f32, f32, f32, f32) {
+    if apq == 0.0 {
+        return (app, aqq, arp, arq);
+    }
+    let theta = (aqq - app) / (2.0 * apq);
+    let t = 1.0 / (theta.abs() + sqrtf(theta * theta + 1.0));
+    let t = if theta < 0.0 { -t } else { t };
+    let c = 1.0 / sqrtf(t * t + 1.0);
+    let s = t * c;
+    (app - t * apq, aqq + t * apq, c * arp - s * arq, s * arp + c * arq)
+}
 
 /// Singular values of `j`, largest first. Finite input gives finite, non-negative output.
 pub fn singular_values_3x3(j: &Matrix3<f32>) -> [f32; 3] {
     let m = j.transpose() * j;
-    let (m00, m11, m22) = (m.m11, m.m22, m.m33);
-    let (m01, m02, m12) = (m.m12, m.m13, m.m23);
-    let p1 = m01 * m01 + m02 * m02 + m12 * m12;
-    let q = (m00 + m11 + m22) / 3.0;
-    let p2 = (m00 - q) * (m00 - q) + (m11 - q) * (m11 - q) + (m22 - q) * (m22 - q) + 2.0 * p1;
-    let p = sqrtf(p2 / 6.0);
-    let (l1, l2, l3) = if p > 0.0 && p.is_finite() {
-        let b = (m - Matrix3::from_diagonal_element(q)) / p;
-        let r = (b.determinant() / 2.0).clamp(-1.0, 1.0);
-        let phi = acosf(r) / 3.0;
-        let l1 = q + 2.0 * p * cosf(phi);
-        let l3 = q + 2.0 * p * cosf(phi + 2.0 * core::f32::consts::FRAC_PI_3);
-        (l1, 3.0 * q - l1 - l3, l3)
+    let (mut d0, mut d1, mut d2) = (m.m11, m.m22, m.m33);
+    let (mut o01, mut o02, mut o12) = (m.m12, m.m13, m.m23);
+    for _ in 0..SWEEPS {
+        // (p, q) = (0, 1), r = 2
+        let (a, b, rp, rq) = rotate(d0, d1, o01, o02, o12);
+        (d0, d1, o01, o02, o12) = (a, b, 0.0, rp, rq);
+        // (p, q) = (0, 2), r = 1
+        let (a, b, rp, rq) = rotate(d0, d2, o02, o01, o12);
+        (d0, d2, o02, o01, o12) = (a, b, 0.0, rp, rq);
+        // (p, q) = (1, 2), r = 0
+        let (a, b, rp, rq) = rotate(d1, d2, o12, o01, o02);
+        (d1, d2, o12, o01, o02) = (a, b, 0.0, rp, rq);
+    }
+    let s = |l: f32| if l.is_finite() { sqrtf(l.max(0.0)) } else { 0.0 };
+    let mut v = [s(d0), s(d1), s(d2)];
+    // Sort three values descending without indexing.
+    let [x, y, z] = v;
+    let (hi, lo) = if x >= y { (x, y) } else { (y, x) };
+    v = if z >= hi {
+        [z, hi, lo]
+    } else if z >= lo {
+        [hi, z, lo]
     } else {
-        (q, q, q)
+        [hi, lo, z]
     };
-    let s = |l: f32| sqrtf(l.max(0.0));
-    [s(l1), s(l2), s(l3)]
+    v
 }
 
 /// σ_min/σ_max of `j` in [0, 1]: 0 when singular (or non-finite), 1 for an orthogonal matrix.

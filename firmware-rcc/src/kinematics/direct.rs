@@ -1,6 +1,6 @@
 //! Direct kinematics of the 3-RCC platform: a bracketed root of the monotone f(t) for
 //! initialisation/recovery, and a warm-started Newton iteration for the control loop.
-use super::{KinError, RccGeometry, inverse::inverse_any, inverse::jacobian, workspace::check_workspace};
+use super::{KinError, RccGeometry, inverse::lengths_and_jacobian, workspace::check_workspace};
 use libm::sqrtf;
 use nalgebra::Vector3;
 
@@ -8,7 +8,9 @@ use nalgebra::Vector3;
 pub const NEWTON_MAX_ITER: usize = 6;
 /// Bisection steps on t = p_z² ∈ [0, min d²]: 2⁻⁴⁰ of a 0.25 m² bracket is below f32 resolution.
 const BISECTION_STEPS: usize = 40;
-/// Newton stops once the limb-length residual is below this (m); f32 rounding of d(p) is ~3e-8.
+/// Newton stops early once the limb-length residual is at the f32 rounding floor of d(p) (m)...
+const RESIDUAL_FLOOR: f32 = 6.0e-8;
+/// ...and accepts the result if the residual is below this after the last iteration (m).
 const RESIDUAL_TOL: f32 = 2.0e-7;
 
 fn check_lengths(g: &RccGeometry, d: &[f32; 3]) -> Result<(), KinError> {
@@ -78,13 +80,12 @@ pub fn forward_warm(
     let mut p = *guess;
     let mut converged = false;
     for _ in 0..NEWTON_MAX_ITER {
-        let j = inverse_any(g, &p).map_err(|_| KinError::NotConverged)?;
-        let r = target - Vector3::new(j.d[0], j.d[1], j.d[2]);
-        if r.amax() <= RESIDUAL_TOL {
+        let (dp, jt) = lengths_and_jacobian(g, &p).ok_or(KinError::NotConverged)?;
+        let r = target - dp;
+        if r.amax() <= RESIDUAL_FLOOR {
             converged = true;
             break;
         }
-        let jt = jacobian(g, &p).map_err(|_| KinError::NotConverged)?;
         let inv = jt.try_inverse().ok_or(KinError::Singular)?;
         p += inv * r;
         if !p.iter().all(|v| v.is_finite()) {
@@ -92,12 +93,13 @@ pub fn forward_warm(
         }
     }
     if !converged {
-        let j = inverse_any(g, &p).map_err(|_| KinError::NotConverged)?;
-        let r = target - Vector3::new(j.d[0], j.d[1], j.d[2]);
-        if !(r.amax() <= RESIDUAL_TOL) {
+        let (dp, _) = lengths_and_jacobian(g, &p).ok_or(KinError::NotConverged)?;
+        if !((target - dp).amax() <= RESIDUAL_TOL) {
             return Err(KinError::NotConverged);
         }
     }
+    // Newton may also converge to the other limb branch (limbs leaning outward): the guard
+    // (ρ < e implies the working mode) refuses it.
     check_workspace(g, &p)?;
     Ok(p)
 }

@@ -24,9 +24,13 @@ impl fmt::Display for KinError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             KinError::NonFinite => write!(f, "non-finite input"),
-            KinError::OutsideWorkspace => write!(f, "outside the workspace (rho >= rho_max or p_z <= 0)"),
+            KinError::OutsideWorkspace => {
+                write!(f, "outside the workspace (rho >= rho_max or p_z <= 0)")
+            }
             KinError::StrokeLimit { leg } => write!(f, "limb {} outside its stroke", leg + 1),
-            KinError::JointLimit { leg } => write!(f, "leg {} joint (phi or q) outside its limit", leg + 1),
+            KinError::JointLimit { leg } => {
+                write!(f, "leg {} joint (phi or q) outside its limit", leg + 1)
+            }
             KinError::Singular => write!(f, "singular or badly conditioned Jacobian"),
             KinError::NoSolution => write!(f, "limb lengths have no working-mode solution"),
             KinError::NotConverged => write!(f, "Newton iteration did not converge"),

@@ -56,7 +56,11 @@ impl RccGeometry {
 
     /// The reference limits with other triangle sizes (for design studies).
     pub fn with_sides(a: f32, b: f32) -> RccGeometry {
-        RccGeometry { a, b, ..RccGeometry::REFERENCE }
+        RccGeometry {
+            a,
+            b,
+            ..RccGeometry::REFERENCE
+        }
     }
 
     /// The three legs' unit vectors (r_i, t_i).
@@ -65,7 +69,10 @@ impl RccGeometry {
         let leg = |k: f32| {
             let th = self.theta0 + k * third;
             let (s, c) = (sinf(th), cosf(th));
-            LegFrame { r: Vector3::new(c, s, 0.0), t: Vector3::new(-s, c, 0.0) }
+            LegFrame {
+                r: Vector3::new(c, s, 0.0),
+                t: Vector3::new(-s, c, 0.0),
+            }
         };
         [leg(0.0), leg(1.0), leg(2.0)]
     }

@@ -31,6 +31,31 @@ fn levers(g: &RccGeometry, p: &Vector3<f32>) -> ([f32; 3], [f32; 3]) {
     (w, q)
 }
 
+/// Limb lengths d(p) and J_t(p) for any p with non-zero limb lengths (both limb branches; no
+/// working-mode or limit checks): the inner step of Newton, whose iterates may stray.
+pub(super) fn lengths_and_jacobian(
+    g: &RccGeometry,
+    p: &Vector3<f32>,
+) -> Option<(Vector3<f32>, Matrix3<f32>)> {
+    let (w, _) = levers(g, p);
+    let legs = g.legs();
+    let mut d = Vector3::zeros();
+    let mut rows = [nalgebra::RowVector3::zeros(); 3];
+    for ((di, row), (wi, l)) in d
+        .iter_mut()
+        .zip(rows.iter_mut())
+        .zip(w.iter().zip(legs.iter()))
+    {
+        *di = sqrtf(wi * wi + p.z * p.z);
+        if !(*di > 0.0) {
+            return None;
+        }
+        // u_i = (p + b r_i − a r_i + slide)/d_i = [−w_i r_i + p_z z]/d_i
+        *row = nalgebra::RowVector3::new(-wi * l.r.x / *di, -wi * l.r.y / *di, p.z / *di);
+    }
+    Some((d, Matrix3::from_rows(&rows)))
+}
+
 /// Closed-form IK wherever the working-mode formulas are defined (p finite, p_z > 0, every limb
 /// leaning inward), without the stroke/joint/conditioning limits. For designers' queries and
 /// the guard itself; the control path uses [`inverse`].
@@ -60,20 +85,10 @@ pub fn inverse(g: &RccGeometry, p: &Vector3<f32>) -> Result<RccJoints, KinError>
 /// J_t at p (rows are the limb unit vectors u_i, ḋ = J_t ṗ), wherever the working-mode IK is
 /// defined (see [`inverse_any`]); no conditioning check (use [`inverse_condition`]).
 pub fn jacobian(g: &RccGeometry, p: &Vector3<f32>) -> Result<Matrix3<f32>, KinError> {
-    let j = inverse_any(g, p)?;
-    let (w, _) = levers(g, p);
-    let legs = g.legs();
-    let row = |k: usize| {
-        let (l, wi, di) = match k {
-            0 => (&legs[0], w[0], j.d[0]),
-            1 => (&legs[1], w[1], j.d[1]),
-            _ => (&legs[2], w[2], j.d[2]),
-        };
-        // u_i = (p + b r_i − a r_i)/d_i = [−w_i r_i + p_z z]/d_i
-        Vector3::new(-wi * l.r.x / di, -wi * l.r.y / di, p.z / di)
-    };
-    let (u0, u1, u2) = (row(0), row(1), row(2));
-    Ok(Matrix3::from_rows(&[u0.transpose(), u1.transpose(), u2.transpose()]))
+    inverse_any(g, p)?;
+    lengths_and_jacobian(g, p)
+        .map(|(_, j)| j)
+        .ok_or(KinError::Singular)
 }
 
 /// det J_t at p (sign depends on the leg order; positive for the reference order).
@@ -97,5 +112,9 @@ pub fn actuator_forces(
     }
     let jt_inv = j.transpose().try_inverse().ok_or(KinError::Singular)?;
     let fa = jt_inv * f;
-    if finite3(&fa) { Ok(fa) } else { Err(KinError::Singular) }
+    if finite3(&fa) {
+        Ok(fa)
+    } else {
+        Err(KinError::Singular)
+    }
 }
