@@ -9,11 +9,20 @@
 //! Leaving it is a typed [`KinError`], never a NaN.
 //!
 //! The spec's 60° note: the nearest singular orientation is a 60° rotation about (1,1,1)/√3, so
-//! a 60° ball would touch the singularity; the reference cell keeps a 30° ball, where
-//! det J_s/d³ stays ≥ 0.5 (see `kin_cpu_*` tests).
+//! a 60° ball would touch the singularity. The reference cell keeps a 30° ball, where
+//! det J_s/d³ ≥ 0.719 (measured over a grid of the ball in `kin_cpu_vectors`; an Euler box of
+//! ±30° would go down to 0.14); the floor det_min = 0.3 only bites for wider balls.
+//!
+//! Measured f32 accuracy against an independent f64 reference over the 30° ball (6157 grid
+//! orientations plus 2000 random, `kin_cpu_roundtrip`): IK 1.6e-8 m; closed-form DK + Newton
+//! 1.9e-5°; warm Newton from a 2° guess 2.7e-5° (goal: 0.001°). J_s vs central differences:
+//! 7.4e-9 m/rad.
 //!
 //! Numerics: closed forms or fixed, bounded iterations; nothing panics; Euler angles only as the
 //! user-facing set-point, the orientation error for control is an axis-angle vector.
+
+// Guards are written `!(x <= limit)` on purpose: a NaN fails them and becomes a typed error.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod conditioning;
 mod direct;
@@ -28,7 +37,8 @@ pub use direct::{NEWTON_MAX_ITER, forward, forward_candidates, forward_warm};
 pub use error::KinError;
 pub use geometry::CpuGeometry;
 pub use inverse::{
-    actuator_forces, euler_rate_map, inverse, inverse_any, jacobian, jacobian_euler, jacobian_det_ratio,
+    actuator_forces, euler_rate_map, inverse, inverse_any, jacobian, jacobian_det_ratio,
+    jacobian_euler,
 };
 pub use rotation::{euler_from_rotation, orientation_error, rotation_angle, rotation_from_euler};
 pub use workspace::{check_workspace, is_rotation};

@@ -13,9 +13,11 @@
 //! panics (nalgebra's `try_inverse` returns `Option`, all indexing is on fixed-size arrays with
 //! constant indices or iterators).
 //!
-//! Measured accuracy (f32 code vs. an independent f64 reference, tests/kin_rcc_*.rs, reference cell,
-//! whole safe workspace): see the numbers printed by `kin_rcc_roundtrip` — recorded in the crate
-//! docs below once measured.
+//! Measured f32 accuracy against an independent f64 reference over the whole safe workspace of the
+//! reference cell (7412 grid points plus 2000 random, `kin_rcc_roundtrip`): IK limb lengths
+//! 8.8e-8 m; robust DK (bisection + Newton) 2.8e-7 m; warm Newton from a 5 mm guess 1.8e-7 m
+//! (goal: 1 µm). J_t vs central differences: 2.8e-7; 1/cond(J_t) 2e-7. The safe set's worst
+//! 1/cond(J_t) is 0.197 (cond 5.1), so the floor 0.05 only bites for other geometries.
 
 // Guards are written `!(x <= limit)` on purpose: a NaN fails them and becomes a typed error.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]

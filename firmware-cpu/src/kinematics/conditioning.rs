@@ -20,7 +20,12 @@ fn rotate(app: f32, aqq: f32, apq: f32, arp: f32, arq: f32) -> (f32, f32, f32, f
     let t = if theta < 0.0 { -t } else { t };
     let c = 1.0 / sqrtf(t * t + 1.0);
     let s = t * c;
-    (app - t * apq, aqq + t * apq, c * arp - s * arq, s * arp + c * arq)
+    (
+        app - t * apq,
+        aqq + t * apq,
+        c * arp - s * arq,
+        s * arp + c * arq,
+    )
 }
 
 /// Singular values of `j`, largest first. Finite input gives finite, non-negative output.
@@ -39,7 +44,13 @@ pub fn singular_values_3x3(j: &Matrix3<f32>) -> [f32; 3] {
         let (a, b, rp, rq) = rotate(d1, d2, o12, o01, o02);
         (d1, d2, o12, o01, o02) = (a, b, 0.0, rp, rq);
     }
-    let s = |l: f32| if l.is_finite() { sqrtf(l.max(0.0)) } else { 0.0 };
+    let s = |l: f32| {
+        if l.is_finite() {
+            sqrtf(l.max(0.0))
+        } else {
+            0.0
+        }
+    };
     let mut v = [s(d0), s(d1), s(d2)];
     // Sort three values descending without indexing.
     let [x, y, z] = v;

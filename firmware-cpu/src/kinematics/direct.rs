@@ -1,8 +1,8 @@
 //! Direct kinematics of the 3-CPU wrist: the closed form selecting the working mode (init and
 //! recovery) and a warm-started Newton iteration on the Euler angles (control loop).
 use super::{
-    CpuGeometry, KinError, euler_from_rotation, inverse::jacobian_det_ratio, inverse::jacobian_euler,
-    rotation_from_euler, workspace::check_workspace,
+    CpuGeometry, KinError, euler_from_rotation, inverse::jacobian_det_ratio,
+    inverse::jacobian_euler, rotation_from_euler, workspace::check_workspace,
 };
 use libm::{atan2f, sqrtf};
 use nalgebra::{Matrix3, Vector3};
@@ -11,6 +11,8 @@ use nalgebra::{Matrix3, Vector3};
 pub const NEWTON_MAX_ITER: usize = 6;
 /// Newton stops once the slide residual is below this (m); f32 rounding of a(R) is ~2e-8.
 const RESIDUAL_TOL: f32 = 1.0e-7;
+/// Newton refuses a step where det(J_s T)/d³ is below this (far below any safe-set floor).
+const NEWTON_DET_MIN: f32 = 1.0e-3;
 /// Slack for rounding when testing |sin| ≤ 1 and cos²β ∈ (0, 1].
 const SLACK: f32 = 1.0e-6;
 
@@ -128,7 +130,12 @@ pub fn forward_warm(
             converged = true;
             break;
         }
-        let inv = jacobian_euler(g, &e).try_inverse().ok_or(KinError::Singular)?;
+        let je = jacobian_euler(g, &e);
+        // det(J_s T) = det J_s · cos β: refuse near-singular steps (also gimbal lock of the guess).
+        if !(je.determinant().abs() >= NEWTON_DET_MIN * g.d * g.d * g.d) {
+            return Err(KinError::Singular);
+        }
+        let inv = je.try_inverse().ok_or(KinError::Singular)?;
         e += inv * res;
         if !e.iter().all(|v| v.is_finite()) {
             return Err(KinError::NotConverged);

@@ -27,7 +27,10 @@ impl fmt::Display for KinError {
             KinError::NotARotation => write!(f, "matrix is not a rotation"),
             KinError::OutsideWorkspace => write!(f, "orientation outside the workspace ball"),
             KinError::StrokeLimit { leg } => write!(f, "slide {} outside its stroke", leg + 1),
-            KinError::Singular => write!(f, "too close to a singularity (det J_s / d^3 below the floor)"),
+            KinError::Singular => write!(
+                f,
+                "too close to a singularity (det J_s / d^3 below the floor)"
+            ),
             KinError::NoSolution => write!(f, "slides have no working-mode solution"),
             KinError::NotConverged => write!(f, "Newton iteration did not converge"),
         }

@@ -32,6 +32,11 @@ impl CpuGeometry {
     /// The reference limits with another c and d (for design studies); the stroke is scaled
     /// to stay [c − 0.6 d, c + 0.6 d].
     pub fn with_offsets(c: f32, d: f32) -> CpuGeometry {
-        CpuGeometry { c, d, stroke: (c - 0.6 * d, c + 0.6 * d), ..CpuGeometry::REFERENCE }
+        CpuGeometry {
+            c,
+            d,
+            stroke: (c - 0.6 * d, c + 0.6 * d),
+            ..CpuGeometry::REFERENCE
+        }
     }
 }

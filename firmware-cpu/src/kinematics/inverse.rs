@@ -40,7 +40,11 @@ pub fn jacobian(g: &CpuGeometry, r: &Matrix3<f32>) -> Matrix3<f32> {
         };
         (rb.cross(&e) * d).transpose()
     };
-    Matrix3::from_rows(&[row(-v.into_owned(), 0), row(-w.into_owned(), 1), row(-u.into_owned(), 2)])
+    Matrix3::from_rows(&[
+        row(-v.into_owned(), 0),
+        row(-w.into_owned(), 1),
+        row(-u.into_owned(), 2),
+    ])
 }
 
 /// det J_s / d³ = R₁₁R₂₂R₃₃ − R₁₃R₂₁R₃₂ (1 at home, 0 at a 90° turn about an axis).
@@ -74,7 +78,14 @@ pub fn actuator_forces(
     if !(jacobian_det_ratio(r) >= g.det_min) {
         return Err(KinError::Singular);
     }
-    let inv = jacobian(g, r).transpose().try_inverse().ok_or(KinError::Singular)?;
+    let inv = jacobian(g, r)
+        .transpose()
+        .try_inverse()
+        .ok_or(KinError::Singular)?;
     let fa = inv * tau;
-    if fa.iter().all(|v| v.is_finite()) { Ok(fa) } else { Err(KinError::Singular) }
+    if fa.iter().all(|v| v.is_finite()) {
+        Ok(fa)
+    } else {
+        Err(KinError::Singular)
+    }
 }
