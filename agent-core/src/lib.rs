@@ -1,13 +1,22 @@
 //! The shared, `no_std`, allocation-free agent core used by both machines' firmware: the board
 //! traits (what the firmware needs from a board), the sans-IO tick interface, and — written once
-//! for both agents — the control law, activation function, trajectories and supervision.
+//! for both agents — the control law, activation function, trajectories, velocity estimation,
+//! watchdogs and supervision.
 #![no_std]
 #![forbid(unsafe_code)]
 
+pub mod activation;
 pub mod board;
 pub mod config;
+pub mod filter;
+pub mod inbox;
 pub mod io;
+pub mod law;
+pub mod shell;
+pub mod supervisor;
+pub mod trajectory;
 pub mod tx;
 pub mod units;
+pub mod watchdog;
 
 pub use io::{Agent, MAX_TX_FRAMES, TickInput, TickOutput};

@@ -1,23 +1,138 @@
-//! The CPU agent's configuration: every gain and limit with its unit and a documented default
-//! (the reference cell). The HIL overrides fields from the scenario:
-//! `CpuConfig { supervision: .., ..CpuConfig::default() }`.
+//! The 3-CPU agent's configuration: every gain and limit with its unit and a documented default
+//! for the reference cell (shared/spec/mechanics.md §2, §4–5). The HIL overrides fields from the
+//! scenario: `CpuConfig { supervision: .., ..CpuConfig::default() }`.
+//!
+//! Why the default gains are what they are:
+//! - Reflected inertia. Each slide actuator reflects ≈ 33 kg; at home J_s = d·(permutation), so
+//!   every axis sees I ≈ 33 kg · d² = 0.33 kg·m² (+ ≈ 0.01 kg·m² of platform and part).
+//!   Damping D = 2ζ√(K I), ζ = 1.
+//! - Gross motion: 500 N·m/rad (ω_n ≈ 38 rad/s) on all three axes with integral 2500
+//!   N·m/(rad·s) (corner 5 rad/s, well inside the Routh bound K_P K_D / I), clamped to 2 N·m.
+//! - Fine motion: pitch and yaw compliant at 30 N·m/rad (Franka's examples: 10–20 N·m/rad on
+//!   far lighter arms) so contact moments accommodate the hole to the peg; roll not controlled
+//!   (round parts): zero stiffness, damping only so it cannot drift.
 
-use agent_core::config::{ActivationParams, DriveConfig, SupervisionConfig};
+use crate::kinematics::CpuGeometry;
+use agent_core::config::{
+    ActivationParams, DriveConfig, MotionLimits, SupervisionConfig, TaskGains, critical_damping,
+};
+use agent_core::law::LawGains;
+use agent_core::shell::TaskParams;
 
-/// Everything the CPU agent needs to run.
+/// Encoder and screw scaling of the slide actuators.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EncoderConfig {
+    /// Screw lead \[µm\] (5 mm).
+    pub lead_um: u32,
+    /// Encoder counts per revolution as a power of two (2^14).
+    pub counts_per_rev_log2: u8,
+    /// Slide position at count 0 \[m\] (home, a = c = 0.15 m).
+    pub a_zero_m: f32,
+}
+
+/// Everything the 3-CPU agent needs.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CpuConfig {
+    /// Nominal geometry (the true calibration errors are unknown to the agent).
+    pub geometry: CpuGeometry,
+    pub encoder: EncoderConfig,
     pub supervision: SupervisionConfig,
     pub drive: DriveConfig,
-    pub activation: ActivationParams,
+    /// Activation etc. (the scenario's `ScenarioParams` overrides them).
+    pub task: TaskParams,
+    /// PID (gross) and impedance (fine) gains in the platform frame (u, v pitch/yaw; w roll).
+    pub gains: LawGains,
+    /// Set-point limits of the alignment rotation \[rad/s, rad/s²\].
+    pub gross_limits: MotionLimits,
+    /// The peg's nominal axis in W (pointing from the platform to the tip: down).
+    pub peg_axis: [f32; 3],
+    /// Hole mouth offset h along the platform w axis from P \[m\] (reference: 0).
+    pub hole_mouth_offset_m: f32,
+    /// Aligned: orientation error below this \[rad\] ...
+    pub align_tolerance_rad: f32,
+    /// ... and angular speed below this \[rad/s\].
+    pub align_speed_rad_s: f32,
+    /// Payload (platform + part) mass \[kg\] and centre of mass in the platform frame \[m\].
+    pub payload_mass_kg: f32,
+    pub payload_com_m: [f32; 3],
+    /// Inertia each actuator reflects onto its slide axis \[kg\].
+    pub reflected_mass_kg: f32,
+    /// Velocity filter cut-off \[Hz\].
+    pub velocity_cutoff_hz: f32,
+    /// Angular speed above this is a `VelocityLimit` fault \[rad/s\].
+    pub velocity_limit_rad_s: f32,
+    /// Gross + fine motion longer than this is a `Timeout` \[ticks\].
+    pub timeout_ticks: u32,
 }
+
+/// Gravity \[m/s²\].
+pub const G: f32 = 9.81;
 
 impl Default for CpuConfig {
     fn default() -> Self {
+        let geometry = CpuGeometry::REFERENCE;
+        let reflected_mass_kg = 33.0;
+        let inertia = reflected_mass_kg * geometry.d * geometry.d + 0.01;
+        let i_eq = [inertia; 3];
+        let zeta = 1.0;
+        let pid = TaskGains::with_damping_ratio([500.0; 3], [2500.0; 3], i_eq, zeta);
+        let mut impedance = TaskGains::with_damping_ratio([30.0, 30.0, 0.0], [0.0; 3], i_eq, zeta);
+        // Roll: no stiffness, but the pitch/yaw damping so it cannot drift.
+        impedance.kd[2] = critical_damping(30.0, inertia, zeta);
         Self {
+            geometry,
+            encoder: EncoderConfig {
+                lead_um: 5000,
+                counts_per_rev_log2: 14,
+                a_zero_m: geometry.c,
+            },
             supervision: SupervisionConfig::default(),
             drive: DriveConfig::default(),
-            activation: ActivationParams::default(),
+            task: TaskParams {
+                activation: ActivationParams::default(),
+                insertion_force_n: 10.0,
+                insertion_depth_m: 0.02,
+            },
+            gains: LawGains {
+                pid,
+                impedance,
+                integral_limit: [2.0; 3],
+            },
+            gross_limits: MotionLimits {
+                v_max: 0.2,
+                a_max: 1.0,
+            },
+            peg_axis: [0.0, 0.0, -1.0],
+            hole_mouth_offset_m: 0.0,
+            align_tolerance_rad: 1.0e-3,
+            align_speed_rad_s: 5.0e-3,
+            payload_mass_kg: 1.0,
+            payload_com_m: [0.0, 0.0, -0.02],
+            reflected_mass_kg,
+            velocity_cutoff_hz: 100.0,
+            velocity_limit_rad_s: 1.0,
+            timeout_ticks: 60_000,
         }
+    }
+}
+
+impl CpuConfig {
+    /// True if every parameter is usable.
+    pub fn is_valid(&self) -> bool {
+        let pos = |v: f32| v.is_finite() && v > 0.0;
+        let n2: f32 = self.peg_axis.iter().map(|x| x * x).sum();
+        self.gains.is_valid()
+            && self.gross_limits.is_valid()
+            && self.peg_axis.iter().all(|x| x.is_finite())
+            && n2 > 0.25
+            && self.hole_mouth_offset_m.is_finite()
+            && pos(self.align_tolerance_rad)
+            && pos(self.align_speed_rad_s)
+            && self.payload_mass_kg.is_finite()
+            && self.payload_mass_kg >= 0.0
+            && self.payload_com_m.iter().all(|x| x.is_finite())
+            && pos(self.velocity_cutoff_hz)
+            && pos(self.velocity_limit_rad_s)
+            && self.encoder.a_zero_m.is_finite()
     }
 }

@@ -1,0 +1,60 @@
+//! One tick's received frames, decoded and sorted by what the agent does with them. Bounded:
+//! at most [`MAX_RX_PER_TICK`] frames are looked at; the rest are counted as rejected.
+
+use protocol::{
+    Command, EmergencyStop, HolePose, Message, Node, PegState, ScenarioParams, SensorReadings,
+};
+
+/// Most frames processed per tick.
+pub const MAX_RX_PER_TICK: usize = 32;
+/// Most supervisor commands kept per tick (in arrival order).
+pub const MAX_COMMANDS: usize = 4;
+/// Most sensor frames kept per tick.
+pub const MAX_SENSORS: usize = 4;
+
+/// What one tick received.
+#[derive(Debug, Clone, Default)]
+pub struct Inbox {
+    /// Sensor frames for this node, in arrival order (normally exactly one per tick).
+    pub sensors: heapless::Vec<SensorReadings, MAX_SENSORS>,
+    pub hole: Option<HolePose>,
+    pub peg: Option<PegState>,
+    pub commands: heapless::Vec<Command, MAX_COMMANDS>,
+    pub params: Option<ScenarioParams>,
+    pub estop: Option<EmergencyStop>,
+    /// Frames that did not decode, were not for us, or did not fit.
+    pub rejected: u16,
+}
+
+impl Inbox {
+    /// Decodes `rx` for `node`. Frames of other nodes' control loop (their sensor/actuator
+    /// frames, everyone's status and telemetry) are ignored without counting; undecodable
+    /// frames are counted as rejected.
+    pub fn parse(node: Node, rx: &[protocol::Frame]) -> Self {
+        let mut inbox = Inbox::default();
+        let take = rx.get(..MAX_RX_PER_TICK).unwrap_or(rx);
+        let beyond = rx.len().saturating_sub(MAX_RX_PER_TICK);
+        inbox.rejected = beyond.min(usize::from(u16::MAX)) as u16;
+        for f in take {
+            match Message::decode(f) {
+                Ok(Message::Sensor(n, s)) if n == node => {
+                    if inbox.sensors.push(s).is_err() {
+                        inbox.rejected = inbox.rejected.saturating_add(1);
+                    }
+                }
+                Ok(Message::HolePose(h)) if node == Node::Rcc => inbox.hole = Some(h),
+                Ok(Message::PegState(p)) if node == Node::Cpu => inbox.peg = Some(p),
+                Ok(Message::SupervisorCommand(c)) => {
+                    if inbox.commands.push(c.command).is_err() {
+                        inbox.rejected = inbox.rejected.saturating_add(1);
+                    }
+                }
+                Ok(Message::ScenarioParams(p)) => inbox.params = Some(p),
+                Ok(Message::EmergencyStop(e)) => inbox.estop = Some(e),
+                Ok(_) => {}
+                Err(_) => inbox.rejected = inbox.rejected.saturating_add(1),
+            }
+        }
+        inbox
+    }
+}

@@ -1,0 +1,387 @@
+//! What both agents do around their control law each tick, written once: watchdogs on the
+//! plant's and the peer's streams, supervisor commands, scenario parameters, emergency stop,
+//! force → duty scaling with the force limit, and the status / heartbeat / telemetry frames.
+//! The agents own the kinematics and the control; the shell owns supervision and I/O shaping.
+
+use crate::config::{ActivationParams, DriveConfig, SupervisionConfig};
+use crate::inbox::Inbox;
+use crate::io::{MAX_TX_FRAMES, TickInput};
+use crate::supervisor::Supervisor;
+use crate::tx::TxCounters;
+use crate::watchdog::{Freshness, StreamMonitor};
+use nalgebra::Vector3;
+use protocol::{
+    AgentState, AgentStatus, Command, FaultReason, Frame, Header, Heartbeat, Message, MessageId,
+    Node, Phase, ScenarioParams, Telemetry,
+};
+
+/// Ranges a `ScenarioParams` frame must respect to be taken.
+pub mod param_limits {
+    /// Switch distance (0, 0.1] m.
+    pub const SWITCH_MAX_M: f32 = 0.1;
+    /// Blend width [0, 0.05] m.
+    pub const BLEND_MAX_M: f32 = 0.05;
+    /// Insertion force (0, 100] N.
+    pub const FORCE_MAX_N: f32 = 100.0;
+    /// Insertion depth (0, 0.1] m.
+    pub const DEPTH_MAX_M: f32 = 0.1;
+}
+
+/// The task parameters the scenario may override (the agent's config gives the defaults).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TaskParams {
+    pub activation: ActivationParams,
+    /// Programmed insertion force \[N\].
+    pub insertion_force_n: f32,
+    /// Depth at which the insertion is complete \[m\].
+    pub insertion_depth_m: f32,
+}
+
+impl TaskParams {
+    pub fn is_valid(&self) -> bool {
+        use param_limits::*;
+        self.activation.is_valid()
+            && self.activation.switch_distance_m <= SWITCH_MAX_M
+            && self.activation.blend_width_m >= 0.0
+            && self.activation.blend_width_m <= BLEND_MAX_M
+            && self.insertion_force_n > 0.0
+            && self.insertion_force_n <= FORCE_MAX_N
+            && self.insertion_depth_m > 0.0
+            && self.insertion_depth_m <= DEPTH_MAX_M
+    }
+
+    /// These parameters with a scenario's values (validated by the caller).
+    pub fn with_scenario(&self, p: &ScenarioParams) -> Self {
+        Self {
+            activation: ActivationParams {
+                kind: p.activation,
+                switch_distance_m: p.switch_distance_m,
+                blend_width_m: p.blend_width_m,
+            },
+            insertion_force_n: p.insertion_force_n,
+            insertion_depth_m: p.insertion_depth_m,
+        }
+    }
+}
+
+/// Command outcomes of this tick, for the agent to act on (latching a hold pose, initialising
+/// a motion).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Events {
+    /// The state at the start of the tick.
+    pub prev: AgentState,
+    /// A command was refused this tick.
+    pub refused: bool,
+}
+
+/// The per-tick supervision both agents share.
+#[derive(Debug, Clone)]
+pub struct Shell {
+    pub node: Node,
+    pub sup: Supervisor,
+    pub cfg: SupervisionConfig,
+    pub drive: DriveConfig,
+    /// Task parameters in effect (config defaults, then the scenario's).
+    pub task: TaskParams,
+    pub sensor: StreamMonitor,
+    pub peer: StreamMonitor,
+    pub tx: TxCounters,
+    /// Frames rejected (undecodable, out of range, refused parameters or commands), saturating.
+    pub rejected: u16,
+    /// Tick stamped on outgoing frames: the plant's tick of the sensor frame being answered.
+    pub tick: u32,
+    /// Phase estimate (set by the agent).
+    pub phase: Phase,
+    /// Latest sensor frame reported a drive fault.
+    sensor_drive_fault: bool,
+    sat_run: u16,
+    ticks: u32,
+    last_sensor_kind: Freshness,
+}
+
+impl Shell {
+    pub fn new(
+        node: Node,
+        cfg: SupervisionConfig,
+        drive: DriveConfig,
+        task: TaskParams,
+        config_valid: bool,
+    ) -> Self {
+        let mut sup = Supervisor::default();
+        let ok = config_valid && cfg.is_valid() && drive.is_valid() && task.is_valid();
+        if !ok {
+            sup.trip(FaultReason::BadParameter);
+        }
+        Self {
+            node,
+            sup,
+            cfg,
+            drive,
+            task,
+            sensor: StreamMonitor::default(),
+            peer: StreamMonitor::default(),
+            tx: TxCounters::default(),
+            rejected: 0,
+            tick: 0,
+            phase: Phase::None,
+            sensor_drive_fault: false,
+            sat_run: 0,
+            ticks: 0,
+            last_sensor_kind: Freshness::Fresh,
+        }
+    }
+
+    /// True if the configuration itself is bad (a fault no reset clears).
+    pub fn config_fault(&self) -> bool {
+        self.sup.state() == AgentState::Fault && self.sup.fault() == FaultReason::BadParameter
+    }
+
+    fn watchdog_ticks(&self) -> u8 {
+        self.cfg.watchdog_ticks
+    }
+
+    /// The plant's stream is alive and in sequence.
+    pub fn plant_ok(&self, now_us: u64) -> bool {
+        self.sensor
+            .alive(now_us, self.cfg.period_us, self.watchdog_ticks())
+            && self.sensor.bad_run < self.cfg.max_stale_ticks
+            && !self.sensor_drive_fault
+    }
+
+    /// The peer's stream is alive and in sequence.
+    pub fn peer_ok(&self, now_us: u64) -> bool {
+        self.peer
+            .alive(now_us, self.cfg.period_us, self.watchdog_ticks())
+            && self.peer.bad_run < self.cfg.max_stale_ticks
+    }
+
+    /// Start of a tick: stream supervision, emergency stop, parameters, commands, watchdogs.
+    /// `peer` is the header of the peer's cooperation frame received this tick, if any.
+    pub fn begin(&mut self, input: &TickInput<'_>, inbox: &Inbox, peer: Option<Header>) -> Events {
+        let now = input.now_us;
+        let prev = self.sup.state();
+        let mut ev = Events {
+            prev,
+            refused: false,
+        };
+        self.ticks = self.ticks.wrapping_add(1);
+        self.rejected = self.rejected.saturating_add(inbox.rejected);
+
+        let mut fresh_tick = None;
+        for s in inbox.sensors.iter() {
+            let k = self.sensor.observe(&s.header, now);
+            self.last_sensor_kind = k;
+            if k == Freshness::Fresh {
+                fresh_tick = Some(s.header.tick);
+                self.sensor_drive_fault = s.drive_fault;
+            }
+        }
+        if inbox.sensors.is_empty() {
+            // A tick without a sensor frame: its tick is our own estimate from the clock.
+            self.tick = (now / u64::from(self.cfg.period_us.max(1))) as u32;
+        }
+        if let Some(t) = fresh_tick {
+            self.tick = t;
+        }
+        if let Some(h) = peer {
+            self.peer.observe(&h, now);
+        }
+
+        if inbox.estop.is_some() {
+            self.sup.trip(FaultReason::EmergencyStop);
+        }
+
+        if let Some(p) = inbox.params {
+            let task = self.task.with_scenario(&p);
+            let motion = matches!(
+                self.sup.state(),
+                AgentState::GrossMotion | AgentState::FineMotion
+            );
+            if motion {
+                // Never change the task under way.
+                self.rejected = self.rejected.saturating_add(1);
+            } else if task.is_valid() && p.watchdog_ticks > 0 {
+                self.task = task;
+                self.cfg.watchdog_ticks = p.watchdog_ticks;
+            } else {
+                self.rejected = self.rejected.saturating_add(1);
+                self.sup.trip(FaultReason::BadParameter);
+            }
+        }
+
+        for c in inbox.commands.iter() {
+            let ready = match c {
+                Command::Arm => self.plant_ok(now),
+                Command::Start => self.peer_ok(now) && self.plant_ok(now),
+                Command::Reset => {
+                    !self.config_fault() && self.plant_ok(now) && self.task.is_valid()
+                }
+                Command::Stop => true,
+            };
+            if self.sup.command(*c, ready).is_err() {
+                ev.refused = true;
+                self.rejected = self.rejected.saturating_add(1);
+            }
+        }
+
+        self.supervise(now);
+        ev
+    }
+
+    /// The watchdog checks for the current state (after the commands).
+    fn supervise(&mut self, now: u64) {
+        use AgentState as S;
+        let state = self.sup.state();
+        if matches!(state, S::Idle | S::Fault) {
+            return;
+        }
+        if self.sensor_drive_fault {
+            self.sup.trip(FaultReason::DriveFault);
+            return;
+        }
+        if !self
+            .sensor
+            .alive(now, self.cfg.period_us, self.watchdog_ticks())
+        {
+            self.sup.trip(FaultReason::PlantSilent);
+            return;
+        }
+        if self.sensor.bad_run >= self.cfg.max_stale_ticks {
+            self.sup.trip(match self.last_sensor_kind {
+                Freshness::Stale => FaultReason::StaleFrame,
+                _ => FaultReason::RepeatedFrame,
+            });
+            return;
+        }
+        if matches!(state, S::GrossMotion | S::FineMotion | S::Inserted) {
+            if !self
+                .peer
+                .alive(now, self.cfg.period_us, self.watchdog_ticks())
+            {
+                self.sup.trip(FaultReason::PeerSilent);
+            } else if self.peer.bad_run >= self.cfg.max_stale_ticks {
+                self.sup.trip(FaultReason::StaleFrame);
+            }
+        }
+    }
+
+    /// Actuator forces → duties, clamped to the force limit. Returns the duties and, per
+    /// actuator, the sign of a clamped command (0 if not clamped). Being clamped for
+    /// `force_saturation_ticks` consecutive ticks trips `ForceLimit`; a non-finite force trips
+    /// `NonFinite` and gives zero duty.
+    pub fn duties(&mut self, forces: &Vector3<f32>) -> ([f32; 3], [i8; 3]) {
+        let mut duty = [0.0f32; 3];
+        let mut sat = [0i8; 3];
+        if !forces.iter().all(|f| f.is_finite()) {
+            self.sup.trip(FaultReason::NonFinite);
+            return (duty, sat);
+        }
+        let lim = self.drive.force_limit_n;
+        let mut any = false;
+        for ((d, s), f) in duty.iter_mut().zip(sat.iter_mut()).zip(forces.iter()) {
+            let c = f.clamp(-lim, lim);
+            if c != *f {
+                any = true;
+                *s = if *f > 0.0 { 1 } else { -1 };
+            }
+            *d = (c / self.drive.peak_force_n).clamp(-1.0, 1.0);
+        }
+        if any {
+            self.sat_run = self.sat_run.saturating_add(1);
+            if self.sat_run >= self.drive.force_saturation_ticks.max(1) {
+                self.sup.trip(FaultReason::ForceLimit);
+            }
+        } else {
+            self.sat_run = 0;
+        }
+        (duty, sat)
+    }
+
+    fn status_id(&self) -> MessageId {
+        match self.node {
+            Node::Cpu => MessageId::StatusCpu,
+            _ => MessageId::StatusRcc,
+        }
+    }
+
+    fn heartbeat_id(&self) -> MessageId {
+        match self.node {
+            Node::Cpu => MessageId::HeartbeatCpu,
+            _ => MessageId::HeartbeatRcc,
+        }
+    }
+
+    fn telemetry_id(&self) -> MessageId {
+        match self.node {
+            Node::Cpu => MessageId::TelemetryCpu,
+            _ => MessageId::TelemetryRcc,
+        }
+    }
+
+    /// The status frame as it would be sent now.
+    pub fn status(&self, header: Header) -> AgentStatus {
+        AgentStatus {
+            header,
+            state: self.sup.state(),
+            phase: self.phase,
+            fault: self.sup.fault(),
+            missed_frames: self.sensor.missed.saturating_add(self.peer.missed),
+            stale_frames: self.sensor.stale.saturating_add(self.peer.stale),
+            rejected_frames: self.rejected.saturating_add(self.tx.dropped),
+        }
+    }
+
+    /// End of a tick: queues status (every `status_every` ticks and on any state change),
+    /// heartbeat and telemetry after the agent's own cooperation frame.
+    pub fn finish(
+        &mut self,
+        tx: &mut heapless::Vec<Frame, MAX_TX_FRAMES>,
+        error: &Vector3<f32>,
+        effort: &Vector3<f32>,
+        activation: f32,
+    ) {
+        let changed = self.sup.take_changed();
+        let every = |n: u16| n > 0 && self.ticks.is_multiple_of(u32::from(n));
+        if changed || every(self.cfg.status_every) {
+            let h = self.tx.header(self.status_id(), self.tick);
+            let m = Message::Status(self.node, self.status(h));
+            self.tx.push(tx, &m);
+        }
+        if every(self.cfg.heartbeat_every) {
+            let h = self.tx.header(self.heartbeat_id(), self.tick);
+            let m = Message::Heartbeat(
+                self.node,
+                Heartbeat {
+                    header: h,
+                    state: self.sup.state(),
+                },
+            );
+            self.tx.push(tx, &m);
+        }
+        if every(self.cfg.telemetry_every) {
+            let finite = |v: &Vector3<f32>| -> [f32; 3] {
+                let mut a = [0.0; 3];
+                for (o, x) in a.iter_mut().zip(v.iter()) {
+                    *o = if x.is_finite() { *x } else { 0.0 };
+                }
+                a
+            };
+            let act = if activation.is_finite() {
+                activation.clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let h = self.tx.header(self.telemetry_id(), self.tick);
+            let m = Message::Telemetry(
+                self.node,
+                Telemetry {
+                    header: h,
+                    error: finite(error),
+                    effort: finite(effort),
+                    activation: act,
+                },
+            );
+            self.tx.push(tx, &m);
+        }
+    }
+}

@@ -1,0 +1,83 @@
+//! Liveness and sequence supervision of one incoming stream (the plant's sensor frames, the
+//! peer's cooperation frames), from the header every message carries: the tick it belongs to
+//! and its per-ID alive counter.
+
+use protocol::Header;
+
+/// How a received frame relates to the previous one of its stream.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Freshness {
+    /// A newer tick than any seen before (the first frame is fresh).
+    Fresh,
+    /// The same tick again (a re-sent or duplicated frame).
+    Repeated,
+    /// An older tick than one already seen.
+    Stale,
+}
+
+/// Supervises one stream.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct StreamMonitor {
+    last: Option<Header>,
+    /// Time the last fresh frame arrived \[µs\].
+    last_fresh_us: Option<u64>,
+    /// Consecutive ticks whose frame was repeated/stale (reset by a fresh frame).
+    pub bad_run: u8,
+    /// Frames missing between fresh ones (tick gaps), saturating.
+    pub missed: u16,
+    /// Repeated or stale frames, saturating.
+    pub stale: u16,
+}
+
+impl StreamMonitor {
+    /// Classifies a received header at `now_us` and updates the counters.
+    pub fn observe(&mut self, h: &Header, now_us: u64) -> Freshness {
+        let fresh = match self.last {
+            None => Freshness::Fresh,
+            Some(l) if h.tick > l.tick => {
+                let gap = h.tick - l.tick - 1;
+                self.missed = self
+                    .missed
+                    .saturating_add(gap.min(u32::from(u16::MAX)) as u16);
+                Freshness::Fresh
+            }
+            Some(l) if h.tick == l.tick => Freshness::Repeated,
+            Some(_) => Freshness::Stale,
+        };
+        match fresh {
+            Freshness::Fresh => {
+                self.last = Some(*h);
+                self.last_fresh_us = Some(now_us);
+                self.bad_run = 0;
+            }
+            Freshness::Repeated | Freshness::Stale => {
+                self.stale = self.stale.saturating_add(1);
+                self.bad_run = self.bad_run.saturating_add(1);
+            }
+        }
+        fresh
+    }
+
+    /// Ticks since the last fresh frame (None if none yet), `period_us` > 0.
+    pub fn silence_ticks(&self, now_us: u64, period_us: u32) -> Option<u64> {
+        self.last_fresh_us
+            .map(|t| now_us.saturating_sub(t) / u64::from(period_us.max(1)))
+    }
+
+    /// True if the stream has been fresh within `limit` ticks.
+    pub fn alive(&self, now_us: u64, period_us: u32, limit: u8) -> bool {
+        matches!(self.silence_ticks(now_us, period_us), Some(s) if s <= u64::from(limit))
+    }
+
+    /// Restarts the silence clock at `now_us` (e.g. when a supervision window opens).
+    pub fn restart_clock(&mut self, now_us: u64) {
+        if self.last_fresh_us.is_some() {
+            self.last_fresh_us = Some(now_us);
+        }
+    }
+
+    /// The last fresh header.
+    pub fn last(&self) -> Option<Header> {
+        self.last
+    }
+}
