@@ -33,7 +33,7 @@ mod rotation;
 mod workspace;
 
 pub use conditioning::{inverse_condition, singular_values_3x3};
-pub use direct::{NEWTON_MAX_ITER, forward, forward_candidates, forward_warm};
+pub use direct::{NEWTON_MAX_ITER, forward, forward_any, forward_candidates, forward_warm};
 pub use error::KinError;
 pub use geometry::CpuGeometry;
 pub use inverse::{

@@ -171,3 +171,12 @@ fn closed_form_has_eight_solutions_one_working_mode() {
         assert_eq!(candidates(&rm).1, 1, "at {rm:?}");
     }
 }
+
+#[test]
+fn forward_any_solves_outside_the_ball() {
+    let rm = r::expm(&(Vector3::new(0.3, -1.0, 0.6).normalize() * 50f64.to_radians()));
+    let a = r::a32(r::ik(&rm));
+    let got = k::forward_any(&G, &a).unwrap();
+    assert!(r::angle_between(&r::to64(&got), &rm) < 1e-4);
+    assert!(k::forward(&G, &a).is_err());
+}

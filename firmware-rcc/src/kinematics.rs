@@ -30,7 +30,7 @@ mod inverse;
 mod workspace;
 
 pub use conditioning::{inverse_condition, singular_values_3x3};
-pub use direct::{NEWTON_MAX_ITER, forward, forward_warm};
+pub use direct::{NEWTON_MAX_ITER, forward, forward_any, forward_warm};
 pub use error::KinError;
 pub use geometry::{LegFrame, RccGeometry};
 pub use inverse::{RccJoints, actuator_forces, inverse, inverse_any, jacobian, jacobian_det};

@@ -112,3 +112,22 @@ fn inverse_any_agrees_with_reference_outside_the_limits() {
         assert!((j.q[i] as f64 - q[i]).abs() < 1e-7);
     }
 }
+
+#[test]
+fn forward_any_solves_outside_the_limits() {
+    // Beyond the stroke (d ≈ 0.62 m) the working-mode pose is still found without limits...
+    let p = Vector3::new(0.05, -0.03, 0.6);
+    let (d, _, _) = r::ik(&p);
+    let d32 = [d[0] as f32, d[1] as f32, d[2] as f32];
+    let got = k::forward_any(&G, &d32).unwrap();
+    assert!((r::to64(&got) - p).amax() < 1e-6);
+    // ...and refused by the guarded version; non-positive lengths have no pose.
+    assert_eq!(
+        k::forward(&G, &d32),
+        Err(k::KinError::StrokeLimit { leg: 0 })
+    );
+    assert_eq!(
+        k::forward_any(&G, &[0.0, 0.3, 0.3]),
+        Err(k::KinError::NoSolution)
+    );
+}

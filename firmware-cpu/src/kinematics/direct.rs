@@ -42,6 +42,13 @@ pub fn forward_candidates(
     a: &[f32; 3],
 ) -> Result<[Option<Vector3<f32>>; 8], KinError> {
     check_slides(g, a)?;
+    candidates(g, a)
+}
+
+fn candidates(g: &CpuGeometry, a: &[f32; 3]) -> Result<[Option<Vector3<f32>>; 8], KinError> {
+    if !a.iter().all(|v| v.is_finite()) || !g.c.is_finite() || !g.d.is_finite() {
+        return Err(KinError::NonFinite);
+    }
     let k = [(g.c - a[0]) / g.d, (g.c - a[1]) / g.d, (g.c - a[2]) / g.d];
     if !k.iter().all(|v| v.is_finite() && v.abs() <= 1.0) {
         return Err(KinError::NoSolution);
@@ -88,10 +95,18 @@ pub fn forward_candidates(
     Ok(out)
 }
 
-/// Robust direct kinematics (init and recovery): the closed-form solution in the working mode
-/// (det J_s > 0, |α|, |β|, |γ| < 90°), polished by Newton, checked against the safe set.
+/// Robust direct kinematics (init and recovery): stroke check, [`forward_any`], safe-set check.
 pub fn forward(g: &CpuGeometry, a: &[f32; 3]) -> Result<Matrix3<f32>, KinError> {
-    let cands = forward_candidates(g, a)?;
+    check_slides(g, a)?;
+    let r = forward_any(g, a)?;
+    check_workspace(g, &r)?;
+    Ok(r)
+}
+
+/// The working-mode orientation (det J_s > 0, |α|, |β|, |γ| < 90°) of any slides, without the
+/// stroke and safe-set limits (designers' queries): the closed form, polished by Newton.
+pub fn forward_any(g: &CpuGeometry, a: &[f32; 3]) -> Result<Matrix3<f32>, KinError> {
+    let cands = candidates(g, a)?;
     let half_pi = core::f32::consts::FRAC_PI_2;
     let mut best: Option<(f32, Matrix3<f32>)> = None;
     for e in cands.iter().flatten() {
@@ -105,7 +120,13 @@ pub fn forward(g: &CpuGeometry, a: &[f32; 3]) -> Result<Matrix3<f32>, KinError> 
         }
     }
     let (_, r0) = best.ok_or(KinError::NoSolution)?;
-    forward_warm(g, a, &r0)
+    let r = newton(g, a, &r0)?;
+    // Newton started at the working-mode solution; make sure it stayed there.
+    let e = euler_from_rotation(&r);
+    if !(e.iter().all(|v| v.abs() < half_pi) && jacobian_det_ratio(&r) > 0.0) {
+        return Err(KinError::NoSolution);
+    }
+    Ok(r)
 }
 
 /// Warm-started Newton on the Euler angles, e ← e + (J_s T)⁻¹ (a − a(e)), from `guess` (e.g.
@@ -120,6 +141,13 @@ pub fn forward_warm(
     if !guess.iter().all(|v| v.is_finite()) {
         return Err(KinError::NonFinite);
     }
+    let r = newton(g, a, guess)?;
+    check_workspace(g, &r)?;
+    Ok(r)
+}
+
+/// Bounded Newton iteration on the Euler angles; no limits checked.
+fn newton(g: &CpuGeometry, a: &[f32; 3], guess: &Matrix3<f32>) -> Result<Matrix3<f32>, KinError> {
     let target = Vector3::new(a[0], a[1], a[2]);
     let mut e = euler_from_rotation(guess);
     let mut r = rotation_from_euler(&e);
@@ -145,6 +173,5 @@ pub fn forward_warm(
     if !converged && !((target - slides(g, &r)).amax() <= RESIDUAL_TOL) {
         return Err(KinError::NotConverged);
     }
-    check_workspace(g, &r)?;
     Ok(r)
 }

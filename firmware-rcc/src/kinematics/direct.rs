@@ -30,11 +30,24 @@ fn f(d2: &[f32; 3], e3: f32, t: f32) -> f32 {
     d2.iter().map(|v| sqrtf((v - t).max(0.0))).sum::<f32>() - e3
 }
 
-/// Robust direct kinematics (init and recovery): the unique working-mode root of f(t) by
-/// bisection, then Newton polishing, then the safe-set check. `NoSolution` if the lengths admit
-/// no working-mode pose (Σd < 3e or 3e < Σ sqrt(d_i² − min d²)).
+/// Robust direct kinematics (init and recovery): stroke check, [`forward_any`], safe-set check.
 pub fn forward(g: &RccGeometry, d: &[f32; 3]) -> Result<Vector3<f32>, KinError> {
     check_lengths(g, d)?;
+    let p = forward_any(g, d)?;
+    check_workspace(g, &p)?;
+    Ok(p)
+}
+
+/// The working-mode pose of any positive limb lengths, without the stroke and safe-set limits
+/// (designers' queries): the unique root of f(t) by bisection, then Newton polishing.
+/// `NoSolution` if the lengths admit no working-mode pose (Σd ≤ 3e or 3e < Σ sqrt(d_i² − min d²)).
+pub fn forward_any(g: &RccGeometry, d: &[f32; 3]) -> Result<Vector3<f32>, KinError> {
+    if !d.iter().all(|v| v.is_finite()) || !g.e().is_finite() {
+        return Err(KinError::NonFinite);
+    }
+    if !d.iter().all(|v| *v > 0.0) || !(g.e() > 0.0) {
+        return Err(KinError::NoSolution);
+    }
     let e = g.e();
     let d2 = [d[0] * d[0], d[1] * d[1], d[2] * d[2]];
     let tmax = d2.iter().fold(f32::INFINITY, |m, v| m.min(*v));
@@ -61,7 +74,13 @@ pub fn forward(g: &RccGeometry, d: &[f32; 3]) -> Result<Vector3<f32>, KinError> 
         p.x += (2.0 / 3.0) * s * l.r.x;
         p.y += (2.0 / 3.0) * s * l.r.y;
     }
-    forward_warm(g, d, &p)
+    let p = newton(g, d, p)?;
+    // Newton started next to the working-mode root; make sure it stayed in that mode.
+    let (w, _) = super::inverse::levers(g, &p);
+    if !(p.z > 0.0) || !w.iter().all(|wi| *wi > 0.0) {
+        return Err(KinError::NoSolution);
+    }
+    Ok(p)
 }
 
 /// Warm-started Newton p ← p + J_t⁻¹ (d − d(p)) from `guess` (e.g. the last tick's pose), at
@@ -76,8 +95,17 @@ pub fn forward_warm(
     if !guess.iter().all(|v| v.is_finite()) {
         return Err(KinError::NonFinite);
     }
+    let p = newton(g, d, *guess)?;
+    // Newton may also converge to the other limb branch (limbs leaning outward): the guard
+    // (ρ < e implies the working mode) refuses it.
+    check_workspace(g, &p)?;
+    Ok(p)
+}
+
+/// Bounded Newton iteration on the limb lengths; no limits checked.
+fn newton(g: &RccGeometry, d: &[f32; 3], guess: Vector3<f32>) -> Result<Vector3<f32>, KinError> {
     let target = Vector3::new(d[0], d[1], d[2]);
-    let mut p = *guess;
+    let mut p = guess;
     let mut converged = false;
     for _ in 0..NEWTON_MAX_ITER {
         let (dp, jt) = lengths_and_jacobian(g, &p).ok_or(KinError::NotConverged)?;
@@ -98,8 +126,5 @@ pub fn forward_warm(
             return Err(KinError::NotConverged);
         }
     }
-    // Newton may also converge to the other limb branch (limbs leaning outward): the guard
-    // (ρ < e implies the working mode) refuses it.
-    check_workspace(g, &p)?;
     Ok(p)
 }

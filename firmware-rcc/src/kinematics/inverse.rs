@@ -19,7 +19,7 @@ fn finite3(p: &Vector3<f32>) -> bool {
 }
 
 /// Per-leg horizontal lever w_i = e − s_i (> 0 in the working mode) and q_i.
-fn levers(g: &RccGeometry, p: &Vector3<f32>) -> ([f32; 3], [f32; 3]) {
+pub(super) fn levers(g: &RccGeometry, p: &Vector3<f32>) -> ([f32; 3], [f32; 3]) {
     let legs = g.legs();
     let e = g.e();
     let mut w = [0.0; 3];
