@@ -21,6 +21,11 @@ use protocol::{Frame, Header, Message, MessageId, Node};
 use std::collections::VecDeque;
 use std::time::Duration;
 
+/// Header tick of a board's presence announcement (a heartbeat sent before lockstep starts, so
+/// the plant knows the agent is on the bus). Such frames are not part of the run: hosts and the
+/// plant's recorder drop them.
+pub const ANNOUNCE_TICK: u32 = u32::MAX;
+
 /// Frames further in the future than this are not held (a corrupted tick field must not park a
 /// frame forever): they go to the agent at once, whose checks reject them.
 const HOLD_LIMIT_TICKS: u32 = 2;
@@ -156,6 +161,28 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
         &mut self.io.can.inner
     }
 
+    /// Sends this board's presence announcement (see [`ANNOUNCE_TICK`]).
+    pub fn announce(&mut self) -> Result<(), HostError> {
+        let hb = match self.node {
+            Node::Cpu => Node::Cpu,
+            _ => Node::Rcc,
+        };
+        let frame = Message::Heartbeat(
+            hb,
+            protocol::Heartbeat {
+                header: Header {
+                    tick: ANNOUNCE_TICK,
+                    alive: 0,
+                },
+                state: protocol::AgentState::Idle,
+            },
+        )
+        .encode()
+        .map_err(HostError::Encode)?;
+        self.io.can.inner.transmit(&frame)?;
+        Ok(())
+    }
+
     /// The last tick run.
     pub fn last_tick(&self) -> Option<u32> {
         self.last_tick
@@ -204,6 +231,9 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
             return;
         }
         let tick = Message::decode(&f).ok().map(|m| m.header().tick);
+        if tick == Some(ANNOUNCE_TICK) {
+            return;
+        }
         if f.id() == sensor_id(self.node)
             && let Some(t) = tick
         {

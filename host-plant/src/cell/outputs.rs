@@ -1,0 +1,122 @@
+//! The files a run leaves: the paper's figures, the candump log, the trajectory CSV and a JSON
+//! summary; and the summary printed at the end.
+
+use super::lockstep::RunResult;
+use super::verdict::node_name;
+use super::{candump, csv, plots};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// The end-of-run report (what `cell run` prints).
+pub fn summary_text(r: &RunResult) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "verdict:            {}", r.verdict);
+    match r.insertion_time_s() {
+        Some(t) => {
+            let _ = writeln!(s, "insertion time:     {t:.3} s (start → inserted)");
+        }
+        None => {
+            let _ = writeln!(s, "insertion time:     —");
+        }
+    }
+    let _ = writeln!(s, "peak contact force: {:.1} N", r.peak_force_n);
+    if let Some(p) = r.final_sample() {
+        let _ = writeln!(
+            s,
+            "final mutual error: x {:+.1} µm, y {:+.1} µm, z {:+.3} mm, tilt {:.3}°, depth {:.3} mm",
+            p.tip_task[0] * 1e6,
+            p.tip_task[1] * 1e6,
+            p.tip_task[2] * 1e3,
+            p.tilt_rad.to_degrees(),
+            p.depth_m * 1e3
+        );
+    }
+    let _ = writeln!(
+        s,
+        "missed commands:    rcc {}, cpu {} (late: rcc {}, cpu {})",
+        r.missed[0], r.missed[1], r.late[0], r.late[1]
+    );
+    if let Some((node, tick)) = r.silent {
+        let _ = writeln!(
+            s,
+            "agent {} went silent at {:.3} s",
+            node_name(node),
+            f64::from(tick) * f64::from(r.period_us) * 1e-6
+        );
+    }
+    if let Some((node, how)) = &r.exited {
+        let _ = writeln!(s, "agent {} process exited: {how}", node_name(*node));
+    }
+    let _ = writeln!(
+        s,
+        "bus load:           {:.1} % mean, {:.1} % busiest tick ({:.1} frames/tick; CAN FD 1/5 Mbit/s, worst-case stuffing)",
+        r.bus.mean * 100.0,
+        r.bus.peak_tick * 100.0,
+        r.bus.frames_per_tick
+    );
+    let _ = writeln!(
+        s,
+        "simulated:          {} ticks ({:.3} s)",
+        r.ticks_run,
+        f64::from(r.ticks_run) * f64::from(r.period_us) * 1e-6
+    );
+    let _ = writeln!(s, "digest:             {:016x}", r.digest);
+    s
+}
+
+/// JSON summary.
+pub fn summary_json(r: &RunResult) -> serde_json::Value {
+    let p = r.final_sample().copied().unwrap_or_default();
+    serde_json::json!({
+        "verdict": r.verdict.label(),
+        "verdict_detail": r.verdict.to_string(),
+        "exit_code": r.verdict.exit_code(),
+        "insertion_time_s": r.insertion_time_s(),
+        "peak_contact_force_n": r.peak_force_n,
+        "final_error_x_m": p.tip_task[0],
+        "final_error_y_m": p.tip_task[1],
+        "final_distance_z_m": p.tip_task[2],
+        "final_tilt_rad": p.tilt_rad,
+        "final_depth_m": p.depth_m,
+        "missed_commands": { "rcc": r.missed[0], "cpu": r.missed[1] },
+        "late_commands": { "rcc": r.late[0], "cpu": r.late[1] },
+        "silent_agent": r.silent.map(|(n, t)| serde_json::json!({"agent": node_name(n), "tick": t})),
+        "bus_load_mean": r.bus.mean,
+        "bus_load_peak_tick": r.bus.peak_tick,
+        "frames": r.bus.frames,
+        "ticks": r.ticks_run,
+        "period_us": r.period_us,
+        "digest": format!("{:016x}", r.digest),
+        "timeline": r.timeline.first_entries().iter().map(|(t, p)| serde_json::json!({
+            "tick": t, "time_s": f64::from(*t) * f64::from(r.period_us) * 1e-6, "phase": p.label()
+        })).collect::<Vec<_>>(),
+    })
+}
+
+/// Writes everything into `dir` (created if needed). Returns the file names written; a figure
+/// that cannot be drawn (e.g. no fonts on the machine) is reported, not fatal.
+pub fn write_all(dir: &Path, r: &RunResult, iface: &str) -> Result<Vec<String>, String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let mut written = Vec::new();
+    let put = |name: &str, text: &str| {
+        std::fs::write(dir.join(name), text).map_err(|e| format!("{name}: {e}"))
+    };
+    put(
+        "trajectory.csv",
+        &csv::trajectory(&r.recorder.ticks, r.period_us),
+    )?;
+    written.push("trajectory.csv".to_owned());
+    put(
+        "bus.log",
+        &candump::log(&r.recorder.canonical_frames(), r.period_us, iface),
+    )?;
+    written.push("bus.log".to_owned());
+    let json = serde_json::to_string_pretty(&summary_json(r)).map_err(|e| e.to_string())?;
+    put("summary.json", &json)?;
+    written.push("summary.json".to_owned());
+    match plots::paper_figures(dir, &r.recorder.ticks, r.period_us) {
+        Ok(mut names) => written.append(&mut names),
+        Err(e) => eprintln!("warning: figures not drawn: {e}"),
+    }
+    Ok(written)
+}
