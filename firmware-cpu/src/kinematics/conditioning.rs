@@ -34,6 +34,13 @@ pub fn singular_values_3x3(j: &Matrix3<f32>) -> [f32; 3] {
     let (mut d0, mut d1, mut d2) = (m.m11, m.m22, m.m33);
     let (mut o01, mut o02, mut o12) = (m.m12, m.m13, m.m23);
     for _ in 0..SWEEPS {
+        // Converged once the off-diagonal is at the rounding level of the diagonal: the
+        // remaining eigenvalue error is then ~off²/gap.
+        let off = o01 * o01 + o02 * o02 + o12 * o12;
+        let scale = f32::EPSILON * (d0.abs() + d1.abs() + d2.abs());
+        if off <= scale * scale {
+            break;
+        }
         // (p, q) = (0, 1), r = 2
         let (a, b, rp, rq) = rotate(d0, d1, o01, o02, o12);
         (d0, d1, o01, o02, o12) = (a, b, 0.0, rp, rq);

@@ -76,7 +76,7 @@ pub fn forward_any(g: &RccGeometry, d: &[f32; 3]) -> Result<Vector3<f32>, KinErr
     }
     let p = newton(g, d, p)?;
     // Newton started next to the working-mode root; make sure it stayed in that mode.
-    let (w, _) = super::inverse::levers(g, &p);
+    let (w, _) = super::inverse::levers(g, &legs, &p);
     if !(p.z > 0.0) || !w.iter().all(|wi| *wi > 0.0) {
         return Err(KinError::NoSolution);
     }
@@ -105,10 +105,11 @@ pub fn forward_warm(
 /// Bounded Newton iteration on the limb lengths; no limits checked.
 fn newton(g: &RccGeometry, d: &[f32; 3], guess: Vector3<f32>) -> Result<Vector3<f32>, KinError> {
     let target = Vector3::new(d[0], d[1], d[2]);
+    let legs = g.legs();
     let mut p = guess;
     let mut converged = false;
     for _ in 0..NEWTON_MAX_ITER {
-        let (dp, jt) = lengths_and_jacobian(g, &p).ok_or(KinError::NotConverged)?;
+        let (dp, jt) = lengths_and_jacobian(g, &legs, &p).ok_or(KinError::NotConverged)?;
         let r = target - dp;
         if r.amax() <= RESIDUAL_FLOOR {
             converged = true;
@@ -121,7 +122,7 @@ fn newton(g: &RccGeometry, d: &[f32; 3], guess: Vector3<f32>) -> Result<Vector3<
         }
     }
     if !converged {
-        let (dp, _) = lengths_and_jacobian(g, &p).ok_or(KinError::NotConverged)?;
+        let (dp, _) = lengths_and_jacobian(g, &legs, &p).ok_or(KinError::NotConverged)?;
         if !((target - dp).amax() <= RESIDUAL_TOL) {
             return Err(KinError::NotConverged);
         }

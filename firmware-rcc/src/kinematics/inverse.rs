@@ -1,5 +1,5 @@
 //! Closed-form inverse kinematics, Jacobian J_t and force map of the 3-RCC platform.
-use super::{KinError, RccGeometry, inverse_condition, workspace::check_workspace};
+use super::{KinError, LegFrame, RccGeometry, inverse_condition, workspace::guarded_inverse};
 use libm::{atan2f, sqrtf};
 use nalgebra::{Matrix3, Vector3};
 
@@ -19,8 +19,11 @@ fn finite3(p: &Vector3<f32>) -> bool {
 }
 
 /// Per-leg horizontal lever w_i = e − s_i (> 0 in the working mode) and q_i.
-pub(super) fn levers(g: &RccGeometry, p: &Vector3<f32>) -> ([f32; 3], [f32; 3]) {
-    let legs = g.legs();
+pub(super) fn levers(
+    g: &RccGeometry,
+    legs: &[LegFrame; 3],
+    p: &Vector3<f32>,
+) -> ([f32; 3], [f32; 3]) {
     let e = g.e();
     let mut w = [0.0; 3];
     let mut q = [0.0; 3];
@@ -35,10 +38,10 @@ pub(super) fn levers(g: &RccGeometry, p: &Vector3<f32>) -> ([f32; 3], [f32; 3]) 
 /// working-mode or limit checks): the inner step of Newton, whose iterates may stray.
 pub(super) fn lengths_and_jacobian(
     g: &RccGeometry,
+    legs: &[LegFrame; 3],
     p: &Vector3<f32>,
 ) -> Option<(Vector3<f32>, Matrix3<f32>)> {
-    let (w, _) = levers(g, p);
-    let legs = g.legs();
+    let (w, _) = levers(g, legs, p);
     let mut d = Vector3::zeros();
     let mut rows = [nalgebra::RowVector3::zeros(); 3];
     for ((di, row), (wi, l)) in d
@@ -60,10 +63,18 @@ pub(super) fn lengths_and_jacobian(
 /// leaning inward), without the stroke/joint/conditioning limits. For designers' queries and
 /// the guard itself; the control path uses [`inverse`].
 pub fn inverse_any(g: &RccGeometry, p: &Vector3<f32>) -> Result<RccJoints, KinError> {
+    inverse_with(g, &g.legs(), p)
+}
+
+pub(super) fn inverse_with(
+    g: &RccGeometry,
+    legs: &[LegFrame; 3],
+    p: &Vector3<f32>,
+) -> Result<RccJoints, KinError> {
     if !finite3(p) || !g.e().is_finite() {
         return Err(KinError::NonFinite);
     }
-    let (w, q) = levers(g, p);
+    let (w, q) = levers(g, legs, p);
     if p.z <= 0.0 || w.iter().any(|wi| *wi <= 0.0) {
         return Err(KinError::OutsideWorkspace);
     }
@@ -78,15 +89,28 @@ pub fn inverse_any(g: &RccGeometry, p: &Vector3<f32>) -> Result<RccJoints, KinEr
 
 /// Inverse kinematics inside the safe set: limb lengths, R-joint angles, passive slides.
 pub fn inverse(g: &RccGeometry, p: &Vector3<f32>) -> Result<RccJoints, KinError> {
-    check_workspace(g, p)?;
-    inverse_any(g, p)
+    guarded_inverse(g, p)
 }
 
 /// J_t at p (rows are the limb unit vectors u_i, ḋ = J_t ṗ), wherever the working-mode IK is
 /// defined (see [`inverse_any`]); no conditioning check (use [`inverse_condition`]).
 pub fn jacobian(g: &RccGeometry, p: &Vector3<f32>) -> Result<Matrix3<f32>, KinError> {
-    inverse_any(g, p)?;
-    lengths_and_jacobian(g, p)
+    jacobian_with(g, &g.legs(), p)
+}
+
+pub(super) fn jacobian_with(
+    g: &RccGeometry,
+    legs: &[LegFrame; 3],
+    p: &Vector3<f32>,
+) -> Result<Matrix3<f32>, KinError> {
+    if !finite3(p) || !g.e().is_finite() {
+        return Err(KinError::NonFinite);
+    }
+    let (w, _) = levers(g, legs, p);
+    if !(p.z > 0.0) || !w.iter().all(|wi| *wi > 0.0) {
+        return Err(KinError::OutsideWorkspace);
+    }
+    lengths_and_jacobian(g, legs, p)
         .map(|(_, j)| j)
         .ok_or(KinError::Singular)
 }

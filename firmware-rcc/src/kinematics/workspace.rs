@@ -1,5 +1,8 @@
 //! The safe set of the 3-RCC platform: workspace, stroke, joint limits, conditioning.
-use super::{KinError, RccGeometry, inverse::inverse_any, inverse::jacobian, inverse_condition};
+use super::{
+    KinError, RccGeometry, RccJoints, inverse::inverse_with, inverse::jacobian_with,
+    inverse_condition,
+};
 use libm::sqrtf;
 use nalgebra::Vector3;
 
@@ -7,6 +10,11 @@ use nalgebra::Vector3;
 /// ρ < rho_ratio·e (`OutsideWorkspace`); limb strokes (`StrokeLimit`); φ and q limits
 /// (`JointLimit`); 1/cond(J_t) ≥ inv_cond_min (`Singular`).
 pub fn check_workspace(g: &RccGeometry, p: &Vector3<f32>) -> Result<(), KinError> {
+    guarded_inverse(g, p).map(|_| ())
+}
+
+/// The safe-set check, returning the joints it computed on the way (for [`inverse`](super::inverse)).
+pub(super) fn guarded_inverse(g: &RccGeometry, p: &Vector3<f32>) -> Result<RccJoints, KinError> {
     if !p.iter().all(|v| v.is_finite()) {
         return Err(KinError::NonFinite);
     }
@@ -14,7 +22,8 @@ pub fn check_workspace(g: &RccGeometry, p: &Vector3<f32>) -> Result<(), KinError
     if !(p.z > 0.0) || !(rho < g.rho_ratio * g.e()) {
         return Err(KinError::OutsideWorkspace);
     }
-    let j = inverse_any(g, p)?;
+    let legs = g.legs();
+    let j = inverse_with(g, &legs, p)?;
     for (leg, d) in (0u8..).zip(j.d.iter()) {
         if !(*d >= g.stroke.0 && *d <= g.stroke.1) {
             return Err(KinError::StrokeLimit { leg });
@@ -26,9 +35,9 @@ pub fn check_workspace(g: &RccGeometry, p: &Vector3<f32>) -> Result<(), KinError
             return Err(KinError::JointLimit { leg });
         }
     }
-    let jt = jacobian(g, p)?;
+    let jt = jacobian_with(g, &legs, p)?;
     if !(inverse_condition(&jt) >= g.inv_cond_min) {
         return Err(KinError::Singular);
     }
-    Ok(())
+    Ok(j)
 }
