@@ -23,7 +23,7 @@ pub fn activation(p: &ActivationParams, distance: f32) -> f32 {
     let s = ((p.switch_distance_m - distance) / p.blend_width_m).clamp(0.0, 1.0);
     match p.kind {
         ActivationKind::Smoothstep => s * s * (3.0 - 2.0 * s),
-        ActivationKind::Cosine => 0.5 - 0.5 * libm::cosf(core::f32::consts::PI * s),
+        ActivationKind::Cosine => 0.5 - 0.5 * crate::trig::cos(core::f32::consts::PI * s),
         ActivationKind::Step => 1.0,
     }
 }

@@ -104,11 +104,11 @@ impl Law {
                     let cand = self.integral[i] + step;
                     // Clamp so that |K_I ∫e| ≤ limit.
                     let bound = lim / ki[i];
-                    self.integral[i] = cand.clamp(-bound, bound);
+                    self.integral[i] = crate::clampf(cand, -bound, bound);
                 }
             }
             let integral_term = if ki[i] > 0.0 {
-                (ki[i] * self.integral[i]).clamp(-lim, lim)
+                crate::clampf(ki[i] * self.integral[i], -lim, lim)
             } else {
                 0.0
             };

@@ -15,8 +15,16 @@ pub mod law;
 pub mod shell;
 pub mod supervisor;
 pub mod trajectory;
+pub mod trig;
 pub mod tx;
 pub mod units;
 pub mod watchdog;
 
 pub use io::{Agent, MAX_TX_FRAMES, TickInput, TickOutput};
+
+/// `x` limited to \[lo, hi\] without `f32::clamp`'s panic on bounds that are NaN or reversed
+/// (with such bounds the result is still one of the inputs, and the callers validate bounds).
+/// A NaN `x` gives `lo` when `lo` is a number.
+pub fn clampf(x: f32, lo: f32, hi: f32) -> f32 {
+    x.max(lo).min(hi)
+}

@@ -279,7 +279,7 @@ impl Shell {
         let lim = self.drive.force_limit_n;
         let mut any = false;
         for ((d, s), f) in duty.iter_mut().zip(sat.iter_mut()).zip(forces.iter()) {
-            let c = f.clamp(-lim, lim);
+            let c = crate::clampf(*f, -lim, lim);
             if c != *f {
                 any = true;
                 *s = if *f > 0.0 { 1 } else { -1 };

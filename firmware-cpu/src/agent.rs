@@ -38,7 +38,8 @@ pub fn exp_rotation(phi: &Vector3<f32>) -> Matrix3<f32> {
     }
     let k = phi / th;
     let kx = Matrix3::new(0.0, -k.z, k.y, k.z, 0.0, -k.x, -k.y, k.x, 0.0);
-    Matrix3::identity() + kx * libm::sinf(th) + kx * kx * (1.0 - libm::cosf(th))
+    let (s, c) = agent_core::trig::sin_cos(th);
+    Matrix3::identity() + kx * s + kx * kx * (1.0 - c)
 }
 
 /// The orientation whose w axis is `n` (unit) reached from home by the smallest rotation.

@@ -1,0 +1,52 @@
+//! Single-precision sine and cosine that stay in f32. `libm::sinf`/`cosf` are ports of musl,
+//! whose kernels and argument reduction compute in f64: on the M4F (single-precision FPU) that
+//! pulls in the soft-float `__aeabi_d*` routines. Here: reduction by multiples of π/2 in f32
+//! (two-part π/2 for accuracy; inputs are control angles, |x| ≲ 10 rad), then Taylor
+//! polynomials on [−π/4, π/4] (truncation < 2e-11, far below f32's 6e-8 ulp at 1).
+
+const FRAC_PI_2_HI: f32 = 1.570_796_4; // f32 nearest to π/2
+const FRAC_PI_2_LO: f32 = -4.371_139e-8; // π/2 − FRAC_PI_2_HI
+const TWO_OVER_PI: f32 = core::f32::consts::FRAC_2_PI;
+
+fn sin_kernel(x: f32) -> f32 {
+    let x2 = x * x;
+    // x − x³/3! + x⁵/5! − x⁷/7! + x⁹/9!
+    x * (1.0
+        + x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362_880.0)))))
+}
+
+fn cos_kernel(x: f32) -> f32 {
+    let x2 = x * x;
+    // 1 − x²/2! + x⁴/4! − x⁶/6! + x⁸/8! − x¹⁰/10!
+    1.0 + x2
+        * (-0.5
+            + x2 * (1.0 / 24.0
+                + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40_320.0 + x2 * (-1.0 / 3_628_800.0)))))
+}
+
+/// (sin x, cos x) in f32. Non-finite x gives (NaN, NaN), as `f32::sin` does.
+pub fn sin_cos(x: f32) -> (f32, f32) {
+    if !x.is_finite() {
+        return (f32::NAN, f32::NAN);
+    }
+    let k = libm::roundf(x * TWO_OVER_PI);
+    let r = (x - k * FRAC_PI_2_HI) - k * FRAC_PI_2_LO;
+    let (s, c) = (sin_kernel(r), cos_kernel(r));
+    // Quadrant k mod 4 (k is an integer-valued f32; `as` saturates, and & 3 keeps it in range).
+    match (k as i64) & 3 {
+        0 => (s, c),
+        1 => (c, -s),
+        2 => (-s, -c),
+        _ => (-c, s),
+    }
+}
+
+/// sin x in f32.
+pub fn sin(x: f32) -> f32 {
+    sin_cos(x).0
+}
+
+/// cos x in f32.
+pub fn cos(x: f32) -> f32 {
+    sin_cos(x).1
+}

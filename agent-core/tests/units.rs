@@ -1,0 +1,61 @@
+//! Encoder counts → positions: exact against integer arithmetic.
+
+use agent_core::units::{CountScale, ScaleError};
+use proptest::prelude::*;
+
+proptest! {
+    #[test]
+    fn fixed_point_position_is_exact(c in any::<i32>()) {
+        let s = CountScale::reference(0.25).unwrap();
+        // Reference: counts · 5000 / 16384 µm = counts · 625 / 2048 µm, as an exact rational
+        // compared through i128 in units of 2^-16 µm.
+        let exact_q16 = (c as i128) * 625 * 32; // ·2^16/2048 = ·32
+        let zero_q16 = 250_000i128 << 16;
+        let got = s.position_um(c).to_bits() as i128;
+        prop_assert_eq!(got, exact_q16 + zero_q16);
+    }
+
+    #[test]
+    fn metres_match_the_f64_reference(c in -2_000_000i32..2_000_000) {
+        let s = CountScale::reference(0.25).unwrap();
+        let reference = 0.25 + c as f64 * 0.005 / 16384.0;
+        let m = s.position_m(c) as f64;
+        // f32 near 0.25–1 m: ulp ≤ 6e-8 m, far below one count (3e-7 m).
+        prop_assert!((m - reference).abs() < 1.2e-7, "{m} vs {reference}");
+    }
+}
+
+#[test]
+fn resolution_is_one_count() {
+    let s = CountScale::reference(0.0).unwrap();
+    let r = 0.005 / 16384.0;
+    assert!((s.resolution_m() as f64 - r).abs() < 1e-6 * r);
+}
+
+#[test]
+fn bad_scales_are_refused() {
+    assert_eq!(CountScale::new(0, 14, 0.0), Err(ScaleError::BadParameter));
+    assert_eq!(
+        CountScale::new(5000, 25, 0.0),
+        Err(ScaleError::BadParameter)
+    );
+    assert_eq!(
+        CountScale::new(5000, 14, f32::NAN),
+        Err(ScaleError::BadParameter)
+    );
+    assert_eq!(
+        CountScale::new(5000, 14, 1.0e30),
+        Err(ScaleError::BadParameter)
+    );
+}
+
+#[test]
+fn coarse_and_fine_encoders() {
+    // 2^20 counts/rev (above the 16 fraction bits): rounds toward −∞ by at most 2^-16 µm.
+    let s = CountScale::new(5000, 20, 0.0).unwrap();
+    let c = 1_048_576; // one revolution
+    assert!((s.position_m(c) - 0.005).abs() < 1e-9);
+    // 2^0: one count per revolution.
+    let s = CountScale::new(5000, 0, 0.0).unwrap();
+    assert!((s.position_m(3) - 0.015).abs() < 1e-9);
+}

@@ -1,0 +1,40 @@
+//! Stream supervision from the header's tick and alive counter.
+
+use agent_core::watchdog::{Freshness, StreamMonitor};
+use protocol::Header;
+
+fn h(tick: u32, alive: u8) -> Header {
+    Header { tick, alive }
+}
+
+#[test]
+fn fresh_repeated_stale_and_gaps() {
+    let mut m = StreamMonitor::default();
+    assert_eq!(m.observe(&h(10, 0), 10_000), Freshness::Fresh);
+    assert_eq!(m.observe(&h(11, 1), 11_000), Freshness::Fresh);
+    assert_eq!(m.observe(&h(11, 1), 12_000), Freshness::Repeated);
+    assert_eq!(m.bad_run, 1);
+    assert_eq!(m.observe(&h(9, 200), 13_000), Freshness::Stale);
+    assert_eq!(m.bad_run, 2);
+    assert_eq!(m.stale, 2);
+    // Ticks 12..14 lost: 3 missed frames.
+    assert_eq!(m.observe(&h(15, 5), 14_000), Freshness::Fresh);
+    assert_eq!(m.missed, 3);
+    assert_eq!(m.bad_run, 0);
+    assert_eq!(m.last(), Some(h(15, 5)));
+}
+
+#[test]
+fn silence_is_measured_from_the_last_fresh_frame() {
+    let mut m = StreamMonitor::default();
+    assert_eq!(m.silence_ticks(5_000, 1000), None);
+    assert!(!m.alive(5_000, 1000, 20));
+    m.observe(&h(1, 0), 1_000);
+    // A repeated frame does not refresh the clock.
+    m.observe(&h(1, 0), 15_000);
+    assert_eq!(m.silence_ticks(21_000, 1000), Some(20));
+    assert!(m.alive(21_000, 1000, 20));
+    assert!(!m.alive(22_000, 1000, 20));
+    m.restart_clock(22_000);
+    assert!(m.alive(22_000, 1000, 20));
+}
