@@ -1,1 +1,28 @@
 //! Shared helpers for the HIL tests.
+
+/// The CAN interface the vcan tests use (`HIL_CAN_IFACE`, default `vcan0`).
+pub fn vcan_iface() -> String {
+    std::env::var("HIL_CAN_IFACE").unwrap_or_else(|_| "vcan0".to_owned())
+}
+
+/// Whether the tests run in CI (env `CI` set and not "false"/"0").
+pub fn in_ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "false" && v != "0")
+}
+
+/// The vcan interface to test on, or `None` to skip. Skips (loudly) only when the interface
+/// does not exist and CI is not set; in CI a missing interface fails the test.
+pub fn vcan_or_skip(test: &str) -> Option<String> {
+    let iface = vcan_iface();
+    match hal_sim::SocketCanPort::open(&iface) {
+        Ok(_) => Some(iface),
+        Err(e) if hal_sim::is_unavailable(&e) && !in_ci() => {
+            eprintln!(
+                "SKIPPED {test}: no usable CAN interface `{iface}` ({e}). CI is not set, so this \
+                 vcan test is skipped; scripts/vcan-hil.sh runs it in a VM."
+            );
+            None
+        }
+        Err(e) => panic!("{test}: CI is set but the vcan interface is not usable: {e}"),
+    }
+}

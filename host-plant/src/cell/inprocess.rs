@@ -3,35 +3,11 @@
 
 use super::error::CellError;
 use super::lockstep::AgentSide;
-use agent_core::config::ActivationParams;
 use firmware_cpu::{CpuAgent, CpuConfig};
 use firmware_rcc::{RccAgent, RccConfig};
 use hal_sim::{AgentHost, FaultInjection, InProcessBus, InProcessPort};
-use protocol::{Node, ScenarioParams};
+use protocol::Node;
 use std::time::Duration;
-
-/// The agents' configurations for a scenario: the firmware defaults with the scenario's
-/// supervision and activation settings (the same values also reach the agents over the bus in
-/// `ScenarioParams`).
-pub fn agent_configs(params: &ScenarioParams, period_us: u32) -> (RccConfig, CpuConfig) {
-    let mut rcc = RccConfig::default();
-    let mut cpu = CpuConfig::default();
-    let activation = ActivationParams {
-        kind: params.activation,
-        switch_distance_m: params.switch_distance_m,
-        blend_width_m: params.blend_width_m,
-    };
-    for task in [&mut rcc.task, &mut cpu.task] {
-        task.activation = activation;
-        task.insertion_force_n = params.insertion_force_n;
-        task.insertion_depth_m = params.insertion_depth_m;
-    }
-    rcc.supervision.watchdog_ticks = params.watchdog_ticks;
-    cpu.supervision.watchdog_ticks = params.watchdog_ticks;
-    rcc.supervision.period_us = period_us;
-    cpu.supervision.period_us = period_us;
-    (rcc, cpu)
-}
 
 /// The bus's node names.
 pub const PLANT_NODE: &str = "plant";
@@ -97,4 +73,27 @@ impl AgentSide for InProcessAgents {
     fn deadline(&self) -> Option<Duration> {
         None
     }
+}
+
+/// Runs a scenario in this process over the in-process bus (with `faults` on the bus).
+pub fn run(
+    sc: &crate::scenario::Scenario,
+    opts: &super::lockstep::RunOptions,
+    faults: FaultInjection,
+    on_event: &mut dyn FnMut(super::lockstep::Event),
+) -> Result<super::lockstep::RunResult, CellError> {
+    use super::scenario_bridge as b;
+    let params = b::scenario_params(sc)?;
+    let (rcc, cpu) = b::agent_configs(sc, &params);
+    let mut plant = b::plant(sc)?;
+    let (mut agents, mut port) = InProcessAgents::new(rcc, cpu, sc.run.period_us, faults);
+    super::lockstep::run(
+        &mut plant,
+        &mut port,
+        &mut agents,
+        params,
+        b::max_ticks(sc)?,
+        opts,
+        on_event,
+    )
 }

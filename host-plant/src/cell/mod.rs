@@ -22,6 +22,7 @@ pub mod plots;
 pub mod processes;
 pub mod progress;
 pub mod recorder;
+pub mod scenario_bridge;
 pub mod supervisor;
 pub mod timeline;
 pub mod verdict;

@@ -238,6 +238,60 @@ pub fn serve<A: Agent>(mut host: AgentHost<A, SocketCanPort>) -> Result<(), Cell
     }
 }
 
+/// The agent process's main: opens `iface`, builds the agent for `sc` and serves it until the
+/// plant goes quiet.
+pub fn agent_main(
+    node: Node,
+    iface: &str,
+    sc: &crate::scenario::Scenario,
+) -> Result<(), CellError> {
+    use super::scenario_bridge as b;
+    let params = b::scenario_params(sc)?;
+    let (rcc, cpu) = b::agent_configs(sc, &params);
+    let port = SocketCanPort::open(iface)?;
+    let period = sc.run.period_us;
+    match node {
+        Node::Cpu => serve(AgentHost::new(
+            Node::Cpu,
+            firmware_cpu::CpuAgent::new(cpu),
+            port,
+            period,
+        )),
+        _ => serve(AgentHost::new(
+            Node::Rcc,
+            firmware_rcc::RccAgent::new(rcc),
+            port,
+            period,
+        )),
+    }
+}
+
+/// Runs the plant (and supervisor) of a scenario on `iface` against agents on the same bus:
+/// spawned by `agents` (which reaps them when dropped) after waiting for their presence.
+pub fn run_plant<A: AgentSide>(
+    sc: &crate::scenario::Scenario,
+    iface: &str,
+    agents: &mut A,
+    wait_ready: &mut dyn FnMut(&mut A, &mut SocketCanPort) -> Result<(), CellError>,
+    opts: &super::lockstep::RunOptions,
+    on_event: &mut dyn FnMut(super::lockstep::Event),
+) -> Result<super::lockstep::RunResult, CellError> {
+    use super::scenario_bridge as b;
+    let params = b::scenario_params(sc)?;
+    let mut plant = b::plant(sc)?;
+    let mut port = SocketCanPort::open(iface)?;
+    wait_ready(agents, &mut port)?;
+    super::lockstep::run(
+        &mut plant,
+        &mut port,
+        agents,
+        params,
+        b::max_ticks(sc)?,
+        opts,
+        on_event,
+    )
+}
+
 /// The executable to spawn for the agent processes (this one).
 pub fn current_exe() -> Result<PathBuf, CellError> {
     std::env::current_exe()

@@ -1,0 +1,223 @@
+//! `cell run`, `cell plant`, `cell agent`: the HIL cell from the command line.
+//!
+//! - `cell run [SCENARIO.toml] [--out DIR] [--can IFACE]`: the whole assembly. Without `--can`,
+//!   plant and both agents in this process over the in-process bus; with `--can vcan0`, this
+//!   process is the plant and it spawns one process per agent on that interface.
+//! - `cell plant [SCENARIO.toml] --can IFACE [--out DIR]`: only the plant (agents started
+//!   elsewhere, e.g. real boards).
+//! - `cell agent rcc|cpu --can IFACE [--scenario SCENARIO.toml]`: one agent on its simulated
+//!   board (what `cell run --can` spawns).
+//!
+//! Exit code: the verdict's (0 inserted, 2 hole not found, 3 fault, 4 agent silent, 5 timeout);
+//! 1 for errors before a verdict (bad scenario, missing interface, ...).
+
+use clap::{Args, ValueEnum};
+use hal_sim::FaultInjection;
+use host_plant::Scenario;
+use host_plant::cell::lockstep::{Event, RunOptions, RunResult};
+use host_plant::cell::processes::{self, ExternalAgents, RemoteAgents};
+use host_plant::cell::progress::Progress;
+use host_plant::cell::{CellError, inprocess, outputs, scenario_bridge};
+use protocol::Node;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Args)]
+pub struct RunArgs {
+    /// Scenario file (TOML); the reference cell when absent.
+    pub scenario: Option<PathBuf>,
+    /// Where the figures, the candump log, the CSV and the summary go.
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+    /// Run plant and agents as separate processes on this SocketCAN interface (e.g. vcan0).
+    #[arg(long)]
+    pub can: Option<String>,
+    /// Override the scenario's tick budget.
+    #[arg(long)]
+    pub max_ticks: Option<u32>,
+    /// Pace the ticks to the wall clock (for real hardware in the loop).
+    #[arg(long)]
+    pub paced: bool,
+    /// Random frame loss on the in-process bus (0..1), seeded from the scenario.
+    #[arg(long, default_value_t = 0.0)]
+    pub loss: f64,
+    /// No progress output.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+#[derive(Args)]
+pub struct PlantArgs {
+    pub scenario: Option<PathBuf>,
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+    #[arg(long)]
+    pub can: String,
+    #[arg(long)]
+    pub max_ticks: Option<u32>,
+    #[arg(long)]
+    pub paced: bool,
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum Machine {
+    Rcc,
+    Cpu,
+}
+
+#[derive(Args)]
+pub struct AgentArgs {
+    pub machine: Machine,
+    #[arg(long)]
+    pub can: String,
+    #[arg(long)]
+    pub scenario: Option<PathBuf>,
+}
+
+fn load(path: Option<&Path>) -> Result<Scenario, CellError> {
+    match path {
+        None => Ok(Scenario::reference()),
+        Some(p) => {
+            Scenario::load(p).map_err(|e| CellError::Scenario(format!("{}: {e}", p.display())))
+        }
+    }
+}
+
+fn fail(e: CellError) -> ExitCode {
+    eprintln!("error: {e}");
+    ExitCode::from(1)
+}
+
+fn finish(r: &RunResult, out: &Path, iface: &str, progress: &mut Progress) -> ExitCode {
+    progress.finish();
+    print!("{}", outputs::summary_text(r));
+    match outputs::write_all(out, r, iface) {
+        Ok(files) => println!("files in {}: {}", out.display(), files.join(", ")),
+        Err(e) => {
+            eprintln!("error: writing outputs: {e}");
+            return ExitCode::from(1);
+        }
+    }
+    ExitCode::from(r.verdict.exit_code())
+}
+
+pub fn run(a: RunArgs) -> ExitCode {
+    let sc = match load(a.scenario.as_deref()) {
+        Ok(s) => s,
+        Err(e) => return fail(e),
+    };
+    let max = a
+        .max_ticks
+        .or_else(|| scenario_bridge::max_ticks(&sc).ok())
+        .unwrap_or(0);
+    let mut progress = Progress::new(max, sc.run.period_us, a.quiet);
+    let opts = RunOptions {
+        max_ticks: a.max_ticks,
+        paced: a.paced,
+        ..RunOptions::default()
+    };
+    let mut on_event = |e: Event| progress.event(e);
+    let result = match &a.can {
+        None => {
+            if !(0.0..=1.0).contains(&a.loss) {
+                return fail(CellError::Scenario(format!(
+                    "--loss {} is not in [0, 1]",
+                    a.loss
+                )));
+            }
+            let faults = FaultInjection {
+                seed: sc.run.seed,
+                loss: a.loss,
+                ..FaultInjection::NONE
+            };
+            inprocess::run(&sc, &opts, faults, &mut on_event)
+        }
+        Some(iface) => {
+            // Check the interface before spawning anything: the error says how to create it.
+            if let Err(e) = hal_sim::SocketCanPort::open(iface) {
+                return fail(e.into());
+            }
+            let exe = match processes::current_exe() {
+                Ok(p) => p,
+                Err(e) => return fail(e),
+            };
+            match RemoteAgents::spawn(&exe, iface, a.scenario.as_deref()) {
+                Ok(mut agents) => processes::run_plant(
+                    &sc,
+                    iface,
+                    &mut agents,
+                    &mut |ag: &mut RemoteAgents, port| ag.wait_ready(port),
+                    &opts,
+                    &mut on_event,
+                ),
+                Err(e) => Err(e),
+            }
+        }
+    };
+    drop(on_event);
+    match result {
+        Ok(r) => finish(
+            &r,
+            &a.out,
+            a.can.as_deref().unwrap_or("can0"),
+            &mut progress,
+        ),
+        Err(e) => {
+            progress.finish();
+            fail(e)
+        }
+    }
+}
+
+pub fn plant(a: PlantArgs) -> ExitCode {
+    let sc = match load(a.scenario.as_deref()) {
+        Ok(s) => s,
+        Err(e) => return fail(e),
+    };
+    let max = a
+        .max_ticks
+        .or_else(|| scenario_bridge::max_ticks(&sc).ok())
+        .unwrap_or(0);
+    let mut progress = Progress::new(max, sc.run.period_us, a.quiet);
+    let opts = RunOptions {
+        max_ticks: a.max_ticks,
+        paced: a.paced,
+        ..RunOptions::default()
+    };
+    let mut on_event = |e: Event| progress.event(e);
+    let result = processes::run_plant(
+        &sc,
+        &a.can,
+        &mut ExternalAgents,
+        &mut |_: &mut ExternalAgents, port| {
+            processes::wait_for_agents(port, processes::STARTUP_TIMEOUT, &mut || None)
+        },
+        &opts,
+        &mut on_event,
+    );
+    drop(on_event);
+    match result {
+        Ok(r) => finish(&r, &a.out, &a.can, &mut progress),
+        Err(e) => {
+            progress.finish();
+            fail(e)
+        }
+    }
+}
+
+pub fn agent(a: AgentArgs) -> ExitCode {
+    let sc = match load(a.scenario.as_deref()) {
+        Ok(s) => s,
+        Err(e) => return fail(e),
+    };
+    let node = match a.machine {
+        Machine::Rcc => Node::Rcc,
+        Machine::Cpu => Node::Cpu,
+    };
+    match processes::agent_main(node, &a.can, &sc) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => fail(e),
+    }
+}
