@@ -3,3 +3,17 @@
 #![forbid(unsafe_code)]
 
 pub mod cell;
+pub mod contact;
+pub mod cpu_dynamics;
+pub mod digest;
+pub mod drive;
+pub mod energy;
+pub mod plant;
+pub mod rcc_dynamics;
+pub mod scenario;
+pub mod world;
+
+pub use contact::ContactState;
+pub use energy::Energy;
+pub use plant::{DriveCommands, Observation, Plant, PlantError, Sensors};
+pub use scenario::{Scenario, ScenarioError};

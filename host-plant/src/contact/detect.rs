@@ -1,0 +1,528 @@
+//! Contact detection between the peg and the hole: every probe circle (convex edge) of one part
+//! against every boundary primitive of the other, in closed form plus a few Newton steps — no point
+//! sampling.
+//!
+//! A probe circle of radius ρ, centre c and basis (e1, e2) in the other part's frame has the points
+//! x(ψ) = c + ρ(cos ψ e1 + sin ψ e2) with meridian coordinates r(ψ) = |x_⊥|, z(ψ) = x_z, and the
+//! penetration δ(ψ) = sweep − sd(r, z), sd the primitive's signed distance (exact in 3-D, see
+//! [`super::profile`]). e2 is chosen ⟂ the other axis, so z(ψ) = c_z + ρ e1_z cos ψ exactly and
+//! r(ψ) ≈ ρ + P cos ψ + Q sin ψ (P, Q = c_⊥·e1, c_⊥·e2) for near-coaxial parts.
+//!
+//! - Cylinders, cones and fillets (curved against the circle): the deepest point. Seed
+//!   ψ₀ = atan2(β, α) from that first harmonic of δ, then three Newton steps on δ′(ψ) = 0 with the
+//!   exact r′, r″, z′, z″ (and the fillet's curvature). One contact per pair.
+//! - Planes ⟂ the axis (top face, bottom, peg tip face) are flat against a near-coaxial circle, so a
+//!   deepest point is ill-conditioned; δ(ψ) = δ₀ + A cos ψ + B sin ψ is exact there, and the
+//!   penalty is distributed along the circle (k/2π per radian) and integrated in closed form over
+//!   the arc where δ > 0 and the circle lies on the face (the radial window from the first harmonic
+//!   of r²). The contact point is the force centroid.
+//!
+//! Filters: penetration deeper than [`MAX_DEPTH`] is not a contact with that primitive (the point
+//! lies deep inside the other solid and belongs to a nearer face); two contacts of one probe at the
+//! same place on adjacent primitives of a convex edge keep the shallower (the true signed
+//! distance); an edge–edge crossing seen by both parts' probes is counted once.
+use super::profile::{Primitive, Probe, Profile, Shape, Surface};
+use nalgebra::{Isometry3, Point3, Vector3};
+use std::f64::consts::PI;
+
+/// Penetration beyond which a probe is not considered in contact with that primitive.
+pub const MAX_DEPTH: f64 = 5.0e-4;
+/// Capacity of a contact set.
+pub const MAX_CONTACTS: usize = 16;
+const SAME_PLACE_RAD: f64 = 0.02;
+const SAME_PLACE_M: f64 = 2.0e-4;
+
+/// One geometric contact, in the hole frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GeomContact {
+    /// slot (stable per probe × primitive pair; friction state is kept per slot)
+    pub slot: u8,
+    /// probe belongs to the peg (else to the hole)
+    pub peg_probe: bool,
+    /// index of the probe in its profile
+    pub probe: u8,
+    /// the other part's surface
+    pub surface: Surface,
+    /// probe is a chamfer edge
+    pub chamfer_probe: bool,
+    /// maximum penetration
+    pub depth: f64,
+    /// contact point (midway in the overlap), hole frame
+    pub point: Vector3<f64>,
+    /// unit normal: direction of the normal force on the peg, hole frame
+    pub normal: Vector3<f64>,
+    /// elastic normal force / stiffness (point: depth; distributed: ∫δ dψ / 2π)
+    pub elastic: f64,
+    /// elastic energy / stiffness (point: δ²/2; distributed: ∫δ²/2 dψ / 2π)
+    pub energy: f64,
+    /// weight of the damping (fraction of the circle in contact, ramped in with depth)
+    pub damp_weight: f64,
+    /// distributed (plane) contact
+    pub distributed: bool,
+    /// angle on the probe circle
+    pub psi: f64,
+}
+
+/// The contacts found in one evaluation (fixed capacity, no allocation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactSet {
+    /// contacts, first `len` valid
+    pub items: [GeomContact; MAX_CONTACTS],
+    /// number of contacts
+    pub len: usize,
+}
+
+impl Default for ContactSet {
+    fn default() -> Self {
+        ContactSet {
+            items: [GeomContact {
+                slot: 0,
+                peg_probe: true,
+                probe: 0,
+                surface: Surface::HoleTop,
+                chamfer_probe: false,
+                depth: 0.0,
+                point: Vector3::zeros(),
+                normal: Vector3::z(),
+                elastic: 0.0,
+                energy: 0.0,
+                damp_weight: 0.0,
+                distributed: false,
+                psi: 0.0,
+            }; MAX_CONTACTS],
+            len: 0,
+        }
+    }
+}
+
+impl ContactSet {
+    /// The valid contacts.
+    pub fn as_slice(&self) -> &[GeomContact] {
+        &self.items[..self.len]
+    }
+    /// Deepest penetration (0 when free).
+    pub fn max_depth(&self) -> f64 {
+        self.as_slice().iter().fold(0.0, |m, c| m.max(c.depth))
+    }
+}
+
+/// A probe circle placed in the other part's frame.
+#[derive(Debug, Clone, Copy)]
+struct Circle {
+    c: Vector3<f64>,
+    e1: Vector3<f64>,
+    e2: Vector3<f64>,
+    rho: f64,
+}
+
+impl Circle {
+    fn new(probe: &Probe, t: &Isometry3<f64>) -> Circle {
+        let c = (t * Point3::new(0.0, 0.0, probe.z)).coords;
+        let a = t.rotation * Vector3::z();
+        let h = Vector3::new(a.y, -a.x, 0.0); // a × z
+        let hn = h.norm();
+        let e2 = if hn > 1e-12 {
+            h / hn
+        } else {
+            // axes parallel: a fixed horizontal direction (keeps the basis continuous in practice)
+            Vector3::y()
+        };
+        let e1 = e2.cross(&a);
+        Circle {
+            c,
+            e1,
+            e2,
+            rho: probe.r,
+        }
+    }
+
+    /// point, first and second derivative in ψ
+    fn at(&self, psi: f64) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+        let (s, co) = psi.sin_cos();
+        let u = self.e1 * co + self.e2 * s;
+        let du = self.e2 * co - self.e1 * s;
+        (self.c + u * self.rho, du * self.rho, -u * self.rho)
+    }
+}
+
+/// Meridian coordinates and their ψ-derivatives: (r, z, r′, z′, r″, z″).
+fn meridian(x: &Vector3<f64>, dx: &Vector3<f64>, ddx: &Vector3<f64>) -> [f64; 6] {
+    let r = x.x.hypot(x.y).max(1e-15);
+    let rd = (x.x * dx.x + x.y * dx.y) / r;
+    let rdd = (dx.x * dx.x + dx.y * dx.y + x.x * ddx.x + x.y * ddx.y - rd * rd) / r;
+    [r, x.z, rd, dx.z, rdd, ddx.z]
+}
+
+/// Signed distance of a meridian point to a (non-plane) primitive: (sd, gradient, Hessian
+/// quadratic form on (r′, z′), valid).
+fn prim_sd(shape: &Shape, r: f64, z: f64, rd: f64, zd: f64) -> (f64, [f64; 2], f64, bool) {
+    match *shape {
+        Shape::Segment { a, b, n } => {
+            let sd = n[0] * (r - a[0]) + n[1] * (z - a[1]);
+            let (tx, tz) = (b[0] - a[0], b[1] - a[1]);
+            let t = ((r - a[0]) * tx + (z - a[1]) * tz) / (tx * tx + tz * tz);
+            (sd, n, 0.0, (0.0..=1.0).contains(&t))
+        }
+        Shape::Arc { c, rad, lo, hi } => {
+            let (dr, dz) = (r - c[0], z - c[1]);
+            let dist = dr.hypot(dz).max(1e-15);
+            let g = [dr / dist, dz / dist];
+            let along = rd * g[0] + zd * g[1];
+            let hq = (rd * rd + zd * zd - along * along) / dist;
+            let ang = dz.atan2(dr);
+            (dist - rad, g, hq, ang >= lo && ang <= hi)
+        }
+    }
+}
+
+/// Result of a probe–primitive test, in the primitive's frame.
+struct Raw {
+    depth: f64,
+    point: Vector3<f64>,
+    normal: Vector3<f64>, // outward normal of the primitive's solid
+    elastic: f64,
+    energy: f64,
+    damp_weight: f64,
+    distributed: bool,
+    psi: f64,
+}
+
+fn normal3(x: &Vector3<f64>, g: [f64; 2]) -> Vector3<f64> {
+    let r = x.x.hypot(x.y);
+    let (ux, uy) = if r > 1e-15 {
+        (x.x / r, x.y / r)
+    } else {
+        (1.0, 0.0)
+    };
+    Vector3::new(g[0] * ux, g[0] * uy, g[1])
+}
+
+/// Deepest point of a probe circle against a curved/conical primitive.
+fn deepest(ci: &Circle, sweep: f64, shape: &Shape) -> Option<Raw> {
+    let p = ci.c.x * ci.e1.x + ci.c.y * ci.e1.y;
+    let q = ci.c.x * ci.e2.x + ci.c.y * ci.e2.y;
+    let g0 = match *shape {
+        Shape::Segment { n, .. } => n,
+        Shape::Arc { c, .. } => {
+            let (dr, dz) = (ci.rho - c[0], ci.c.z - c[1]);
+            let d = dr.hypot(dz).max(1e-15);
+            [dr / d, dz / d]
+        }
+    };
+    let alpha = -g0[0] * p - g0[1] * ci.rho * ci.e1.z;
+    let beta = -g0[0] * q;
+    let mut psi = beta.atan2(alpha);
+    for _ in 0..3 {
+        let (x, dx, ddx) = ci.at(psi);
+        let m = meridian(&x, &dx, &ddx);
+        let (_, g, hq, _) = prim_sd(shape, m[0], m[1], m[2], m[3]);
+        let d1 = -(g[0] * m[2] + g[1] * m[3]);
+        let d2 = -(g[0] * m[4] + g[1] * m[5] + hq);
+        let step = if d2 < -1e-30 {
+            -d1 / d2
+        } else {
+            d1.signum() * 0.1
+        };
+        psi += step.clamp(-0.5, 0.5);
+    }
+    let (x, dx, ddx) = ci.at(psi);
+    let m = meridian(&x, &dx, &ddx);
+    let (sd, g, _, valid) = prim_sd(shape, m[0], m[1], m[2], m[3]);
+    let depth = sweep - sd;
+    if !valid || !(depth > 0.0 && depth <= MAX_DEPTH) {
+        return None;
+    }
+    let n = normal3(&x, g);
+    let ramp = 1.0;
+    Some(Raw {
+        depth,
+        point: x - n * (sweep - 0.5 * depth),
+        normal: n,
+        elastic: depth,
+        energy: 0.5 * depth * depth,
+        damp_weight: ramp,
+        distributed: false,
+        psi,
+    })
+}
+
+/// An arc on the circle: centre angle and half width (≥ π: the whole circle).
+#[derive(Clone, Copy)]
+struct ArcSet {
+    c: f64,
+    hw: f64,
+}
+
+fn wrap(a: f64) -> f64 {
+    let mut x = a % (2.0 * PI);
+    if x > PI {
+        x -= 2.0 * PI;
+    } else if x <= -PI {
+        x += 2.0 * PI;
+    }
+    x
+}
+
+/// Arc where `k0 + m cos(ψ − c) ≥ 0`; None if empty.
+fn arc_where(k0: f64, m: f64, c: f64) -> Option<ArcSet> {
+    if m <= 1e-300 {
+        return if k0 >= 0.0 {
+            Some(ArcSet { c: 0.0, hw: PI })
+        } else {
+            None
+        };
+    }
+    let x = -k0 / m;
+    if x <= -1.0 {
+        Some(ArcSet { c: 0.0, hw: PI })
+    } else if x >= 1.0 {
+        None
+    } else {
+        Some(ArcSet { c, hw: x.acos() })
+    }
+}
+
+/// Intersection of two arcs: up to two intervals [lo, hi].
+fn intersect(a: ArcSet, b: ArcSet, out: &mut [(f64, f64); 2]) -> usize {
+    if a.hw >= PI {
+        out[0] = (b.c - b.hw.min(PI), b.c + b.hw.min(PI));
+        return 1;
+    }
+    if b.hw >= PI {
+        out[0] = (a.c - a.hw, a.c + a.hw);
+        return 1;
+    }
+    let d = wrap(b.c - a.c);
+    let mut n = 0;
+    for k in [-1.0, 0.0, 1.0] {
+        let lo = (-a.hw).max(d - b.hw + 2.0 * PI * k);
+        let hi = a.hw.min(d + b.hw + 2.0 * PI * k);
+        if hi > lo && n < 2 {
+            out[n] = (a.c + lo, a.c + hi);
+            n += 1;
+        }
+    }
+    n
+}
+
+/// Distributed contact of a probe circle with a plane ⟂ the other axis.
+fn plane(ci: &Circle, sweep: f64, z0: f64, sigma: f64, r_lo: f64, r_hi: f64) -> Option<Raw> {
+    // δ(ψ) = δ0 + A cos ψ + B sin ψ
+    let d0 = sweep - sigma * (ci.c.z - z0);
+    let a = -sigma * ci.rho * ci.e1.z;
+    let b = -sigma * ci.rho * ci.e2.z;
+    let amp = a.hypot(b);
+    if d0 + amp <= 0.0 {
+        return None;
+    }
+    let pos = arc_where(d0, amp, b.atan2(a))?;
+    // radial window from r² ≈ K0 + 2ρ(P cos ψ + Q sin ψ)
+    let p = ci.c.x * ci.e1.x + ci.c.y * ci.e1.y;
+    let q = ci.c.x * ci.e2.x + ci.c.y * ci.e2.y;
+    let k0 = ci.c.x * ci.c.x
+        + ci.c.y * ci.c.y
+        + ci.rho * ci.rho * (1.0 - 0.5 * (ci.e1.z * ci.e1.z + ci.e2.z * ci.e2.z));
+    let m = 2.0 * ci.rho * p.hypot(q);
+    let phw = q.atan2(p);
+    let win = if r_lo > 0.0 {
+        arc_where(k0 - r_lo * r_lo, m, phw)?
+    } else if r_hi.is_finite() {
+        arc_where(r_hi * r_hi - k0, m, phw + PI)?
+    } else {
+        ArcSet { c: 0.0, hw: PI }
+    };
+    let mut iv = [(0.0, 0.0); 2];
+    let n = intersect(pos, win, &mut iv);
+    let (mut i0, mut ic, mut is, mut i2, mut len, mut dmax) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0f64);
+    let peak = b.atan2(a);
+    for &(l, u) in &iv[..n] {
+        let (sl, cl) = l.sin_cos();
+        let (su, cu) = u.sin_cos();
+        let (s2l, s2u) = ((2.0 * l).sin(), (2.0 * u).sin());
+        let hc = 0.5 * (u - l) + 0.25 * (s2u - s2l); // ∫cos²
+        let hs = 0.5 * (u - l) - 0.25 * (s2u - s2l); // ∫sin²
+        let sc = 0.5 * (su * su - sl * sl); // ∫sin cos
+        let j0 = d0 * (u - l) + a * (su - sl) - b * (cu - cl);
+        i0 += j0;
+        ic += d0 * (su - sl) + a * hc + b * sc;
+        is += -d0 * (cu - cl) + a * sc + b * hs;
+        i2 += d0 * d0 * (u - l)
+            + 2.0 * d0 * (a * (su - sl) - b * (cu - cl))
+            + a * a * hc
+            + 2.0 * a * b * sc
+            + b * b * hs;
+        len += u - l;
+        let dl = d0 + a * cl + b * sl;
+        let du = d0 + a * cu + b * su;
+        dmax = dmax.max(dl).max(du);
+        let mid = 0.5 * (l + u);
+        if wrap(peak - mid).abs() <= 0.5 * (u - l) {
+            dmax = dmax.max(d0 + amp);
+        }
+    }
+    if !(i0 > 0.0) || dmax > MAX_DEPTH {
+        return None;
+    }
+    let normal = Vector3::new(0.0, 0.0, sigma);
+    let centroid = ci.c + (ci.e1 * ic + ci.e2 * is) * (ci.rho / i0);
+    let mean = i0 / len;
+    let point = centroid - normal * (sweep - 0.5 * mean);
+    Some(Raw {
+        depth: dmax,
+        point,
+        normal,
+        elastic: i0 / (2.0 * PI),
+        energy: 0.5 * i2 / (2.0 * PI),
+        damp_weight: len / (2.0 * PI),
+        distributed: true,
+        psi: is.atan2(ic),
+    })
+}
+
+/// The probe's own outward direction must lie in its allowed sector (rounded edges).
+fn sector_ok(probe: &Probe, dir_in_probe_frame: &Vector3<f64>, centre: &Vector3<f64>) -> bool {
+    if probe.sweep <= 0.0 {
+        return true;
+    }
+    let r = centre.x.hypot(centre.y).max(1e-15);
+    let radial = (dir_in_probe_frame.x * centre.x + dir_in_probe_frame.y * centre.y) / r;
+    let ang = dir_in_probe_frame.z.atan2(radial);
+    ang >= probe.lo - 1e-9 && ang <= probe.hi + 1e-9
+}
+
+fn test_pair(probe: &Probe, ci: &Circle, prim: &Primitive) -> Option<Raw> {
+    if let Some((z0, sigma, lo, hi)) = prim.as_plane() {
+        plane(ci, probe.sweep, z0, sigma, lo, hi)
+    } else {
+        deepest(ci, probe.sweep, &prim.shape)
+    }
+}
+
+/// Peg and hole geometry, ready for evaluation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContactGeometry {
+    /// the peg's meridian profile
+    pub peg: Profile,
+    /// the hole's meridian profile
+    pub hole: Profile,
+}
+
+impl ContactGeometry {
+    /// Geometry from the two profiles.
+    pub fn new(peg: Profile, hole: Profile) -> ContactGeometry {
+        ContactGeometry { peg, hole }
+    }
+
+    /// All contacts for the peg pose `peg_in_hole` (peg frame → hole frame).
+    pub fn detect(&self, peg_in_hole: &Isometry3<f64>, out: &mut ContactSet) {
+        out.len = 0;
+        let hole_in_peg = peg_in_hole.inverse();
+        let nh = self.hole.prims.len();
+        // peg probes against the hole
+        for (pi, probe) in self.peg.probes.iter().enumerate() {
+            let ci = Circle::new(probe, peg_in_hole);
+            for (qi, prim) in self.hole.prims.iter().enumerate() {
+                if let Some(raw) = test_pair(probe, &ci, prim) {
+                    let dir_probe = hole_in_peg.rotation * (-raw.normal);
+                    let centre_probe = hole_in_peg * Point3::from(raw.point);
+                    if !sector_ok(probe, &dir_probe, &centre_probe.coords) {
+                        continue;
+                    }
+                    push(
+                        out,
+                        GeomContact {
+                            slot: (pi * nh + qi) as u8,
+                            peg_probe: true,
+                            probe: pi as u8,
+                            surface: prim.surface,
+                            chamfer_probe: probe.chamfer,
+                            depth: raw.depth,
+                            point: raw.point,
+                            normal: raw.normal,
+                            elastic: raw.elastic,
+                            energy: raw.energy,
+                            damp_weight: raw.damp_weight,
+                            distributed: raw.distributed,
+                            psi: raw.psi,
+                        },
+                    );
+                }
+            }
+        }
+        let base = self.peg.probes.len() * nh;
+        let np = self.peg.prims.len();
+        // hole probes against the peg (computed in the peg frame)
+        for (hi, probe) in self.hole.probes.iter().enumerate() {
+            let ci = Circle::new(probe, &hole_in_peg);
+            for (qi, prim) in self.peg.prims.iter().enumerate() {
+                if let Some(raw) = test_pair(probe, &ci, prim) {
+                    let dir_probe = peg_in_hole.rotation * (-raw.normal);
+                    let point = (peg_in_hole * Point3::from(raw.point)).coords;
+                    if !sector_ok(probe, &dir_probe, &point) {
+                        continue;
+                    }
+                    push(
+                        out,
+                        GeomContact {
+                            slot: (base + hi * np + qi) as u8,
+                            peg_probe: false,
+                            probe: hi as u8,
+                            surface: prim.surface,
+                            chamfer_probe: probe.chamfer,
+                            depth: raw.depth,
+                            point,
+                            // the peg's outward normal points at the hole: the force on the peg is opposite
+                            normal: peg_in_hole.rotation * (-raw.normal),
+                            elastic: raw.elastic,
+                            energy: raw.energy,
+                            damp_weight: raw.damp_weight,
+                            distributed: raw.distributed,
+                            psi: raw.psi,
+                        },
+                    );
+                }
+            }
+        }
+        dedup(out);
+    }
+}
+
+fn push(out: &mut ContactSet, c: GeomContact) {
+    if out.len < MAX_CONTACTS {
+        out.items[out.len] = c;
+        out.len += 1;
+    }
+}
+
+fn dedup(out: &mut ContactSet) {
+    let n = out.len;
+    let mut keep = [true; MAX_CONTACTS];
+    for i in 0..n {
+        for j in (i + 1)..n {
+            let (a, b) = (&out.items[i], &out.items[j]);
+            let same = if a.peg_probe == b.peg_probe {
+                a.probe == b.probe
+                    && a.surface != Surface::HoleBottom
+                    && b.surface != Surface::HoleBottom
+                    && wrap(a.psi - b.psi).abs() < SAME_PLACE_RAD
+            } else {
+                (a.point - b.point).norm() < SAME_PLACE_M
+            };
+            if same {
+                if a.depth <= b.depth {
+                    keep[j] = false;
+                } else {
+                    keep[i] = false;
+                }
+            }
+        }
+    }
+    let mut w = 0;
+    for i in 0..n {
+        if keep[i] {
+            out.items[w] = out.items[i];
+            w += 1;
+        }
+    }
+    out.len = w;
+}

@@ -1,0 +1,254 @@
+//! The two parts as solids of revolution, described in their meridian half-plane (r, z):
+//! boundary primitives (line segments and circular arcs, each with the outward normal of its
+//! solid) and probe circles (the solid's convex edges: sharp vertices, or the centre circle of a
+//! rounded edge with its radius). The 3-D distance of a point to a solid of revolution equals the
+//! 2-D distance of its meridian coordinates to the meridian region, so these descriptions are exact.
+//!
+//! Peg frame: origin at the tip-face centre, z along the axis into the peg (ζ ≥ 0 is the peg).
+//! Hole frame: origin at the mouth centre, z out of the hole (the bore is z ∈ [−depth, 0]).
+use crate::scenario::{ChamferKind, PartsConfig};
+
+/// Which surface a primitive is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Surface {
+    /// hole part's top face (around the mouth)
+    HoleTop,
+    /// hole chamfer (cone or fillet)
+    HoleChamfer,
+    /// bore wall
+    HoleWall,
+    /// bore bottom
+    HoleBottom,
+    /// peg tip face
+    PegTip,
+    /// peg chamfer (cone or fillet)
+    PegChamfer,
+    /// peg side
+    PegSide,
+}
+
+/// A boundary piece in the meridian half-plane.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Shape {
+    /// segment from `a` to `b` (r, z); `n` = outward unit normal; `b` may have r = ∞ (plane).
+    Segment {
+        /// start
+        a: [f64; 2],
+        /// end
+        b: [f64; 2],
+        /// outward normal
+        n: [f64; 2],
+    },
+    /// arc around `c` with radius `rad`, material inside, valid for outward directions within
+    /// the angular sector [lo, hi] (rad, atan2(z, r) of the direction).
+    Arc {
+        /// centre
+        c: [f64; 2],
+        /// radius
+        rad: f64,
+        /// sector start
+        lo: f64,
+        /// sector end
+        hi: f64,
+    },
+}
+
+/// A boundary primitive of a solid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Primitive {
+    /// what it is
+    pub surface: Surface,
+    /// its shape
+    pub shape: Shape,
+}
+
+impl Primitive {
+    /// A plane ⟂ the axis (handled as a distributed contact): (z, σ, r_lo, r_hi), sd = σ(z − z0).
+    pub fn as_plane(&self) -> Option<(f64, f64, f64, f64)> {
+        match self.shape {
+            Shape::Segment { a, b, n } if n[0] == 0.0 => {
+                let (lo, hi) = if a[0] <= b[0] {
+                    (a[0], b[0])
+                } else {
+                    (b[0], a[0])
+                };
+                Some((a[1], n[1], lo, hi))
+            }
+            _ => None,
+        }
+    }
+}
+
+/// A convex edge of a solid: a circle of radius `r` at height `z` on the axis, swept by a sphere of
+/// radius `sweep` (0 for a sharp edge), contacting only in outward directions within [lo, hi].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Probe {
+    /// circle radius
+    pub r: f64,
+    /// axial position
+    pub z: f64,
+    /// sphere radius (rounded edges)
+    pub sweep: f64,
+    /// outward directions allowed (rounded edges), atan2(z, r)
+    pub lo: f64,
+    /// outward directions allowed
+    pub hi: f64,
+    /// belongs to a chamfer (the vertex at the chamfer's far end or a fillet)
+    pub chamfer: bool,
+}
+
+/// Meridian description of one part.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Profile {
+    /// boundary primitives
+    pub prims: Vec<Primitive>,
+    /// convex edges
+    pub probes: Vec<Probe>,
+}
+
+const HALF_PI: f64 = std::f64::consts::FRAC_PI_2;
+const PI: f64 = std::f64::consts::PI;
+
+fn unit(x: f64, y: f64) -> [f64; 2] {
+    let n = x.hypot(y);
+    [x / n, y / n]
+}
+
+impl Profile {
+    /// The peg: tip face, chamfer, side (peg frame).
+    pub fn peg(p: &PartsConfig) -> Profile {
+        let rp = 0.5 * p.peg_diameter_m;
+        let top = p.peg_length_m;
+        let (w, h) = p.peg_chamfer.width_height();
+        let mut prims = vec![Primitive {
+            surface: Surface::PegTip,
+            shape: Shape::Segment {
+                a: [0.0, 0.0],
+                b: [rp - w, 0.0],
+                n: [0.0, -1.0],
+            },
+        }];
+        let mut probes = Vec::new();
+        match p.peg_chamfer.kind {
+            ChamferKind::None => probes.push(sharp(rp, 0.0, false)),
+            ChamferKind::Linear => {
+                prims.push(Primitive {
+                    surface: Surface::PegChamfer,
+                    shape: Shape::Segment {
+                        a: [rp - w, 0.0],
+                        b: [rp, h],
+                        n: unit(h, -w),
+                    },
+                });
+                probes.push(sharp(rp - w, 0.0, true));
+                probes.push(sharp(rp, h, true));
+            }
+            ChamferKind::Rounded => {
+                prims.push(Primitive {
+                    surface: Surface::PegChamfer,
+                    shape: Shape::Arc {
+                        c: [rp - w, w],
+                        rad: w,
+                        lo: -HALF_PI,
+                        hi: 0.0,
+                    },
+                });
+                probes.push(Probe {
+                    r: rp - w,
+                    z: w,
+                    sweep: w,
+                    lo: -HALF_PI,
+                    hi: 0.0,
+                    chamfer: true,
+                });
+            }
+        }
+        prims.push(Primitive {
+            surface: Surface::PegSide,
+            shape: Shape::Segment {
+                a: [rp, h],
+                b: [rp, top],
+                n: [1.0, 0.0],
+            },
+        });
+        Profile { prims, probes }
+    }
+
+    /// The hole: top face, chamfer, wall, bottom (hole frame).
+    pub fn hole(p: &PartsConfig) -> Profile {
+        let rh = 0.5 * p.hole_diameter_m;
+        let depth = p.hole_depth_m;
+        let (w, h) = p.hole_chamfer.width_height();
+        let mut prims = vec![Primitive {
+            surface: Surface::HoleTop,
+            shape: Shape::Segment {
+                a: [rh + w, 0.0],
+                b: [f64::INFINITY, 0.0],
+                n: [0.0, 1.0],
+            },
+        }];
+        let mut probes = Vec::new();
+        match p.hole_chamfer.kind {
+            ChamferKind::None => probes.push(sharp(rh, 0.0, false)),
+            ChamferKind::Linear => {
+                prims.push(Primitive {
+                    surface: Surface::HoleChamfer,
+                    shape: Shape::Segment {
+                        a: [rh, -h],
+                        b: [rh + w, 0.0],
+                        n: unit(-h, w),
+                    },
+                });
+                probes.push(sharp(rh + w, 0.0, true));
+                probes.push(sharp(rh, -h, true));
+            }
+            ChamferKind::Rounded => {
+                prims.push(Primitive {
+                    surface: Surface::HoleChamfer,
+                    shape: Shape::Arc {
+                        c: [rh + w, -w],
+                        rad: w,
+                        lo: HALF_PI,
+                        hi: PI,
+                    },
+                });
+                probes.push(Probe {
+                    r: rh + w,
+                    z: -w,
+                    sweep: w,
+                    lo: HALF_PI,
+                    hi: PI,
+                    chamfer: true,
+                });
+            }
+        }
+        prims.push(Primitive {
+            surface: Surface::HoleWall,
+            shape: Shape::Segment {
+                a: [rh, -depth],
+                b: [rh, -h],
+                n: [-1.0, 0.0],
+            },
+        });
+        prims.push(Primitive {
+            surface: Surface::HoleBottom,
+            shape: Shape::Segment {
+                a: [0.0, -depth],
+                b: [rh, -depth],
+                n: [0.0, 1.0],
+            },
+        });
+        Profile { prims, probes }
+    }
+}
+
+fn sharp(r: f64, z: f64, chamfer: bool) -> Probe {
+    Probe {
+        r,
+        z,
+        sweep: 0.0,
+        lo: -PI,
+        hi: PI,
+        chamfer,
+    }
+}

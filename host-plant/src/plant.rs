@@ -1,0 +1,605 @@
+//! The plant: both machines, the six drives and the contact, advanced in whole control ticks.
+//!
+//! Integration: semi-implicit (symplectic) Euler — velocities from the forces at the start of the
+//! sub-step, then positions from the new velocities; the orientation by the exact exponential
+//! R ← exp([ω dt]) R. Fixed sub-steps per tick, chosen per tick from the contact proximity (a
+//! deterministic function of the state): `free_substeps` while the peg's lowest point is above the
+//! hole's top face by more than the margin (+ two ticks of travel), else the contact step.
+//!
+//! Contact step size. The contact stiffness k acts on the reduced mass of the two machines at the
+//! contact. On the 3-RCC side the reflected drive inertia, (J_r + J_s)(2π/lead)² ≈ 57 kg per
+//! actuator, dominates: M(p) ≈ m_p I + m_d J_tᵀJ_t, lightest eigenvalue ≈ 30 kg (lateral) at the
+//! reference pose, ≈ 120 kg axially. The wrist's effective mass at a point r from P is
+//! λ_min(M_cpu)/r² (≥ 500 kg at the bottom of the bore). So with k = 1e8 N/m and two contacts in
+//! parallel ω_c = √(2k/m_red) ≈ 2.6e3 rad/s (≈ 0.4 kHz, not the 1.6 kHz of a 1 kg peg) and the
+//! sub-step is sized for ω_c·dt ≤ `omega_dt` (0.1 → 27 sub-steps of 37 µs per tick); the
+//! explicit stability limit is ω_c·dt < 2. Symplectic Euler keeps the energy error bounded
+//! (no drift) at this step.
+//!
+//! Nothing in [`Plant::step`] allocates: all per-step data are fixed-size arrays.
+use crate::contact::{
+    self, ContactForces, ContactGeometry, ContactLaw, ContactSet, ContactState, FrictionState,
+    MAX_CONTACTS, Profile,
+};
+use crate::cpu_dynamics::CpuModel;
+use crate::digest::Digest;
+use crate::drive::{CurrentStep, DriveParams, DriveState, Encoder, end_stop_energy};
+use crate::energy::Energy;
+use crate::rcc_dynamics::RccModel;
+use crate::scenario::{Scenario, ScenarioError};
+use crate::world::{GRAVITY_W, World};
+use nalgebra::{Isometry3, Matrix3, Point3, UnitQuaternion, Vector3};
+use serde::{Deserialize, Serialize};
+
+/// The plant could not be built.
+#[derive(Debug, thiserror::Error)]
+pub enum PlantError {
+    /// the scenario is invalid
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// the initial pose is outside the machines' strokes
+    #[error("initial pose: {0}")]
+    InitialPose(String),
+}
+
+/// What the plant's sensors show (one tick).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Sensors {
+    /// 3-RCC limb encoders
+    pub rcc_counts: [i32; 3],
+    /// 3-CPU slide encoders
+    pub cpu_counts: [i32; 3],
+    /// a 3-RCC drive reports a fault
+    pub rcc_drive_fault: bool,
+    /// a 3-CPU drive reports a fault
+    pub cpu_drive_fault: bool,
+}
+
+/// Commands to the six drives for one tick: duty ∈ [−1, 1] of the peak current, and enables.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct DriveCommands {
+    /// 3-RCC duties
+    pub rcc: [f64; 3],
+    /// 3-RCC drives enabled
+    pub rcc_enable: bool,
+    /// 3-CPU duties
+    pub cpu: [f64; 3],
+    /// 3-CPU drives enabled
+    pub cpu_enable: bool,
+}
+
+/// Everything observable about the plant after a tick (world frame W unless noted).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Observation {
+    /// simulated time
+    pub time_us: u64,
+    /// tick count
+    pub tick: u32,
+    /// peg tip-face centre
+    pub peg_tip: [f64; 3],
+    /// peg axis (from the tip into the peg, i.e. up when inserted)
+    pub peg_axis: [f64; 3],
+    /// hole mouth centre
+    pub hole_mouth: [f64; 3],
+    /// hole axis (out of the hole)
+    pub hole_axis: [f64; 3],
+    /// peg tip in the task frame (origin at the mouth, z along the hole axis); z < 0 inserted
+    pub tip_in_task: [f64; 3],
+    /// angle between the peg axis and the hole axis
+    pub tilt_rad: f64,
+    /// insertion depth of the tip below the mouth (≥ 0)
+    pub insertion_depth_m: f64,
+    /// contact state (paper Fig. 6)
+    pub contact_state: ContactState,
+    /// the peg rests on the hole's top face (no chamfer, lateral error > clearance)
+    pub on_top_face: bool,
+    /// number of contacts
+    pub contacts: u32,
+    /// deepest penetration
+    pub penetration_m: f64,
+    /// contact wrench on the peg, task frame: force, then moment about the peg tip centre
+    pub contact_wrench_task: [f64; 6],
+    /// motor thrust of each actuator (3-RCC then 3-CPU), N
+    pub actuator_forces: [f64; 6],
+    /// motor currents, A
+    pub motor_currents: [f64; 6],
+    /// 3-RCC platform centre in its true base frame
+    pub rcc_platform: [f64; 3],
+    /// 3-RCC limb lengths
+    pub rcc_lengths: [f64; 3],
+    /// 3-CPU slide positions
+    pub cpu_slides: [f64; 3],
+    /// 3-CPU orientation (row-major) in its true fixed frame
+    pub cpu_rotation: [[f64; 3]; 3],
+    /// 3-CPU Euler angles X-Y-Z (α, β, γ) in its true fixed frame
+    pub cpu_euler_rad: [f64; 3],
+    /// energy bookkeeping
+    pub energy: Energy,
+    /// sub-steps used in the last tick
+    pub substeps: u32,
+}
+
+/// The plant simulator.
+#[derive(Debug, Clone)]
+pub struct Plant {
+    period_us: u32,
+    world: World,
+    rcc: RccModel,
+    cpu: CpuModel,
+    rcc_drive: DriveParams,
+    cpu_drive: DriveParams,
+    rcc_enc: Encoder,
+    cpu_enc: Encoder,
+    geom: ContactGeometry,
+    law: ContactLaw,
+    g_rcc: Vector3<f64>,
+    g_cpu: Vector3<f64>,
+    free_substeps: u32,
+    contact_substeps: u32,
+    margin: f64,
+    peg_radius: f64,
+    contact_enabled: bool,
+    // state
+    p: Vector3<f64>,
+    v: Vector3<f64>,
+    q: UnitQuaternion<f64>,
+    w: Vector3<f64>,
+    drives: [DriveState; 6],
+    friction: FrictionState,
+    tick: u32,
+    digest: Digest,
+    work_in: f64,
+    // last sub-step results (for observe)
+    set: ContactSet,
+    forces: ContactForces,
+    thrust: [f64; 6],
+    substeps: u32,
+}
+
+fn arr(v: &Vector3<f64>) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
+/// Euler X-Y-Z angles of a rotation (R = Rx(α) Ry(β) Rz(γ)).
+pub fn euler_xyz(r: &Matrix3<f64>) -> [f64; 3] {
+    let b = r[(0, 2)].clamp(-1.0, 1.0).asin();
+    let a = (-r[(1, 2)]).atan2(r[(2, 2)]);
+    let g = (-r[(0, 1)]).atan2(r[(0, 0)]);
+    [a, b, g]
+}
+
+/// Rotation from Euler X-Y-Z angles.
+pub fn rotation_xyz(e: &[f64; 3]) -> UnitQuaternion<f64> {
+    UnitQuaternion::from_axis_angle(&Vector3::x_axis(), e[0])
+        * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), e[1])
+        * UnitQuaternion::from_axis_angle(&Vector3::z_axis(), e[2])
+}
+
+impl Plant {
+    /// Build the plant at the scenario's initial state (at rest, drives disabled).
+    pub fn new(sc: &Scenario) -> Result<Plant, PlantError> {
+        sc.validate()?;
+        let world = World::new(sc);
+        let m_refl = DriveParams::reflected_mass(&sc.drive);
+        let mass_scale = 1.0 + sc.placement.payload_mass_error_frac;
+        let fric_scale = 1.0 + sc.placement.drive_friction_error_frac;
+        let rcc = RccModel::new(&sc.rcc, m_refl, mass_scale);
+        let cpu = CpuModel::new(&sc.cpu, m_refl, mass_scale);
+        let rcc_drive = DriveParams::new(&sc.drive, sc.rcc.stroke_m, rcc.m_d, fric_scale);
+        let cpu_drive = DriveParams::new(&sc.drive, sc.cpu.stroke_m, cpu.m_a, fric_scale);
+        let rcc_enc = Encoder::new(&sc.encoder, sc.drive.lead_m, sc.encoder.rcc_zero_m);
+        let cpu_enc = Encoder::new(&sc.encoder, sc.drive.lead_m, sc.encoder.cpu_zero_m);
+        let p = Vector3::from(sc.initial.rcc_platform_m);
+        let e = sc.initial.cpu_euler_deg.map(f64::to_radians);
+        let q = rotation_xyz(&e);
+        let legs = rcc.legs(&p);
+        for (i, l) in legs.iter().enumerate() {
+            if !(l.d >= sc.rcc.stroke_m[0] && l.d <= sc.rcc.stroke_m[1]) {
+                return Err(PlantError::InitialPose(format!(
+                    "3-RCC limb {} length {:.4} m outside rcc.stroke_m",
+                    i + 1,
+                    l.d
+                )));
+            }
+        }
+        for (i, l) in cpu.legs(&q).iter().enumerate() {
+            if !(l.a >= sc.cpu.stroke_m[0] && l.a <= sc.cpu.stroke_m[1]) {
+                return Err(PlantError::InitialPose(format!(
+                    "3-CPU slide {} at {:.4} m outside cpu.stroke_m",
+                    i + 1,
+                    l.a
+                )));
+            }
+        }
+        // lightest contact-mode masses (see the module docs)
+        let m_rcc = rcc.mass_matrix(&legs).symmetric_eigenvalues().min();
+        let cl = cpu.legs(&q);
+        let i_min = cpu
+            .mass_matrix(&cl, &cpu.body_inertia(&q))
+            .symmetric_eigenvalues()
+            .min();
+        let reach =
+            sc.parts.hole_mouth_offset_m.abs() + sc.parts.hole_depth_m + sc.parts.hole_diameter_m;
+        let m_cpu = i_min / (reach * reach);
+        let m_red = m_rcc * m_cpu / (m_rcc + m_cpu);
+        let k = sc.contact.stiffness_n_per_m;
+        let law = ContactLaw::new(
+            k,
+            sc.contact.damping_ratio,
+            sc.contact.damping_ramp_m,
+            sc.contact.tangential_stiffness_n_per_m,
+            sc.friction.mu,
+            m_red,
+        );
+        let period = f64::from(sc.run.period_us) * 1e-6;
+        let contact_substeps = if sc.integrator.contact_substeps > 0 {
+            sc.integrator.contact_substeps
+        } else {
+            let omega = (2.0 * k.max(sc.contact.tangential_stiffness_n_per_m) / m_red).sqrt();
+            ((period * omega / sc.integrator.omega_dt).ceil() as u32).clamp(1, 10_000)
+        };
+        let geom = ContactGeometry::new(Profile::peg(&sc.parts), Profile::hole(&sc.parts));
+        let mut plant = Plant {
+            period_us: sc.run.period_us,
+            g_rcc: world.rcc_base.rotation.inverse() * GRAVITY_W,
+            g_cpu: world.cpu_base.rotation.inverse() * GRAVITY_W,
+            world,
+            rcc,
+            cpu,
+            rcc_drive,
+            cpu_drive,
+            rcc_enc,
+            cpu_enc,
+            geom,
+            law,
+            free_substeps: sc.integrator.free_substeps,
+            contact_substeps: contact_substeps.max(sc.integrator.free_substeps),
+            margin: sc.integrator.proximity_margin_m,
+            peg_radius: 0.5 * sc.parts.peg_diameter_m,
+            contact_enabled: true,
+            p,
+            v: Vector3::zeros(),
+            q,
+            w: Vector3::zeros(),
+            drives: [DriveState::default(); 6],
+            friction: FrictionState::default(),
+            tick: 0,
+            digest: Digest::default(),
+            work_in: 0.0,
+            set: ContactSet::default(),
+            forces: ContactForces::default(),
+            thrust: [0.0; 6],
+            substeps: 0,
+        };
+        plant.update_contact_observation();
+        Ok(plant)
+    }
+
+    /// Control period (µs).
+    pub fn period_us(&self) -> u32 {
+        self.period_us
+    }
+    /// Ticks done.
+    pub fn tick(&self) -> u32 {
+        self.tick
+    }
+    /// Simulated time (µs).
+    pub fn time_us(&self) -> u64 {
+        u64::from(self.tick) * u64::from(self.period_us)
+    }
+    /// Running digest of the state bits (determinism).
+    pub fn digest(&self) -> u64 {
+        self.digest.0
+    }
+    /// Sub-steps per tick (free, contact).
+    pub fn substeps_per_tick(&self) -> (u32, u32) {
+        (self.free_substeps, self.contact_substeps)
+    }
+    /// The contact law in use (damping derived from the contact mode mass).
+    pub fn contact_law(&self) -> &ContactLaw {
+        &self.law
+    }
+    /// The contact geometry.
+    pub fn contact_geometry(&self) -> &ContactGeometry {
+        &self.geom
+    }
+    /// The true placement of the cell.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+    /// The 3-RCC drive parameters.
+    pub fn rcc_drive(&self) -> &DriveParams {
+        &self.rcc_drive
+    }
+    /// The 3-RCC dynamic model.
+    pub fn rcc_model(&self) -> &RccModel {
+        &self.rcc
+    }
+    /// The 3-CPU dynamic model.
+    pub fn cpu_model(&self) -> &CpuModel {
+        &self.cpu
+    }
+
+    /// Validation hook: switch the contact off (free-motion tests).
+    pub fn set_contact_enabled(&mut self, on: bool) {
+        self.contact_enabled = on;
+    }
+
+    /// Validation hook: set the machines' state (platform p, ṗ in the 3-RCC base frame;
+    /// orientation and ω in the 3-CPU fixed frame).
+    pub fn set_state(
+        &mut self,
+        p: Vector3<f64>,
+        v: Vector3<f64>,
+        q: UnitQuaternion<f64>,
+        w: Vector3<f64>,
+    ) {
+        self.p = p;
+        self.v = v;
+        self.q = q;
+        self.w = w;
+        self.update_contact_observation();
+    }
+
+    /// Machines' state (p, ṗ, R, ω).
+    pub fn state(
+        &self,
+    ) -> (
+        Vector3<f64>,
+        Vector3<f64>,
+        UnitQuaternion<f64>,
+        Vector3<f64>,
+    ) {
+        (self.p, self.v, self.q, self.w)
+    }
+
+    /// Encoder readings and drive faults.
+    pub fn sensors(&self) -> Sensors {
+        let rl = self.rcc.legs(&self.p);
+        let cl = self.cpu.legs(&self.q);
+        Sensors {
+            rcc_counts: core::array::from_fn(|i| self.rcc_enc.counts(rl[i].d)),
+            cpu_counts: core::array::from_fn(|i| self.cpu_enc.counts(cl[i].a)),
+            rcc_drive_fault: self.drives[..3].iter().any(|d| d.fault),
+            cpu_drive_fault: self.drives[3..].iter().any(|d| d.fault),
+        }
+    }
+
+    /// Poses of the peg and hole frames in W.
+    pub fn part_poses(&self) -> (Isometry3<f64>, Isometry3<f64>) {
+        (self.world.peg_pose(&self.p), self.world.hole_pose(&self.q))
+    }
+
+    fn near_contact(&self) -> bool {
+        let (peg, hole) = self.part_poses();
+        let pih = hole.inverse() * peg;
+        let c = pih.translation.vector;
+        let a = pih.rotation * Vector3::z();
+        let low = c.z - self.peg_radius * (1.0 - a.z * a.z).max(0.0).sqrt();
+        let speed = self.v.norm() + self.w.norm() * 0.1;
+        let travel = 2.0 * speed * f64::from(self.period_us) * 1e-6;
+        low < self.margin + travel
+    }
+
+    /// Advance exactly one control tick with the given commands.
+    pub fn step(&mut self, cmd: &DriveCommands) {
+        for i in 0..3 {
+            self.drives[i].command(&self.rcc_drive, cmd.rcc[i], cmd.rcc_enable);
+            self.drives[3 + i].command(&self.cpu_drive, cmd.cpu[i], cmd.cpu_enable);
+        }
+        let contact = self.contact_enabled && self.near_contact();
+        let n = if contact {
+            self.contact_substeps
+        } else {
+            self.free_substeps
+        };
+        let dt = f64::from(self.period_us) * 1e-6 / f64::from(n);
+        let cs_r = CurrentStep::new(self.rcc_drive.tau, dt);
+        let cs_c = CurrentStep::new(self.cpu_drive.tau, dt);
+        if !contact {
+            self.set.len = 0;
+            self.forces = ContactForces::default();
+            self.friction = FrictionState::default();
+        }
+        for _ in 0..n {
+            self.substep(dt, &cs_r, &cs_c, contact);
+        }
+        self.substeps = n;
+        self.tick = self.tick.wrapping_add(1);
+        let d = &mut self.digest;
+        for x in self.p.iter().chain(self.v.iter()).chain(self.w.iter()) {
+            d.add_f64(*x);
+        }
+        for x in self.q.coords.iter() {
+            d.add_f64(*x);
+        }
+        for dr in &self.drives {
+            d.add_f64(dr.current);
+            d.add_f64(dr.xi);
+        }
+        d.add_u64(u64::from(self.tick));
+    }
+
+    fn substep(&mut self, dt: f64, cs_r: &CurrentStep, cs_c: &CurrentStep, contact: bool) {
+        let rl = self.rcc.legs(&self.p);
+        let cl = self.cpu.legs(&self.q);
+        let mut rhs = self.rcc.passive_forces(&rl, &self.v, &self.g_rcc);
+        let i_p = self.cpu.body_inertia(&self.q);
+        let mut rhs_c = self
+            .cpu
+            .passive_torques(&self.q, &cl, &i_p, &self.w, &self.g_cpu);
+        let mut power = 0.0;
+        for i in 0..3 {
+            let vi = rl[i].u.dot(&self.v);
+            let f = self.drives[i].force(&self.rcc_drive, cs_r, rl[i].d, vi, dt);
+            rhs += rl[i].u * f;
+            let th = self.drives[i].current * self.rcc_drive.thrust_per_amp;
+            self.thrust[i] = th;
+            power += th * vi;
+            let vc = cl[i].j.dot(&self.w);
+            let f = self.drives[3 + i].force(&self.cpu_drive, cs_c, cl[i].a, vc, dt);
+            rhs_c += cl[i].j * f;
+            let th = self.drives[3 + i].current * self.cpu_drive.thrust_per_amp;
+            self.thrust[3 + i] = th;
+            power += th * vc;
+        }
+        self.work_in += power * dt;
+        if contact {
+            let (f_b, tau_c) = self.contact_step(dt);
+            rhs += f_b;
+            rhs_c += tau_c;
+        }
+        let m = self.rcc.mass_matrix(&rl);
+        let acc = m
+            .cholesky()
+            .map(|c| c.solve(&rhs))
+            .unwrap_or_else(Vector3::zeros);
+        let mc = self.cpu.mass_matrix(&cl, &i_p);
+        let alpha = mc
+            .cholesky()
+            .map(|c| c.solve(&rhs_c))
+            .unwrap_or_else(Vector3::zeros);
+        self.v += acc * dt;
+        self.p += self.v * dt;
+        self.w += alpha * dt;
+        self.q = UnitQuaternion::from_scaled_axis(self.w * dt) * self.q;
+        self.q.renormalize_fast();
+    }
+
+    /// Contact forces for the current state: (force on the platform, base frame; torque on the
+    /// wrist about P, fixed frame).
+    fn contact_step(&mut self, dt: f64) -> (Vector3<f64>, Vector3<f64>) {
+        let (peg, hole) = self.part_poses();
+        let pih = hole.inverse() * peg;
+        self.geom.detect(&pih, &mut self.set);
+        if self.set.len == 0 {
+            self.forces = ContactForces::default();
+            self.friction = FrictionState::default();
+            return (Vector3::zeros(), Vector3::zeros());
+        }
+        let r_h = hole.rotation;
+        let v_peg_w = self.world.rcc_base.rotation * self.v;
+        let w_w = self.world.cpu_base.rotation * self.w;
+        let pc = self.world.cpu_base.translation.vector;
+        let rel = |x: &Vector3<f64>| {
+            let xw = (hole * Point3::from(*x)).coords;
+            r_h.inverse() * (v_peg_w - w_w.cross(&(xw - pc)))
+        };
+        self.forces = self.law.forces(&self.set, rel, &mut self.friction, dt);
+        let mut f_w = Vector3::zeros();
+        let mut tau_w = Vector3::zeros();
+        for (c, f) in self
+            .set
+            .as_slice()
+            .iter()
+            .zip(self.forces.per_contact.iter())
+        {
+            let fw = r_h * f;
+            let xw = (hole * Point3::from(c.point)).coords;
+            f_w += fw;
+            tau_w += (xw - pc).cross(&(-fw));
+        }
+        (
+            self.world.rcc_base.rotation.inverse() * f_w,
+            self.world.cpu_base.rotation.inverse() * tau_w,
+        )
+    }
+
+    fn update_contact_observation(&mut self) {
+        if !self.contact_enabled {
+            self.set.len = 0;
+            return;
+        }
+        let (peg, hole) = self.part_poses();
+        self.geom.detect(&(hole.inverse() * peg), &mut self.set);
+    }
+
+    /// Energy bookkeeping.
+    pub fn energy(&self) -> Energy {
+        let rl = self.rcc.legs(&self.p);
+        let cl = self.cpu.legs(&self.q);
+        let i_p = self.cpu.body_inertia(&self.q);
+        let kinetic =
+            self.rcc.kinetic_energy(&rl, &self.v) + self.cpu.kinetic_energy(&cl, &i_p, &self.w);
+        let gravity = self.rcc.potential_energy(&self.p, &rl, &self.g_rcc)
+            + self.cpu.potential_energy(&self.q, &cl, &self.g_cpu);
+        let mut springs = 0.0;
+        for i in 0..3 {
+            springs += self.drives[i].spring_energy(&self.rcc_drive)
+                + end_stop_energy(&self.rcc_drive, rl[i].d);
+            springs += self.drives[3 + i].spring_energy(&self.cpu_drive)
+                + end_stop_energy(&self.cpu_drive, cl[i].a);
+        }
+        let contact = if self.set.len > 0 {
+            self.forces.energy
+        } else {
+            0.0
+        };
+        Energy {
+            kinetic,
+            gravity,
+            contact,
+            drive_springs: springs,
+            total: kinetic + gravity + contact + springs,
+            work_in: self.work_in,
+        }
+    }
+
+    /// The observable state after the last tick.
+    pub fn observe(&self) -> Observation {
+        let (peg, hole) = self.part_poses();
+        let tip = peg.translation.vector;
+        let pa = peg.rotation * Vector3::z();
+        let mouth = hole.translation.vector;
+        let ha = hole.rotation * Vector3::z();
+        let tip_task = hole.inverse() * Point3::from(tip);
+        let tilt = pa.dot(&ha).clamp(-1.0, 1.0).acos();
+        // wrench on the peg in the task frame, moment about the tip centre
+        let tip_h = tip_task.coords;
+        let mut f = Vector3::zeros();
+        let mut m = Vector3::zeros();
+        for (c, fc) in self
+            .set
+            .as_slice()
+            .iter()
+            .zip(self.forces.per_contact.iter())
+        {
+            f += fc;
+            m += (c.point - tip_h).cross(fc);
+        }
+        let rl = self.rcc.legs(&self.p);
+        let cl = self.cpu.legs(&self.q);
+        let rot = self.q.to_rotation_matrix();
+        let rm = rot.matrix();
+        let n = self.set.len.min(MAX_CONTACTS);
+        Observation {
+            time_us: self.time_us(),
+            tick: self.tick,
+            peg_tip: arr(&tip),
+            peg_axis: arr(&pa),
+            hole_mouth: arr(&mouth),
+            hole_axis: arr(&ha),
+            tip_in_task: arr(&tip_task.coords),
+            tilt_rad: tilt,
+            insertion_depth_m: (-tip_task.z).max(0.0),
+            contact_state: contact::classify(&self.set),
+            on_top_face: contact::on_top_face(&self.set),
+            contacts: n as u32,
+            penetration_m: self.set.max_depth(),
+            contact_wrench_task: [f.x, f.y, f.z, m.x, m.y, m.z],
+            actuator_forces: self.thrust,
+            motor_currents: self.drives.map(|d| d.current),
+            rcc_platform: arr(&self.p),
+            rcc_lengths: rl.map(|l| l.d),
+            cpu_slides: cl.map(|l| l.a),
+            cpu_rotation: [
+                [rm[(0, 0)], rm[(0, 1)], rm[(0, 2)]],
+                [rm[(1, 0)], rm[(1, 1)], rm[(1, 2)]],
+                [rm[(2, 0)], rm[(2, 1)], rm[(2, 2)]],
+            ],
+            cpu_euler_rad: euler_xyz(rm),
+            energy: self.energy(),
+            substeps: self.substeps,
+        }
+    }
+}

@@ -1,0 +1,170 @@
+//! Scenario files: the bundled files load, `Scenario::reference()` equals `scenarios/reference.toml`,
+//! unknown keys and out-of-range values are rejected with the key named.
+use host_plant::scenario::{Scenario, ScenarioError};
+
+const REFERENCE: &str = include_str!("../../scenarios/reference.toml");
+
+fn root(name: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join("scenarios")
+        .join(name)
+}
+
+#[test]
+fn reference_equals_reference_toml() {
+    let file = Scenario::from_toml_str(REFERENCE).expect("reference.toml loads");
+    assert_eq!(file, Scenario::reference());
+}
+
+#[test]
+fn bundled_scenarios_load() {
+    for f in [
+        "reference.toml",
+        "paper-hardest.toml",
+        "hole-not-found.toml",
+    ] {
+        let sc = Scenario::load(root(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+        assert!(!sc.name.is_empty());
+    }
+}
+
+#[test]
+fn paper_hardest_is_within_the_paper_little_misalignments() {
+    let sc = Scenario::load(root("paper-hardest.toml")).unwrap();
+    let cr = 0.5 * (sc.parts.hole_diameter_m - sc.parts.peg_diameter_m);
+    let lateral = sc.placement.rcc_base_offset_m[0].hypot(sc.placement.rcc_base_offset_m[1]);
+    assert!(
+        lateral < cr,
+        "lateral error must be below the radial clearance"
+    );
+    let c = (sc.parts.hole_diameter_m - sc.parts.peg_diameter_m) / sc.parts.hole_diameter_m;
+    let tilt = sc.placement.cpu_base_tilt_deg[0]
+        .hypot(sc.placement.cpu_base_tilt_deg[1])
+        .to_radians();
+    assert!(
+        tilt < c / sc.friction.mu,
+        "tilt must be below the wedging threshold c/μ"
+    );
+    assert_eq!(
+        sc.parts.hole_chamfer.kind,
+        host_plant::scenario::ChamferKind::None
+    );
+    assert_eq!(
+        sc.parts.peg_chamfer.kind,
+        host_plant::scenario::ChamferKind::None
+    );
+}
+
+#[test]
+fn toml_round_trip() {
+    let sc = Scenario::reference();
+    let back = Scenario::from_toml_str(&sc.to_toml_string()).unwrap();
+    assert_eq!(back, sc);
+}
+
+#[test]
+fn unknown_key_is_rejected_and_named() {
+    let bad = REFERENCE.replace("mu = 0.2", "mu = 0.2\nmu_static = 0.3");
+    let err = Scenario::from_toml_str(&bad).unwrap_err();
+    assert!(matches!(err, ScenarioError::Parse(_)));
+    assert!(err.to_string().contains("mu_static"), "{err}");
+}
+
+#[test]
+fn missing_key_is_rejected_and_named() {
+    let bad = REFERENCE.replace("hole_depth_m = 0.030\n", "");
+    let err = Scenario::from_toml_str(&bad).unwrap_err();
+    assert!(err.to_string().contains("hole_depth_m"), "{err}");
+}
+
+#[test]
+fn negative_stiffness_names_the_key_and_range() {
+    let bad = REFERENCE.replace("stiffness_n_per_m = 1.0e8", "stiffness_n_per_m = -1");
+    let err = Scenario::from_toml_str(&bad).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "contact.stiffness_n_per_m = -1: must be in (1e5, 1e10]"
+    );
+}
+
+#[test]
+fn range_errors_name_their_keys() {
+    let cases = [
+        ("mu = 0.2", "mu = -0.1", "friction.mu"),
+        ("efficiency = 0.9", "efficiency = 1.5", "drive.efficiency"),
+        (
+            "hole_diameter_m = 0.0200105",
+            "hole_diameter_m = 0.019",
+            "parts.hole_diameter_m",
+        ),
+        (
+            "rcc_platform_m = [0.0, 0.0, 0.25]",
+            "rcc_platform_m = [0.3, 0.0, 0.25]",
+            "initial.rcc_platform_m",
+        ),
+        (
+            "watchdog_ticks = 20",
+            "watchdog_ticks = 0",
+            "control.watchdog_ticks",
+        ),
+        (
+            "insertion_depth_m = 0.020",
+            "insertion_depth_m = 0.05",
+            "control.insertion_depth_m",
+        ),
+        ("period_us = 1000", "period_us = 10", "run.period_us"),
+        (
+            "damping_ratio = 0.5",
+            "damping_ratio = nan",
+            "contact.damping_ratio",
+        ),
+        (
+            "cpu_base_tilt_deg = [0.2, 0.0, 0.0]",
+            "cpu_base_tilt_deg = [20.0, 0.0, 0.0]",
+            "placement.cpu_base_tilt_deg[0]",
+        ),
+        (
+            "hole_chamfer = { kind = \"linear\", size_m = 0.0005, angle_deg = 45.0 }",
+            "hole_chamfer = { kind = \"linear\", size_m = 0.0, angle_deg = 45.0 }",
+            "parts.hole_chamfer.size_m",
+        ),
+        (
+            "max_ticks = 20000",
+            "max_ticks = 20000\nduration_s = 3.0",
+            "run.duration_s",
+        ),
+        (
+            "counts_per_rev = 16384",
+            "counts_per_rev = 3",
+            "encoder.counts_per_rev",
+        ),
+    ];
+    for (from, to, key) in cases {
+        assert!(REFERENCE.contains(from), "{from}");
+        let bad = REFERENCE.replacen(from, to, 1);
+        let err = Scenario::from_toml_str(&bad).unwrap_err();
+        assert!(err.to_string().starts_with(key), "{key}: got `{err}`");
+    }
+}
+
+#[test]
+fn unknown_chamfer_kind_is_rejected() {
+    let bad = REFERENCE.replace("kind = \"linear\"", "kind = \"conical\"");
+    let err = Scenario::from_toml_str(&bad).unwrap_err();
+    assert!(err.to_string().contains("conical"), "{err}");
+}
+
+#[test]
+fn missing_file_is_an_io_error() {
+    let err = Scenario::load("/nonexistent/scenario.toml").unwrap_err();
+    assert!(matches!(err, ScenarioError::Io { .. }));
+}
+
+#[test]
+fn run_ticks_from_duration() {
+    let mut sc = Scenario::reference();
+    sc.run.max_ticks = None;
+    sc.run.duration_s = Some(2.5);
+    assert_eq!(sc.run_ticks(), 2500);
+}
