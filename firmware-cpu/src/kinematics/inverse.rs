@@ -1,6 +1,6 @@
 //! Closed-form inverse kinematics, Jacobians and torque map of the 3-CPU wrist.
 use super::{CpuGeometry, KinError, workspace::check_workspace, workspace::is_rotation};
-use libm::{cosf, sinf};
+use agent_core::trig::sin_cos;
 use nalgebra::{Matrix3, Vector3};
 
 fn finite(m: &Matrix3<f32>) -> bool {
@@ -54,8 +54,8 @@ pub fn jacobian_det_ratio(r: &Matrix3<f32>) -> f32 {
 
 /// T(α, β) with ω = T [α̇, β̇, γ̇]ᵀ for R = R_x(α) R_y(β) R_z(γ).
 pub fn euler_rate_map(e: &Vector3<f32>) -> Matrix3<f32> {
-    let (sa, ca) = (sinf(e.x), cosf(e.x));
-    let (sb, cb) = (sinf(e.y), cosf(e.y));
+    let (sa, ca) = sin_cos(e.x);
+    let (sb, cb) = sin_cos(e.y);
     Matrix3::new(1.0, 0.0, sb, 0.0, ca, -sa * cb, 0.0, sa, ca * cb)
 }
 

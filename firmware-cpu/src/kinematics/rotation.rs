@@ -1,12 +1,14 @@
 //! Rotation matrices, the paper's Euler angles (R = R_x(α) R_y(β) R_z(γ)) and axis-angle errors.
-use libm::{atan2f, cosf, sinf, sqrtf};
+// agent-core's f32 sin/cos: libm's sinf/cosf compute in f64 (soft float on the M4F).
+use agent_core::trig::sin_cos;
+use libm::{atan2f, sqrtf};
 use nalgebra::{Matrix3, Vector3};
 
 /// R = R_x(α) R_y(β) R_z(γ) from e = [α, β, γ] (rad).
 pub fn rotation_from_euler(e: &Vector3<f32>) -> Matrix3<f32> {
-    let (sa, ca) = (sinf(e.x), cosf(e.x));
-    let (sb, cb) = (sinf(e.y), cosf(e.y));
-    let (sg, cg) = (sinf(e.z), cosf(e.z));
+    let (sa, ca) = sin_cos(e.x);
+    let (sb, cb) = sin_cos(e.y);
+    let (sg, cg) = sin_cos(e.z);
     Matrix3::new(
         cb * cg,
         -cb * sg,

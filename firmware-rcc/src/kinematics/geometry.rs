@@ -1,5 +1,6 @@
 //! Geometry of the 3-RCC platform and the limits of its safe set.
-use libm::{cosf, sinf};
+// agent-core's f32 sin/cos: libm's sinf/cosf compute in f64 (soft float on the M4F).
+use agent_core::trig::sin_cos;
 use nalgebra::Vector3;
 
 /// Geometry and limits of a 3-RCC platform. Lengths in m, angles in rad.
@@ -68,7 +69,7 @@ impl RccGeometry {
         let third = 2.0 * core::f32::consts::FRAC_PI_3;
         let leg = |k: f32| {
             let th = self.theta0 + k * third;
-            let (s, c) = (sinf(th), cosf(th));
+            let (s, c) = sin_cos(th);
             LegFrame {
                 r: Vector3::new(c, s, 0.0),
                 t: Vector3::new(-s, c, 0.0),
