@@ -50,14 +50,15 @@ impl Supervisor {
         }
     }
 
-    /// Applies a supervisor command. `ready` says whether the preconditions for Arm/Reset hold
-    /// (fresh sensors, valid configuration).
+    /// Applies a supervisor command. `ready` says whether the command's preconditions hold
+    /// (Arm: fresh sensors; Start: sensors and peer alive; Reset: the cause is gone).
     pub fn command(&mut self, c: Command, ready: bool) -> Result<AgentState, Refused> {
         use AgentState as S;
         match (c, self.state) {
             (Command::Arm, S::Idle) if ready => self.set(S::Ready),
             (Command::Arm, S::Idle) => return Err(Refused::NotReady),
-            (Command::Start, S::Ready) => self.set(S::GrossMotion),
+            (Command::Start, S::Ready) if ready => self.set(S::GrossMotion),
+            (Command::Start, S::Ready) => return Err(Refused::NotReady),
             (Command::Stop, S::GrossMotion | S::FineMotion | S::Inserted | S::Ready) => {
                 self.set(S::Ready)
             }

@@ -63,10 +63,13 @@ fn commands_from_every_state() {
 }
 
 #[test]
-fn preconditions_refuse_arm_and_reset() {
+fn preconditions_refuse_arm_start_and_reset() {
     let mut s = at(S::Idle);
     assert_eq!(s.command(C::Arm, false), Err(Refused::NotReady));
     assert_eq!(s.state(), S::Idle);
+    let mut s = at(S::Ready);
+    assert_eq!(s.command(C::Start, false), Err(Refused::NotReady));
+    assert_eq!(s.state(), S::Ready);
     let mut s = at(S::Fault);
     assert_eq!(s.command(C::Reset, false), Err(Refused::NotReady));
     assert_eq!(s.state(), S::Fault);

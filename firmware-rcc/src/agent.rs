@@ -255,6 +255,17 @@ impl RccAgent {
         let h = c.approach_height_m.max(sw + 0.005);
         let aligned = self.hole.is_some_and(|h| h.aligned);
         let premate = self.frame.mouth + axis * h;
+        // Both ends of the path must be inside the safe set before the platform moves there.
+        let bottom = self.frame.mouth - axis * self.shell.task.insertion_depth_m;
+        for goal in [premate, bottom] {
+            if let Err(e) = kinematics::check_workspace(&c.geometry, &self.platform_of(&goal)) {
+                self.shell.sup.trip(match fault_of(e) {
+                    FaultReason::NonFinite => FaultReason::NonFinite,
+                    _ => FaultReason::Unreachable,
+                });
+                return c.gross_limits;
+            }
+        }
         match self.stage {
             Stage::PreMate => {
                 let arrived = self

@@ -1,0 +1,721 @@
+//! The 3-RCC agent against an independent f64 toy plant (rigid platform with the actuators'
+//! reflected masses, ideal force drives, quantising encoders) and a scripted wrist: the control
+//! law's terms through the real kinematics, the closed-loop approach and insertion, and every
+//! supervision and fault path. The HIL (tests/) runs the real plant; this is the agent's own
+//! check that signs, frames and state logic are right.
+
+#![allow(clippy::field_reassign_with_default)] // tests tweak one field of the default config
+
+use agent_core::config::SafeStop;
+use agent_core::{Agent, TickInput, TickOutput};
+use firmware_rcc::{RccAgent, RccConfig};
+use nalgebra::{Matrix3, Vector3};
+use protocol::{
+    ActivationKind, AgentState, Command, EmergencyStop, FaultReason, Frame, Header, HolePose,
+    Message, Node, ScenarioParams, SensorReadings, SupervisorCommand,
+};
+
+const E: f64 = 0.20;
+const H: f64 = 0.38;
+const L: f64 = 0.08;
+const D0: f64 = 0.25;
+const COUNT: f64 = 0.005 / 16384.0;
+const PEAK: f64 = 2160.0;
+const M_ACT: f64 = 33.0;
+const M_P: f64 = 3.0;
+
+fn thetas() -> [f64; 3] {
+    let t0 = std::f64::consts::FRAC_PI_2;
+    let k = 2.0 * std::f64::consts::PI / 3.0;
+    [t0, t0 + k, t0 + 2.0 * k]
+}
+
+/// Limb lengths and unit vectors (mechanics.md §1, written out again in f64).
+fn ik(p: &Vector3<f64>) -> ([f64; 3], Matrix3<f64>) {
+    let mut d = [0.0; 3];
+    let mut rows = [Vector3::zeros(); 3];
+    for (i, th) in thetas().iter().enumerate() {
+        let s = p.x * th.cos() + p.y * th.sin();
+        d[i] = ((s - E).powi(2) + p.z * p.z).sqrt();
+        rows[i] = Vector3::new((s - E) * th.cos(), (s - E) * th.sin(), p.z) / d[i];
+    }
+    (
+        d,
+        Matrix3::from_rows(&[
+            rows[0].transpose(),
+            rows[1].transpose(),
+            rows[2].transpose(),
+        ]),
+    )
+}
+
+/// The toy plant: p in the base frame, gravity along +z_base.
+struct Plant {
+    p: Vector3<f64>,
+    v: Vector3<f64>,
+    /// A flat face at the mouth plane (tip z_W ≥ 0 enforced by a stiff spring): no hole.
+    face: bool,
+}
+
+impl Plant {
+    fn at(p: [f64; 3]) -> Self {
+        Self {
+            p: Vector3::from(p),
+            v: Vector3::zeros(),
+            face: false,
+        }
+    }
+    fn counts(&self) -> [i32; 3] {
+        let (d, _) = ik(&self.p);
+        d.map(|d| ((d - D0) / COUNT).floor() as i32)
+    }
+    fn tip_w(&self) -> Vector3<f64> {
+        Vector3::new(self.p.x, -self.p.y, H - self.p.z - L)
+    }
+    fn step(&mut self, out: &TickOutput) {
+        if !out.enable {
+            // Drives off: the holding brakes keep the platform where it is.
+            self.v = Vector3::zeros();
+            return;
+        }
+        let fa = if out.enable {
+            Vector3::new(out.duty[0] as f64, out.duty[1] as f64, out.duty[2] as f64) * PEAK
+        } else {
+            Vector3::zeros()
+        };
+        for _ in 0..10 {
+            let (_, j) = ik(&self.p);
+            let m = j.transpose() * j * M_ACT + Matrix3::identity() * M_P;
+            let mut f = j.transpose() * fa + Vector3::new(0.0, 0.0, M_P * 9.81);
+            let tip_z = H - self.p.z - L;
+            if self.face && tip_z < 0.0 {
+                // Face pushes the tip up (+z_W = −z_base).
+                let vz_w = -self.v.z;
+                f.z -= 1.0e6 * (-tip_z) - 2.0e3 * vz_w.min(0.0);
+            }
+            let acc = m.try_inverse().unwrap() * f;
+            self.v += acc * 1e-4;
+            self.p += self.v * 1e-4;
+        }
+    }
+}
+
+/// Frames from the plant, the supervisor and the scripted wrist.
+struct Bus {
+    alive_sensor: u8,
+    alive_hole: u8,
+    alive_cmd: u8,
+}
+
+impl Bus {
+    fn new() -> Self {
+        Self {
+            alive_sensor: 0,
+            alive_hole: 0,
+            alive_cmd: 0,
+        }
+    }
+    fn sensor(&mut self, tick: u32, counts: [i32; 3], drive_fault: bool) -> Frame {
+        self.alive_sensor = self.alive_sensor.wrapping_add(1);
+        Message::Sensor(
+            Node::Rcc,
+            SensorReadings {
+                header: Header {
+                    tick,
+                    alive: self.alive_sensor,
+                },
+                counts,
+                drive_fault,
+            },
+        )
+        .encode()
+        .unwrap()
+    }
+    fn hole(&mut self, tick: u32, mouth: [f32; 3], state: AgentState, aligned: bool) -> Frame {
+        self.alive_hole = self.alive_hole.wrapping_add(1);
+        Message::HolePose(HolePose {
+            header: Header {
+                tick,
+                alive: self.alive_hole,
+            },
+            mouth,
+            axis: [0.0, 0.0, 1.0],
+            state,
+            aligned,
+        })
+        .encode()
+        .unwrap()
+    }
+    fn cmd(&mut self, tick: u32, command: Command) -> Frame {
+        self.alive_cmd = self.alive_cmd.wrapping_add(1);
+        Message::SupervisorCommand(SupervisorCommand {
+            header: Header {
+                tick,
+                alive: self.alive_cmd,
+            },
+            command,
+        })
+        .encode()
+        .unwrap()
+    }
+}
+
+/// The cell around the agent: plant, bus, scripted wrist; one `tick` per control period.
+struct Cell {
+    agent: RccAgent,
+    plant: Plant,
+    bus: Bus,
+    k: u32,
+    plant_silent: bool,
+    wrist_silent: bool,
+    wrist_state: AgentState,
+    aligned: bool,
+    mouth: [f32; 3],
+    extra: Vec<Frame>,
+    last: TickOutput,
+    states: Vec<AgentState>,
+}
+
+impl Cell {
+    fn new(config: RccConfig, p: [f64; 3]) -> Self {
+        Self {
+            agent: RccAgent::new(config),
+            plant: Plant::at(p),
+            bus: Bus::new(),
+            k: 0,
+            plant_silent: false,
+            wrist_silent: false,
+            wrist_state: AgentState::GrossMotion,
+            aligned: true,
+            mouth: [0.0; 3],
+            extra: Vec::new(),
+            last: TickOutput::disabled(),
+            states: Vec::new(),
+        }
+    }
+    fn tick(&mut self) -> &TickOutput {
+        let mut rx = std::mem::take(&mut self.extra);
+        if !self.plant_silent {
+            rx.push(self.bus.sensor(self.k, self.plant.counts(), false));
+        }
+        if !self.wrist_silent && self.k > 0 {
+            rx.push(
+                self.bus
+                    .hole(self.k - 1, self.mouth, self.wrist_state, self.aligned),
+            );
+        }
+        let out = self.agent.tick(&TickInput {
+            now_us: u64::from(self.k) * 1000,
+            counts: self.plant.counts(),
+            rx: &rx,
+        });
+        for d in out.duty {
+            assert!(d.is_finite() && (-1.0..=1.0).contains(&d), "duty {d}");
+        }
+        self.plant.step(&out);
+        self.k += 1;
+        let s = self.agent.state();
+        if self.states.last() != Some(&s) {
+            self.states.push(s);
+        }
+        self.last = out;
+        &self.last
+    }
+    fn command(&mut self, c: Command) {
+        let f = self.bus.cmd(self.k, c);
+        self.extra.push(f);
+    }
+    fn run(&mut self, n: u32) {
+        for _ in 0..n {
+            self.tick();
+        }
+    }
+    /// Ticks until `pred` holds (at most `n`); returns the ticks taken.
+    fn run_until(&mut self, n: u32, pred: impl Fn(&Cell) -> bool) -> Option<u32> {
+        for i in 0..n {
+            self.tick();
+            if pred(self) {
+                return Some(i + 1);
+            }
+        }
+        None
+    }
+    fn armed(config: RccConfig, p: [f64; 3]) -> Self {
+        let mut c = Cell::new(config, p);
+        c.run(3);
+        c.command(Command::Arm);
+        c.tick();
+        assert_eq!(c.agent.state(), AgentState::Ready);
+        c
+    }
+}
+
+/// Actuator forces for a base-frame platform force, from the f64 statics f_a = J_t⁻ᵀ F.
+fn statics(p: &Vector3<f64>, f: &Vector3<f64>) -> Vector3<f64> {
+    let (_, j) = ik(p);
+    j.transpose().try_inverse().unwrap() * f
+}
+
+const HOME: [f64; 3] = [0.0, 0.0, 0.25];
+
+#[test]
+fn zero_error_gives_gravity_compensation_only() {
+    let mut cfg = RccConfig::default();
+    cfg.moving_mass_kg = M_P as f32;
+    let mut c = Cell::new(cfg, HOME);
+    c.run(3);
+    c.command(Command::Arm);
+    // The plant is held still (no integration) so the error stays exactly zero.
+    let rx = [
+        c.extra.pop().unwrap(),
+        c.bus.sensor(c.k, c.plant.counts(), false),
+    ];
+    let out = c.agent.tick(&TickInput {
+        now_us: u64::from(c.k) * 1000,
+        counts: c.plant.counts(),
+        rx: &rx,
+    });
+    assert_eq!(c.agent.state(), AgentState::Ready);
+    assert!(out.enable);
+    // The platform is held up: a force of m g along −z_base (= +z_W).
+    let fa = statics(&c.plant.p, &Vector3::new(0.0, 0.0, -M_P * 9.81));
+    for i in 0..3 {
+        let want = fa[i] / PEAK;
+        assert!(
+            (out.duty[i] as f64 - want).abs() < 2e-6,
+            "actuator {i}: {} vs {want}",
+            out.duty[i]
+        );
+    }
+}
+
+#[test]
+fn a_held_lateral_error_gives_the_stiffness_through_the_jacobian() {
+    // No integral action, so the steady force is K_P · e exactly.
+    let mut cfg = RccConfig::default();
+    cfg.gains.pid.ki = [0.0; 3];
+    cfg.moving_mass_kg = M_P as f32;
+    let mut c = Cell::armed(cfg, HOME);
+    let p0 = c.plant.p;
+    // Displace the (kinematically driven) platform by 1 mm along x_W and hold it there long
+    // enough for the velocity estimate to die out.
+    let dx = 1.0e-3;
+    let mut out = TickOutput::disabled();
+    for k in 0..400 {
+        let s = (k as f64 / 100.0).min(1.0);
+        c.plant.p = p0 + Vector3::new(dx * s, 0.0, 0.0);
+        c.plant.v = Vector3::zeros();
+        let rx = [
+            c.bus.sensor(c.k, c.plant.counts(), false),
+            c.bus.hole(c.k, [0.0; 3], AgentState::Ready, true),
+        ];
+        out = c.agent.tick(&TickInput {
+            now_us: u64::from(c.k) * 1000,
+            counts: c.plant.counts(),
+            rx: &rx,
+        });
+        c.k += 1;
+    }
+    assert_eq!(c.agent.state(), AgentState::Ready);
+    // Restoring force −K_P·dx along x_W (= x_base) plus gravity, through f64 statics. The
+    // encoder quantisation moves the measured position by < 1 count (0.3 µm): 0.03 % of dx.
+    let k = 5.0e4;
+    let f = Vector3::new(-k * dx, 0.0, -M_P * 9.81);
+    let fa = statics(&c.plant.p, &f);
+    for i in 0..3 {
+        let want = fa[i] / PEAK;
+        assert!(
+            (out.duty[i] as f64 - want).abs() < 1e-3 * want.abs().max(1e-2),
+            "actuator {i}: {} vs {want}",
+            out.duty[i]
+        );
+    }
+}
+
+#[test]
+fn free_space_run_goes_through_every_state_and_stops_at_depth() {
+    let cfg = RccConfig::default();
+    let depth = cfg.task.insertion_depth_m as f64;
+    let mut c = Cell::armed(cfg, HOME);
+    c.mouth = [0.0005, -0.0003, 0.0];
+    c.command(Command::Start);
+    let t = c.run_until(20_000, |c| c.agent.state() == AgentState::Inserted);
+    assert!(
+        t.is_some(),
+        "not inserted; states {:?}, fault {:?}",
+        c.states,
+        c.agent.fault()
+    );
+    assert_eq!(
+        c.states,
+        vec![
+            AgentState::Idle,
+            AgentState::Ready,
+            AgentState::GrossMotion,
+            AgentState::FineMotion,
+            AgentState::Inserted
+        ]
+    );
+    // Hold after the stop: still inserted, still at depth, laterally on the mouth.
+    c.run(500);
+    assert_eq!(c.agent.state(), AgentState::Inserted);
+    let tip = c.plant.tip_w();
+    assert!(
+        -tip.z >= depth - 6e-4 && -tip.z <= depth + 2e-3,
+        "depth {}",
+        -tip.z
+    );
+    assert!(
+        (tip.x - 0.0005).abs() < 5e-5 && (tip.y + 0.0003).abs() < 5e-5,
+        "tip {tip:?}"
+    );
+    assert!(c.plant.v.norm() < 1e-3);
+}
+
+#[test]
+fn smooth_activation_from_scenario_params_is_used() {
+    let mut c = Cell::armed(RccConfig::default(), HOME);
+    let p = ScenarioParams {
+        header: Header {
+            tick: c.k,
+            alive: 0,
+        },
+        switch_distance_m: 0.012,
+        blend_width_m: 0.004,
+        insertion_force_n: 8.0,
+        insertion_depth_m: 0.015,
+        activation: ActivationKind::Smoothstep,
+        watchdog_ticks: 30,
+    };
+    c.extra.push(Message::ScenarioParams(p).encode().unwrap());
+    c.tick();
+    assert_eq!(c.agent.shell().task.activation.switch_distance_m, 0.012);
+    assert_eq!(c.agent.shell().cfg.watchdog_ticks, 30);
+    c.command(Command::Start);
+    // Enters fine motion at the switch distance with f still 0, blends to 1 a width lower.
+    c.run_until(20_000, |c| c.agent.state() == AgentState::FineMotion)
+        .unwrap();
+    assert!(c.agent.distance() <= 0.012 && c.agent.distance() > 0.011);
+    assert!(c.agent.activation() < 0.05);
+    c.run_until(20_000, |c| c.agent.distance() < 0.0079)
+        .unwrap();
+    assert!((c.agent.activation() - 1.0).abs() < 1e-6);
+    c.run_until(20_000, |c| c.agent.state() == AgentState::Inserted)
+        .unwrap();
+    assert!(-c.plant.tip_w().z >= 0.015 - 6e-4);
+}
+
+#[test]
+fn peg_on_the_face_ends_with_hole_not_found() {
+    let mut c = Cell::armed(RccConfig::default(), HOME);
+    c.plant.face = true;
+    c.command(Command::Start);
+    let t = c.run_until(30_000, |c| c.agent.state() == AgentState::Fault);
+    assert!(t.is_some(), "states {:?}", c.states);
+    assert_eq!(c.agent.fault(), FaultReason::HoleNotFound);
+    // Safe stop (default: drives disabled) on the tick of the fault.
+    assert!(!c.last.enable && c.last.duty == [0.0; 3]);
+    // It never pushed harder than the programmed force (+ the face's damping transient).
+    assert!(c.plant.tip_w().z > -1e-4);
+}
+
+#[test]
+fn plant_silence_trips_within_the_watchdog_and_disables_at_once() {
+    let mut c = Cell::armed(RccConfig::default(), HOME);
+    c.command(Command::Start);
+    c.run(50);
+    c.plant_silent = true;
+    let last_fresh = c.k - 1;
+    let t = c
+        .run_until(100, |c| c.agent.state() == AgentState::Fault)
+        .unwrap();
+    assert_eq!(c.agent.fault(), FaultReason::PlantSilent);
+    // Silence beyond 20 ticks: the fault is at tick last_fresh + 21, drives off that tick.
+    assert_eq!(c.k - 1, last_fresh + 21, "after {t} ticks");
+    assert!(!c.last.enable);
+}
+
+#[test]
+fn peer_silence_trips_in_motion_only() {
+    let mut c = Cell::armed(RccConfig::default(), HOME);
+    c.wrist_silent = true;
+    c.run(100);
+    assert_eq!(
+        c.agent.state(),
+        AgentState::Ready,
+        "peer silence is not a fault while ready"
+    );
+    c.wrist_silent = false;
+    c.run(2);
+    c.command(Command::Start);
+    c.run(10);
+    c.wrist_silent = true;
+    c.run_until(100, |c| c.agent.state() == AgentState::Fault)
+        .unwrap();
+    assert_eq!(c.agent.fault(), FaultReason::PeerSilent);
+}
+
+#[test]
+fn start_is_refused_without_the_peer() {
+    let mut c = Cell::armed(RccConfig::default(), HOME);
+    c.wrist_silent = true;
+    c.run(50);
+    c.command(Command::Start);
+    c.tick();
+    assert_eq!(c.agent.state(), AgentState::Ready, "{:?}", c.agent.fault());
+    assert!(c.agent.shell().rejected > 0);
+}
+
+#[test]
+fn repeated_and_stale_sensor_frames_trip() {
+    for (stale, reason) in [
+        (false, FaultReason::RepeatedFrame),
+        (true, FaultReason::StaleFrame),
+    ] {
+        let mut c = Cell::armed(RccConfig::default(), HOME);
+        c.plant_silent = true;
+        let k0 = c.k - 1;
+        for i in 0..3 {
+            let tick = if stale { k0 - 1 - i } else { k0 };
+            let f = c.bus.sensor(tick, c.plant.counts(), false);
+            c.extra.push(f);
+            c.tick();
+        }
+        assert_eq!(c.agent.state(), AgentState::Fault);
+        assert_eq!(c.agent.fault(), reason);
+        assert!(!c.last.enable);
+    }
+}
+
+#[test]
+fn arm_is_refused_without_sensor_frames() {
+    let mut c = Cell::new(RccConfig::default(), HOME);
+    c.plant_silent = true;
+    c.run(3);
+    c.command(Command::Arm);
+    c.tick();
+    assert_eq!(c.agent.state(), AgentState::Idle);
+}
+
+#[test]
+fn emergency_stop_disables_on_the_same_tick() {
+    let mut c = Cell::armed(RccConfig::default(), HOME);
+    c.command(Command::Start);
+    c.run(20);
+    let f = Message::EmergencyStop(EmergencyStop {
+        header: Header {
+            tick: c.k,
+            alive: 0,
+        },
+        source: Node::Plant,
+        reason: FaultReason::EmergencyStop,
+    });
+    c.extra.push(f.encode().unwrap());
+    c.tick();
+    assert_eq!(
+        (c.agent.state(), c.agent.fault()),
+        (AgentState::Fault, FaultReason::EmergencyStop)
+    );
+    assert!(!c.last.enable);
+}
+
+#[test]
+fn drive_fault_flag_trips() {
+    let mut c = Cell::armed(RccConfig::default(), HOME);
+    c.plant_silent = true;
+    let f = c.bus.sensor(c.k, c.plant.counts(), true);
+    c.extra.push(f);
+    c.tick();
+    assert_eq!(c.agent.fault(), FaultReason::DriveFault);
+}
+
+#[test]
+fn reset_clears_a_fault_once_its_cause_is_gone() {
+    let mut c = Cell::armed(RccConfig::default(), HOME);
+    c.plant_silent = true;
+    c.run(30);
+    assert_eq!(c.agent.fault(), FaultReason::PlantSilent);
+    c.command(Command::Reset);
+    c.tick();
+    assert_eq!(
+        c.agent.state(),
+        AgentState::Fault,
+        "reset refused while the plant is silent"
+    );
+    c.plant_silent = false;
+    c.run(2);
+    c.command(Command::Reset);
+    c.tick();
+    assert_eq!(
+        (c.agent.state(), c.agent.fault()),
+        (AgentState::Idle, FaultReason::None)
+    );
+}
+
+#[test]
+fn invalid_configuration_is_a_permanent_bad_parameter_fault() {
+    let mut cfg = RccConfig::default();
+    cfg.gains.impedance.kp[2] = f32::NAN;
+    let mut c = Cell::new(cfg, HOME);
+    c.run(3);
+    assert_eq!(c.agent.fault(), FaultReason::BadParameter);
+    c.command(Command::Reset);
+    c.tick();
+    assert_eq!(c.agent.state(), AgentState::Fault);
+    assert!(!c.last.enable);
+}
+
+#[test]
+fn invalid_scenario_params_are_refused_with_bad_parameter() {
+    let mut c = Cell::armed(RccConfig::default(), HOME);
+    let p = ScenarioParams {
+        header: Header {
+            tick: c.k,
+            alive: 0,
+        },
+        switch_distance_m: 0.01,
+        blend_width_m: 0.004,
+        insertion_force_n: 500.0,
+        insertion_depth_m: 0.02,
+        activation: ActivationKind::Cosine,
+        watchdog_ticks: 20,
+    };
+    c.extra.push(Message::ScenarioParams(p).encode().unwrap());
+    c.tick();
+    assert_eq!(c.agent.fault(), FaultReason::BadParameter);
+    assert_eq!(
+        c.agent.shell().task.insertion_force_n,
+        10.0,
+        "kept the old parameters"
+    );
+}
+
+#[test]
+fn stroke_limit_is_a_fault() {
+    // Platform so low that the limbs exceed their 0.50 m stroke.
+    let mut c = Cell::new(RccConfig::default(), [0.0, 0.0, 0.47]);
+    c.run(2);
+    assert_eq!(c.agent.fault(), FaultReason::StrokeLimit);
+}
+
+#[test]
+fn velocity_limit_is_a_fault() {
+    let mut c = Cell::armed(RccConfig::default(), HOME);
+    c.plant.v = Vector3::new(0.0, 0.0, 0.4);
+    c.run_until(20, |c| c.agent.state() == AgentState::Fault)
+        .unwrap();
+    assert_eq!(c.agent.fault(), FaultReason::VelocityLimit);
+}
+
+#[test]
+fn sustained_force_saturation_is_a_fault() {
+    let mut cfg = RccConfig::default();
+    // Below what holding the platform needs: clamped every tick.
+    cfg.drive.force_limit_n = 5.0;
+    cfg.drive.force_saturation_ticks = 10;
+    let mut c = Cell::armed(cfg, HOME);
+    c.run_until(50, |c| c.agent.state() == AgentState::Fault)
+        .unwrap();
+    assert_eq!(c.agent.fault(), FaultReason::ForceLimit);
+    assert!(c.last.duty.iter().all(|d| d.abs() <= (5.0 / 2160.0) + 1e-6));
+}
+
+#[test]
+fn unreachable_hole_is_refused_before_moving() {
+    let mut c = Cell::armed(RccConfig::default(), HOME);
+    c.mouth = [0.5, 0.0, 0.0];
+    c.run(2);
+    c.command(Command::Start);
+    c.run(3);
+    assert_eq!(c.agent.fault(), FaultReason::Unreachable);
+    assert!((c.plant.p - Vector3::from(HOME)).norm() < 1e-4);
+}
+
+#[test]
+fn gross_motion_times_out_if_the_wrist_never_aligns() {
+    let mut cfg = RccConfig::default();
+    cfg.gross_timeout_ticks = 3000;
+    let mut c = Cell::armed(cfg, HOME);
+    c.aligned = false;
+    c.command(Command::Start);
+    c.run_until(4000, |c| c.agent.state() == AgentState::Fault)
+        .unwrap();
+    assert_eq!(c.agent.fault(), FaultReason::Timeout);
+    // It waited at the pre-mate point, 20 mm above the mouth.
+    assert!(
+        (c.plant.tip_w().z - 0.02).abs() < 1e-3,
+        "{}",
+        c.plant.tip_w().z
+    );
+}
+
+#[test]
+fn peer_fault_and_stop_command_hold_the_pose() {
+    let mut c = Cell::armed(RccConfig::default(), HOME);
+    c.command(Command::Start);
+    c.run(300);
+    c.wrist_state = AgentState::Fault;
+    c.run(2);
+    assert_eq!(c.agent.state(), AgentState::Ready);
+    let here = c.plant.tip_w();
+    c.run(500);
+    assert!(
+        (c.plant.tip_w() - here).norm() < 2e-3,
+        "drifted {:?}",
+        c.plant.tip_w() - here
+    );
+    assert!(c.last.enable);
+
+    let mut c = Cell::armed(RccConfig::default(), HOME);
+    c.command(Command::Start);
+    c.run(300);
+    c.command(Command::Stop);
+    c.tick();
+    assert_eq!(c.agent.state(), AgentState::Ready);
+}
+
+#[test]
+fn hold_safe_stop_keeps_the_drives_holding() {
+    let mut cfg = RccConfig::default();
+    cfg.supervision.safe_stop = SafeStop::Hold;
+    let mut c = Cell::armed(cfg, HOME);
+    c.command(Command::Start);
+    c.run(200);
+    c.wrist_silent = true;
+    c.run_until(100, |c| c.agent.state() == AgentState::Fault)
+        .unwrap();
+    assert_eq!(c.agent.fault(), FaultReason::PeerSilent);
+    assert!(c.last.enable);
+    let here = c.plant.tip_w();
+    c.run(1000);
+    assert!((c.plant.tip_w() - here).norm() < 2e-3);
+    assert!(c.last.enable);
+}
+
+#[test]
+fn frames_sent_every_tick_are_well_formed() {
+    let mut c = Cell::armed(RccConfig::default(), HOME);
+    c.command(Command::Start);
+    let mut peg = 0;
+    let mut status = 0;
+    for _ in 0..100 {
+        let out = c.tick().clone();
+        for f in out.tx.iter() {
+            match Message::decode(f).unwrap() {
+                Message::PegState(p) => {
+                    peg += 1;
+                    assert_eq!(p.header.tick, c.k - 1);
+                    assert!(p.distance_z > 0.0);
+                }
+                Message::Status(Node::Rcc, s) => {
+                    status += 1;
+                    assert_eq!(s.fault, FaultReason::None);
+                }
+                Message::Heartbeat(Node::Rcc, _) | Message::Telemetry(Node::Rcc, _) => {}
+                m => panic!("unexpected {m:?}"),
+            }
+        }
+    }
+    assert_eq!(peg, 100);
+    assert!((10..=12).contains(&status), "{status}");
+}
