@@ -1,0 +1,399 @@
+//! The 3-CPU agent against an independent f64 toy wrist (rigid platform rotating about P, the
+//! actuators' reflected masses, ideal force drives, quantising encoders, holding brakes when the
+//! drives are off) and a scripted translator: gravity compensation and stiffness through the
+//! Jacobian, alignment, fine-motion compliance (pitch/yaw compliant, roll free), cooperation
+//! transitions and the wrist's fault paths.
+#![allow(clippy::field_reassign_with_default)] // tests tweak one field of the default config
+
+use agent_core::{Agent, TickInput, TickOutput};
+use firmware_cpu::{CpuAgent, CpuConfig};
+use nalgebra::{Matrix3, Rotation3, Vector3};
+use protocol::{
+    AgentState, Command, FaultReason, Frame, Header, Message, Node, PegState, Phase,
+    SensorReadings, SupervisorCommand,
+};
+
+const C: f64 = 0.15;
+const D: f64 = 0.10;
+const COUNT: f64 = 0.005 / 16384.0;
+const PEAK: f64 = 2160.0;
+const M_ACT: f64 = 33.0;
+const M_PAY: f64 = 1.0;
+const COM: [f64; 3] = [0.0, 0.0, -0.02];
+
+/// Platform-frame attachment directions b₁ = −v, b₂ = −w, b₃ = −u (mechanics.md §2).
+fn b() -> [Vector3<f64>; 3] {
+    [-Vector3::y(), -Vector3::z(), -Vector3::x()]
+}
+
+fn slides(r: &Matrix3<f64>) -> [f64; 3] {
+    let e = [Vector3::x(), Vector3::y(), Vector3::z()];
+    let b = b();
+    [0, 1, 2].map(|i| C + D * e[i].dot(&(r * b[i])))
+}
+
+/// J_s rows d (R b_i × e_i)ᵀ: ȧ = J_s ω.
+fn js(r: &Matrix3<f64>) -> Matrix3<f64> {
+    let e = [Vector3::x(), Vector3::y(), Vector3::z()];
+    let b = b();
+    let row = |i: usize| ((r * b[i]).cross(&e[i]) * D).transpose();
+    Matrix3::from_rows(&[row(0), row(1), row(2)])
+}
+
+fn gravity_torque(r: &Matrix3<f64>) -> Vector3<f64> {
+    (r * Vector3::from(COM)).cross(&Vector3::new(0.0, 0.0, -M_PAY * 9.81))
+}
+
+struct Wrist {
+    r: Matrix3<f64>,
+    w: Vector3<f64>,
+}
+
+impl Wrist {
+    fn at(roll_pitch_yaw: [f64; 3]) -> Self {
+        let [a, b, c] = roll_pitch_yaw;
+        let r = Rotation3::from_axis_angle(&Vector3::x_axis(), a)
+            * Rotation3::from_axis_angle(&Vector3::y_axis(), b)
+            * Rotation3::from_axis_angle(&Vector3::z_axis(), c);
+        Self {
+            r: r.into_inner(),
+            w: Vector3::zeros(),
+        }
+    }
+    fn counts(&self) -> [i32; 3] {
+        slides(&self.r).map(|a| ((a - C) / COUNT).floor() as i32)
+    }
+    fn step(&mut self, out: &TickOutput) {
+        if !out.enable {
+            self.w = Vector3::zeros();
+            return;
+        }
+        let fa = Vector3::new(out.duty[0] as f64, out.duty[1] as f64, out.duty[2] as f64) * PEAK;
+        for _ in 0..10 {
+            let j = js(&self.r);
+            let inertia = j.transpose() * j * M_ACT + Matrix3::identity() * 0.01;
+            let tau = j.transpose() * fa + gravity_torque(&self.r);
+            self.w += inertia.try_inverse().unwrap() * tau * 1e-4;
+            self.r = Rotation3::new(self.w * 1e-4).into_inner() * self.r;
+        }
+    }
+    fn axis(&self) -> Vector3<f64> {
+        self.r.column(2).into_owned()
+    }
+}
+
+struct Cell {
+    agent: CpuAgent,
+    wrist: Wrist,
+    k: u32,
+    alive: u8,
+    peer_silent: bool,
+    peer_state: AgentState,
+    peer_distance: f32,
+    extra: Vec<Frame>,
+    last: TickOutput,
+    last_hole: Option<protocol::HolePose>,
+}
+
+impl Cell {
+    fn new(cfg: CpuConfig, rpy: [f64; 3]) -> Self {
+        Self {
+            agent: CpuAgent::new(cfg),
+            wrist: Wrist::at(rpy),
+            k: 0,
+            alive: 0,
+            peer_silent: false,
+            peer_state: AgentState::GrossMotion,
+            peer_distance: 0.05,
+            extra: Vec::new(),
+            last: TickOutput::disabled(),
+            last_hole: None,
+        }
+    }
+    fn frames(&mut self) -> Vec<Frame> {
+        let mut rx = std::mem::take(&mut self.extra);
+        self.alive = self.alive.wrapping_add(1);
+        let h = Header {
+            tick: self.k,
+            alive: self.alive,
+        };
+        rx.push(
+            Message::Sensor(
+                Node::Cpu,
+                SensorReadings {
+                    header: h,
+                    counts: self.wrist.counts(),
+                    drive_fault: false,
+                },
+            )
+            .encode()
+            .unwrap(),
+        );
+        if !self.peer_silent && self.k > 0 {
+            let h = Header {
+                tick: self.k - 1,
+                alive: self.alive,
+            };
+            rx.push(
+                Message::PegState(PegState {
+                    header: h,
+                    tip: [0.0, 0.0, self.peer_distance],
+                    distance_z: self.peer_distance,
+                    state: self.peer_state,
+                    phase: Phase::Approach,
+                })
+                .encode()
+                .unwrap(),
+            );
+        }
+        rx
+    }
+    fn tick(&mut self) -> TickOutput {
+        let rx = self.frames();
+        let out = self.agent.tick(&TickInput {
+            now_us: u64::from(self.k) * 1000,
+            counts: self.wrist.counts(),
+            rx: &rx,
+        });
+        for d in out.duty {
+            assert!(d.is_finite() && (-1.0..=1.0).contains(&d));
+        }
+        for f in out.tx.iter() {
+            if let Ok(Message::HolePose(h)) = Message::decode(f) {
+                self.last_hole = Some(h);
+            }
+        }
+        self.wrist.step(&out);
+        self.k += 1;
+        self.last = out.clone();
+        out
+    }
+    /// One tick with the wrist held where it is (no integration).
+    fn tick_held(&mut self) -> TickOutput {
+        let rx = self.frames();
+        let out = self.agent.tick(&TickInput {
+            now_us: u64::from(self.k) * 1000,
+            counts: self.wrist.counts(),
+            rx: &rx,
+        });
+        self.k += 1;
+        out
+    }
+    fn command(&mut self, c: Command) {
+        self.extra.push(
+            Message::SupervisorCommand(SupervisorCommand {
+                header: Header {
+                    tick: self.k,
+                    alive: 0,
+                },
+                command: c,
+            })
+            .encode()
+            .unwrap(),
+        );
+    }
+    fn run(&mut self, n: u32) {
+        for _ in 0..n {
+            self.tick();
+        }
+    }
+    fn run_until(&mut self, n: u32, pred: impl Fn(&Cell) -> bool) -> Option<u32> {
+        for i in 0..n {
+            self.tick();
+            if pred(self) {
+                return Some(i + 1);
+            }
+        }
+        None
+    }
+}
+
+fn statics(r: &Matrix3<f64>, tau: &Vector3<f64>) -> Vector3<f64> {
+    js(r).transpose().try_inverse().unwrap() * tau
+}
+
+const TILT: [f64; 3] = [0.08, -0.05, 0.03];
+
+#[test]
+fn zero_error_gives_gravity_compensation_only() {
+    let mut c = Cell::new(CpuConfig::default(), TILT);
+    c.run(3);
+    c.command(Command::Arm);
+    let out = c.tick_held();
+    assert_eq!(c.agent.state(), AgentState::Ready);
+    let fa = statics(&c.wrist.r, &(-gravity_torque(&c.wrist.r)));
+    for i in 0..3 {
+        let want = fa[i] / PEAK;
+        assert!(
+            (out.duty[i] as f64 - want).abs() < 1e-6,
+            "actuator {i}: {} vs {want}",
+            out.duty[i]
+        );
+    }
+    assert!(fa.norm() > 0.1, "the case must have a gravity torque");
+}
+
+#[test]
+fn a_held_orientation_error_gives_the_stiffness_through_the_jacobian() {
+    let mut cfg = CpuConfig::default();
+    cfg.gains.pid.ki = [0.0; 3];
+    let mut c = Cell::new(cfg, TILT);
+    c.run(3);
+    c.command(Command::Arm);
+    c.tick_held();
+    let r0 = c.wrist.r;
+    // Rotate by 0.01 rad about a fixed-frame axis, slowly, then hold still.
+    let phi = Vector3::new(0.006, -0.008, 0.0);
+    let mut out = TickOutput::disabled();
+    for k in 0..400 {
+        let s = (k as f64 / 100.0).min(1.0);
+        c.wrist.r = Rotation3::new(phi * s).into_inner() * r0;
+        out = c.tick_held();
+    }
+    // Gross gains are isotropic (500 N·m/rad): τ = −K φ, plus gravity compensation.
+    let tau = -phi * 500.0 - gravity_torque(&c.wrist.r);
+    let fa = statics(&c.wrist.r, &tau);
+    for i in 0..3 {
+        let want = fa[i] / PEAK;
+        assert!(
+            (out.duty[i] as f64 - want).abs() < 2e-3 * want.abs().max(1e-3),
+            "actuator {i}: {} vs {want}",
+            out.duty[i]
+        );
+    }
+}
+
+#[test]
+fn aligns_the_hole_axis_and_reports_the_mouth() {
+    let mut c = Cell::new(CpuConfig::default(), TILT);
+    c.run(3);
+    c.command(Command::Arm);
+    c.run(2);
+    c.command(Command::Start);
+    let t = c.run_until(5000, |c| c.last_hole.is_some_and(|h| h.aligned));
+    assert!(
+        t.is_some(),
+        "never aligned; state {:?} fault {:?}",
+        c.agent.state(),
+        c.agent.fault()
+    );
+    let axis = c.wrist.axis();
+    assert!((axis - Vector3::z()).norm() < 1.2e-3, "true axis {axis:?}");
+    let h = c.last_hole.unwrap();
+    assert!((Vector3::new(h.axis[0], h.axis[1], h.axis[2]).cast::<f64>() - axis).norm() < 1e-4);
+    assert_eq!(h.mouth, [0.0; 3]);
+    assert_eq!(h.state, AgentState::GrossMotion);
+    // ~0.1 rad at ≤ 0.2 rad/s and 1 rad/s²: well under a second.
+    assert!(t.unwrap() < 1500, "{t:?}");
+}
+
+#[test]
+fn fine_motion_is_compliant_in_pitch_and_yaw_and_free_in_roll() {
+    let mut cfg = CpuConfig::default();
+    cfg.gains.pid.ki = [0.0; 3];
+    let mut c = Cell::new(cfg, [0.0; 3]);
+    c.run(3);
+    c.command(Command::Arm);
+    c.run(2);
+    c.command(Command::Start);
+    c.run_until(3000, |c| c.last_hole.is_some_and(|h| h.aligned))
+        .unwrap();
+    c.peer_state = AgentState::FineMotion;
+    c.peer_distance = -0.002;
+    c.run(3);
+    assert_eq!(c.agent.state(), AgentState::FineMotion);
+    assert_eq!(c.agent.activation(), 1.0);
+    let r0 = c.agent.setpoint().cast::<f64>();
+    for (phi, k) in [
+        (Vector3::new(0.01, 0.0, 0.0), 30.0),
+        (Vector3::new(0.0, 0.0, 0.01), 0.0),
+    ] {
+        let mut out = TickOutput::disabled();
+        for n in 0..400 {
+            let s = (n as f64 / 100.0).min(1.0);
+            c.wrist.r = Rotation3::new(phi * s).into_inner() * r0;
+            out = c.tick_held();
+        }
+        let tau = -phi * k - gravity_torque(&c.wrist.r);
+        let fa = statics(&c.wrist.r, &tau);
+        for i in 0..3 {
+            let want = fa[i] / PEAK;
+            assert!(
+                (out.duty[i] as f64 - want).abs() < 1e-3 * want.abs().max(1e-3),
+                "k={k} actuator {i}: {} vs {want}",
+                out.duty[i]
+            );
+        }
+    }
+}
+
+#[test]
+fn follows_the_translator_to_inserted_and_holds_on_its_fault() {
+    let mut c = Cell::new(CpuConfig::default(), TILT);
+    c.run(3);
+    c.command(Command::Arm);
+    c.run(2);
+    c.command(Command::Start);
+    c.run_until(3000, |c| c.last_hole.is_some_and(|h| h.aligned))
+        .unwrap();
+    c.peer_state = AgentState::FineMotion;
+    c.peer_distance = 0.0;
+    c.run(2);
+    assert_eq!(c.agent.state(), AgentState::FineMotion);
+    c.peer_state = AgentState::Inserted;
+    c.run(2);
+    assert_eq!(c.agent.state(), AgentState::Inserted);
+    assert_eq!(c.agent.phase(), Phase::Seated);
+    c.peer_state = AgentState::Fault;
+    c.run(2);
+    assert_eq!(c.agent.state(), AgentState::Ready);
+    assert!(c.last.enable);
+}
+
+#[test]
+fn peer_silence_in_motion_trips() {
+    let mut c = Cell::new(CpuConfig::default(), TILT);
+    c.run(3);
+    c.command(Command::Arm);
+    c.run(2);
+    c.command(Command::Start);
+    c.run(50);
+    c.peer_silent = true;
+    c.run_until(100, |c| c.agent.state() == AgentState::Fault)
+        .unwrap();
+    assert_eq!(c.agent.fault(), FaultReason::PeerSilent);
+    assert!(!c.last.enable);
+}
+
+#[test]
+fn orientation_outside_the_workspace_is_a_fault() {
+    // 35° about z: slides inside their stroke, orientation outside the 30° ball.
+    let mut c = Cell::new(CpuConfig::default(), [0.0, 0.0, 35f64.to_radians()]);
+    c.run(2);
+    assert_eq!(c.agent.state(), AgentState::Fault);
+    assert_eq!(c.agent.fault(), FaultReason::Unreachable);
+    // 40° about x: slide 2 beyond its 0.21 m stroke.
+    let mut c = Cell::new(CpuConfig::default(), [40f64.to_radians(), 0.0, 0.0]);
+    c.run(2);
+    assert_eq!(c.agent.fault(), FaultReason::StrokeLimit);
+}
+
+#[test]
+fn velocity_limit_is_a_fault() {
+    let mut c = Cell::new(CpuConfig::default(), TILT);
+    c.run(3);
+    c.command(Command::Arm);
+    c.run(2);
+    c.wrist.w = Vector3::new(0.0, 1.5, 0.0);
+    c.run_until(20, |c| c.agent.state() == AgentState::Fault)
+        .unwrap();
+    assert_eq!(c.agent.fault(), FaultReason::VelocityLimit);
+}
+
+#[test]
+fn invalid_configuration_is_a_bad_parameter_fault() {
+    let mut cfg = CpuConfig::default();
+    cfg.peg_axis = [0.0; 3];
+    let c = Cell::new(cfg, TILT);
+    assert_eq!(c.agent.fault(), FaultReason::BadParameter);
+}
