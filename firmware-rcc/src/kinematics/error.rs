@@ -25,7 +25,10 @@ impl fmt::Display for KinError {
         match self {
             KinError::NonFinite => write!(f, "non-finite input"),
             KinError::OutsideWorkspace => {
-                write!(f, "outside the workspace (rho >= rho_max or p_z <= 0)")
+                write!(
+                    f,
+                    "outside the workspace (rho >= rho_max, p_z <= 0 or a limb leaning outward)"
+                )
             }
             KinError::StrokeLimit { leg } => write!(f, "limb {} outside its stroke", leg + 1),
             KinError::JointLimit { leg } => {

@@ -3,6 +3,7 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 mod kin;
+mod map;
 
 #[derive(Parser)]
 #[command(
@@ -20,11 +21,15 @@ enum Cmd {
     /// Query the machines' kinematic models (prints one JSON object).
     #[command(subcommand)]
     Kin(kin::KinCmd),
+    /// Draw a workspace/singularity map of a machine (PNG and SVG).
+    #[command(subcommand)]
+    Map(map::MapCmd),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Cmd::Kin(k) => kin::run(k),
+        Cmd::Map(m) => map::run(m),
     }
 }
