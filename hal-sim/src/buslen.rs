@@ -85,9 +85,109 @@ pub fn fd_frame_time_ns(len: usize, stuffing: bool, rates: BitRates) -> u64 {
     ns(nominal, rates.nominal_bps) + ns(data, rates.data_bps)
 }
 
+/// DLC code of a valid CAN FD length.
+fn fd_dlc(len: usize) -> u32 {
+    match len {
+        0..=8 => len as u32,
+        9..=12 => 9,
+        13..=16 => 10,
+        17..=20 => 11,
+        21..=24 => 12,
+        25..=32 => 13,
+        33..=48 => 14,
+        _ => 15,
+    }
+}
+
+/// Bits of one actual CAN FD frame (11-bit ID, bit-rate switch) with its exact dynamic stuff
+/// bits: SOF through the data field are stuffed as transmitted (a complementary bit after five
+/// equal ones); the CRC field's fixed stuff bits, ACK, EOF and IFS are as in `can/length.h`.
+/// Returns (bits at the nominal rate, bits at the data rate).
+pub fn fd_frame_bits_exact(id: u16, data: &[u8]) -> (u32, u32) {
+    let mut bits: Vec<bool> = Vec::with_capacity(22 + 8 * data.len());
+    bits.push(false); // SOF
+    for i in (0..11).rev() {
+        bits.push((id >> i) & 1 == 1);
+    }
+    bits.extend([false, false, true, false, true]); // RRS, IDE, FDF, res, BRS
+    bits.push(false); // ESI
+    let dlc = fd_dlc(data.len());
+    for i in (0..4).rev() {
+        bits.push((dlc >> i) & 1 == 1);
+    }
+    for b in data {
+        for i in (0..8).rev() {
+            bits.push((b >> i) & 1 == 1);
+        }
+    }
+    let (mut run, mut last) = (0u32, None);
+    let (mut stuff_arb, mut stuff_data) = (0u32, 0u32);
+    for (i, &b) in bits.iter().enumerate() {
+        if Some(b) == last {
+            run += 1;
+        } else {
+            run = 1;
+            last = Some(b);
+        }
+        if run == 5 {
+            if i < CANFD_ARBITRATION_BITS as usize {
+                stuff_arb += 1;
+            } else {
+                stuff_data += 1;
+            }
+            // The stuff bit is the complement and starts a new run.
+            last = Some(!b);
+            run = 1;
+        }
+    }
+    let crc = if data.len() <= 16 {
+        CANFD_CRC17_FIELD_BITS
+    } else {
+        CANFD_CRC21_FIELD_BITS
+    };
+    let nominal = CANFD_ARBITRATION_BITS + stuff_arb + CANFD_FOOTER_BITS + INTERMISSION_BITS;
+    let data_phase = (bits.len() as u32 - CANFD_ARBITRATION_BITS) + stuff_data + crc;
+    (nominal, data_phase)
+}
+
+/// Time one actual CAN FD frame occupies the bus, with its exact stuff bits \[ns\].
+pub fn fd_frame_time_exact_ns(id: u16, data: &[u8], rates: BitRates) -> u64 {
+    let (nominal, data_bits) = fd_frame_bits_exact(id, data);
+    let ns =
+        |bits: u32, bps: u32| (u64::from(bits) * 1_000_000_000).div_ceil(u64::from(bps.max(1)));
+    ns(nominal, rates.nominal_bps) + ns(data_bits, rates.data_bps)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn exact_stuffing_lies_between_none_and_the_worst_case() {
+        for &len in &protocol::frame::FD_LENGTHS {
+            for pattern in [0x00u8, 0xFF, 0x55, 0x0F, 0x3C] {
+                let data = vec![pattern; len];
+                let (n, d) = fd_frame_bits_exact(0x123, &data);
+                assert!(n + d >= fd_frame_bits(len, false), "{len} {pattern:#x}");
+                assert!(n + d <= fd_frame_bits(len, true), "{len} {pattern:#x}");
+            }
+        }
+    }
+
+    #[test]
+    fn exact_stuffing_counts_hand_worked_cases() {
+        // ID 0x000: SOF + 11 zeros + RRS + IDE = 14 zeros, then FDF = 1: on the wire
+        // 00000 1 00000 1 0000 1 — two stuff bits in the arbitration phase.
+        let (n, _) = fd_frame_bits_exact(0x000, &[]);
+        assert_eq!(
+            n,
+            CANFD_ARBITRATION_BITS + 2 + CANFD_FOOTER_BITS + INTERMISSION_BITS
+        );
+        // Alternating data never stuffs: 0x55 bytes add exactly 8 bits each.
+        let (_, d0) = fd_frame_bits_exact(0x2AA, &[0x55; 8]);
+        let (_, d1) = fd_frame_bits_exact(0x2AA, &[0x55; 12]);
+        assert_eq!(d1 - d0, 32, "{d0} {d1}");
+    }
 
     // Reference values from shared/spec/platform-notes.md (Linux can/length.h arithmetic).
     #[test]

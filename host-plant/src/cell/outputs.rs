@@ -49,8 +49,9 @@ pub fn summary_text(r: &RunResult) -> String {
     }
     let _ = writeln!(
         s,
-        "bus load:           {:.1} % mean, {:.1} % busiest tick ({:.1} frames/tick; CAN FD 1/5 Mbit/s, worst-case stuffing)",
+        "bus load:           {:.1} % mean ({:.1} % with worst-case stuffing), {:.1} % busiest tick, {:.1} frames/tick (CAN FD 1/5 Mbit/s)",
         r.bus.mean * 100.0,
+        r.bus.mean_worst_case * 100.0,
         r.bus.peak_tick * 100.0,
         r.bus.frames_per_tick
     );
@@ -82,6 +83,7 @@ pub fn summary_json(r: &RunResult) -> serde_json::Value {
         "late_commands": { "rcc": r.late[0], "cpu": r.late[1] },
         "silent_agent": r.silent.map(|(n, t)| serde_json::json!({"agent": node_name(n), "tick": t})),
         "bus_load_mean": r.bus.mean,
+        "bus_load_mean_worst_case_stuffing": r.bus.mean_worst_case,
         "bus_load_peak_tick": r.bus.peak_tick,
         "frames": r.bus.frames,
         "ticks": r.ticks_run,

@@ -5,7 +5,7 @@
 use super::digest::Fnv64;
 use super::plant_model::{DriveCmd, PlantSample};
 use super::timeline::AgentView;
-use hal_sim::buslen::{BitRates, fd_frame_time_ns};
+use hal_sim::buslen::{BitRates, fd_frame_time_exact_ns, fd_frame_time_ns};
 use protocol::{Frame, Message, Node};
 
 /// One frame of the bus log.
@@ -167,22 +167,27 @@ impl Recorder {
         h.finish()
     }
 
-    /// Bus load: the time the logged frames occupy a CAN FD 1/5 Mbit/s bus (worst-case
-    /// stuffing), as a fraction of the run's duration, on average and in the busiest tick.
+    /// Bus load: the time the logged frames occupy a CAN FD 1/5 Mbit/s bus, as a fraction of
+    /// the run's duration, on average and in the busiest tick. Each frame's bits are its own
+    /// (exact dynamic stuffing of its ID and payload, `can/length.h` fields otherwise); the
+    /// worst-case-stuffing figure is the bound for any payload of the same lengths.
     pub fn bus_load(&self, period_us: u32) -> BusLoad {
         let n_ticks = self.ticks.len().max(1) as u64;
         let period_ns = u64::from(period_us) * 1000;
-        let mut total = 0u64;
+        let (mut total, mut worst) = (0u64, 0u64);
         let mut per_tick: std::collections::BTreeMap<u32, u64> = Default::default();
         for f in &self.frames {
-            let t = fd_frame_time_ns(f.frame.data().len(), true, BitRates::CELL);
+            let t = fd_frame_time_exact_ns(f.frame.id(), f.frame.data(), BitRates::CELL);
             total += t;
+            worst += fd_frame_time_ns(f.frame.data().len(), true, BitRates::CELL);
             *per_tick.entry(f.tick).or_default() += t;
         }
         let peak = per_tick.values().copied().max().unwrap_or(0);
+        let span = (n_ticks * period_ns) as f64;
         BusLoad {
             frames: self.frames.len() as u64,
-            mean: total as f64 / (n_ticks * period_ns) as f64,
+            mean: total as f64 / span,
+            mean_worst_case: worst as f64 / span,
             peak_tick: peak as f64 / period_ns as f64,
             frames_per_tick: self.frames.len() as f64 / n_ticks as f64,
         }
@@ -193,8 +198,10 @@ impl Recorder {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BusLoad {
     pub frames: u64,
-    /// Mean fraction of bus time used.
+    /// Mean fraction of bus time used (the frames' own bits).
     pub mean: f64,
+    /// The same with worst-case stuffing of every frame.
+    pub mean_worst_case: f64,
     /// Fraction of the busiest tick's period used.
     pub peak_tick: f64,
     pub frames_per_tick: f64,

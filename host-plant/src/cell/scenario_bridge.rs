@@ -10,6 +10,11 @@ use firmware_cpu::CpuConfig;
 use firmware_rcc::RccConfig;
 use protocol::{ActivationKind, Header, ScenarioParams};
 
+/// Telemetry every this many ticks in the HIL.
+pub const TELEMETRY_EVERY: u16 = 20;
+/// Status and heartbeat every this many ticks in the HIL (status also on every change).
+pub const STATUS_EVERY: u16 = 50;
+
 /// The scenario's `ScenarioParams` frame (sent by the supervisor before `Arm`).
 pub fn scenario_params(sc: &Scenario) -> Result<ScenarioParams, CellError> {
     let c = &sc.control;
@@ -71,6 +76,14 @@ pub fn agent_configs(sc: &Scenario, params: &ScenarioParams) -> (RccConfig, CpuC
         task.insertion_depth_m = params.insertion_depth_m;
         sup.watchdog_ticks = params.watchdog_ticks;
         sup.period_us = sc.run.period_us;
+        // The control loop (sensor + actuator frames) and the cooperation frames run at 1 kHz
+        // and take ~45 % of a 1/5 Mbit/s CAN FD bus; the rest is rationed so the bus stays under
+        // half load: telemetry at 50 Hz (monitoring only: the figures come from the plant),
+        // status and heartbeat at 20 Hz (status is also sent on every state change, and peer
+        // liveness is watched on the 1 kHz cooperation frames).
+        sup.telemetry_every = TELEMETRY_EVERY;
+        sup.status_every = STATUS_EVERY;
+        sup.heartbeat_every = STATUS_EVERY;
     }
     let g = &sc.control.gains;
     set_all(&mut rcc.gains.pid.kp, g.rcc_kp_n_per_m);

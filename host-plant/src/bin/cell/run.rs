@@ -44,6 +44,10 @@ pub struct RunArgs {
     /// No progress output.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Print the scenario (the reference one if none given) as TOML and exit: a starting point
+    /// for your own.
+    #[arg(long)]
+    pub print_scenario: bool,
 }
 
 #[derive(Args)]
@@ -108,6 +112,10 @@ pub fn run(a: RunArgs) -> ExitCode {
         Ok(s) => s,
         Err(e) => return fail(e),
     };
+    if a.print_scenario {
+        print!("{}", sc.to_toml_string());
+        return ExitCode::SUCCESS;
+    }
     let max = a
         .max_ticks
         .or_else(|| scenario_bridge::max_ticks(&sc).ok())
