@@ -1,6 +1,6 @@
 //! The control law, written once for both agents and any 3-DOF task (paper Eq. 19 and Fig. 8):
 //!
-//!   τ = g(q) + Jᵀ F,   F = −[K_P(f) e + K_D(f) ė + K_I(f) ∫e] + F_ff
+//!   τ = g(q) + Jᵀ F,   F = −[K_P(f) e + K_D(f) ė + ∫K_I(f) e dt] + F_ff
 //!
 //! e = x − x_d and ė in the task frame, Jᵀ the map from a task-frame wrench to actuator forces
 //! (for a parallel machine with J: q̇ → ẋ this is Jᵀ; the agents build it from their
@@ -72,10 +72,13 @@ pub struct LawInput {
     pub saturated: [i8; 3],
 }
 
-/// The law's state: the error integral.
+/// The law's state: the integral term, stored as a force (N or N·m) rather than as ∫e, so
+/// that blending K_I toward an impedance mode without integral action changes how fast it
+/// integrates, not what it has learned: the gravity-model correction found in gross motion
+/// stays as a constant bias in fine motion instead of dropping out at the switch.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Law {
-    /// ∫e dt per task axis.
+    /// ∫K_I(f) e dt per task axis \[N or N·m\].
     pub integral: Vector3<f32>,
 }
 
@@ -85,9 +88,9 @@ impl Law {
         self.integral = Vector3::zeros();
     }
 
-    /// The task-frame wrench F = −[K_P e + K_D ė + K_I ∫e] + F_ff for this tick, integrating e
-    /// over `dt` first (with the anti-windup rules). Non-finite inputs leave the integral
-    /// untouched; the caller rejects a non-finite result.
+    /// The task-frame wrench F = −[K_P e + K_D ė + ∫K_I e] + F_ff for this tick, integrating
+    /// first (with the anti-windup rules). Non-finite inputs leave the integral untouched; the
+    /// caller rejects a non-finite result.
     pub fn wrench(&mut self, g: &LawGains, input: &LawInput, dt: f32) -> Vector3<f32> {
         let (kp, ki, kd) = g.at(input.f);
         let mut out = Vector3::zeros();
@@ -95,24 +98,16 @@ impl Law {
             let e = input.e[i];
             let ed = input.e_dot[i];
             let lim = g.integral_limit[i];
-            if ki[i] > 0.0 && e.is_finite() && !input.freeze_integral {
-                let step = e * dt;
-                // The integral term −K_I ∫e pushes along −sign(∫e); skip a step that would grow
-                // it toward an actuator that is already saturated that way.
+            let step = ki[i] * e * dt;
+            if step.is_finite() && step != 0.0 && !input.freeze_integral {
+                // The integral term −∫K_I e pushes along −sign(step); skip a step that would
+                // push further into an actuator that is already saturated that way.
                 let pushes = if step > 0.0 { -1 } else { 1 };
-                if input.saturated[i] != pushes || step == 0.0 {
-                    let cand = self.integral[i] + step;
-                    // Clamp so that |K_I ∫e| ≤ limit.
-                    let bound = lim / ki[i];
-                    self.integral[i] = crate::clampf(cand, -bound, bound);
+                if input.saturated[i] != pushes {
+                    self.integral[i] = crate::clampf(self.integral[i] + step, -lim, lim);
                 }
             }
-            let integral_term = if ki[i] > 0.0 {
-                crate::clampf(ki[i] * self.integral[i], -lim, lim)
-            } else {
-                0.0
-            };
-            out[i] = -(kp[i] * e + kd[i] * ed + integral_term) + input.feedforward[i];
+            out[i] = -(kp[i] * e + kd[i] * ed + self.integral[i]) + input.feedforward[i];
         }
         out
     }

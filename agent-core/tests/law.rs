@@ -130,6 +130,23 @@ fn frozen_or_saturated_integrator_does_not_grow() {
 }
 
 #[test]
+fn learned_integral_force_survives_the_switch_to_impedance() {
+    // Gross motion learns 2 N of bias on x; at f = 1 (K_I = 0) it stays as a constant force
+    // instead of vanishing (a step in force at the switch).
+    let g = gains();
+    let mut law = Law::default();
+    // 40 ticks × K_I e dt = 40 × 10 · 0.5 · 0.01 = 2 N.
+    for _ in 0..40 {
+        law.wrench(&g, &input([0.5, 0.0, 0.0], [0.0; 3], 0.0), 0.01);
+    }
+    let learned = law.integral.x;
+    assert!((learned - 2.0).abs() < 1e-3, "{learned}");
+    let w = law.wrench(&g, &input([0.0; 3], [0.0; 3], 1.0), 0.01);
+    assert!((w.x + learned).abs() < 1e-6);
+    assert_eq!(law.integral.x, learned);
+}
+
+#[test]
 fn impedance_mode_has_no_integral_where_ki_is_zero() {
     let mut law = Law::default();
     for _ in 0..100 {

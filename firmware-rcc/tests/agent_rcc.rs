@@ -719,3 +719,26 @@ fn frames_sent_every_tick_are_well_formed() {
     assert_eq!(peg, 100);
     assert!((10..=12).contains(&status), "{status}");
 }
+
+#[test]
+fn a_gravity_model_error_learned_in_gross_motion_is_kept_in_fine_motion() {
+    // The agent believes 2 kg; the plant carries 3 kg: ≈ 9.8 N of model error, which the z
+    // integrator learns in gross motion. At the (step) switch K_I drops to 0 but the learned
+    // force stays, so the compliant z axis (1000 N/m) does not sag by ~10 mm.
+    let mut cfg = RccConfig::default();
+    cfg.moving_mass_kg = 2.0;
+    let mut c = Cell::armed(cfg, HOME);
+    c.command(Command::Start);
+    c.run_until(20_000, |c| c.agent.state() == AgentState::FineMotion)
+        .unwrap();
+    let sp = c.agent.setpoint();
+    let tip = c.plant.tip_w();
+    // Tracking error along z at the switch, then 50 ms later: both well under the 9.8 mm a lost
+    // bias would cause.
+    assert!((tip.z - sp.z as f64).abs() < 1e-3, "{} vs {}", tip.z, sp.z);
+    c.run(50);
+    let sp = c.agent.setpoint();
+    assert!((c.plant.tip_w().z - sp.z as f64).abs() < 2e-3);
+    c.run_until(20_000, |c| c.agent.state() == AgentState::Inserted)
+        .unwrap();
+}
