@@ -12,15 +12,17 @@
 //!   ψ₀ = atan2(β, α) from that first harmonic of δ, then three Newton steps on δ′(ψ) = 0 with the
 //!   exact r′, r″, z′, z″ (and the fillet's curvature). One contact per pair.
 //! - Planes ⟂ the axis (top face, bottom, peg tip face) are flat against a near-coaxial circle, so a
-//!   deepest point is ill-conditioned; δ(ψ) = δ₀ + A cos ψ + B sin ψ is exact there, and the
-//!   penalty is distributed along the circle (k/2π per radian) and integrated in closed form over
-//!   the arc where δ > 0 and the circle lies on the face (the radial window from the first harmonic
-//!   of r²). The contact point is the force centroid.
+//!   deepest point is ill-conditioned (it jumps around the circle). δ(ψ) = δ₀ + A cos ψ + B sin ψ
+//!   is exact there; it is integrated in closed form over the arc where δ > 0 and the circle lies
+//!   on the face (the radial window from the first harmonic of r²), and the contact acts at the
+//!   centroid of that penetration distribution with the penalty of the deepest point (k·δ_max: a
+//!   sliver of an edge crossing a face is as stiff as a point contact, a flat seat is not softer
+//!   than one).
 //!
 //! Filters: penetration deeper than [`MAX_DEPTH`] is not a contact with that primitive (the point
 //! lies deep inside the other solid and belongs to a nearer face); two contacts of one probe at the
 //! same place on adjacent primitives of a convex edge keep the shallower (the true signed
-//! distance); an edge–edge crossing seen by both parts' probes is counted once.
+//! distance); an edge–edge crossing seen by both parts' probes is counted once (the deeper view).
 use super::profile::{Primitive, Probe, Profile, Shape, Surface};
 use nalgebra::{Isometry3, Point3, Vector3};
 use std::f64::consts::PI;
@@ -367,13 +369,14 @@ fn plane(ci: &Circle, sweep: f64, z0: f64, sigma: f64, r_lo: f64, r_hi: f64) -> 
     let centroid = ci.c + (ci.e1 * ic + ci.e2 * is) * (ci.rho / i0);
     let mean = i0 / len;
     let point = centroid - normal * (sweep - 0.5 * mean);
+    let _ = i2;
     Some(Raw {
         depth: dmax,
         point,
         normal,
-        elastic: i0 / (2.0 * PI),
-        energy: 0.5 * i2 / (2.0 * PI),
-        damp_weight: len / (2.0 * PI),
+        elastic: dmax,
+        energy: 0.5 * dmax * dmax,
+        damp_weight: 1.0,
         distributed: true,
         psi: is.atan2(ic),
     })
@@ -500,16 +503,23 @@ fn dedup(out: &mut ContactSet) {
     for i in 0..n {
         for j in (i + 1)..n {
             let (a, b) = (&out.items[i], &out.items[j]);
-            let same = if a.peg_probe == b.peg_probe {
-                a.probe == b.probe
+            if a.peg_probe == b.peg_probe {
+                // one probe on two faces of a convex edge: the nearer face is the signed distance
+                let same = a.probe == b.probe
                     && a.surface != Surface::HoleBottom
                     && b.surface != Surface::HoleBottom
-                    && wrap(a.psi - b.psi).abs() < SAME_PLACE_RAD
-            } else {
-                (a.point - b.point).norm() < SAME_PLACE_M
-            };
-            if same {
-                if a.depth <= b.depth {
+                    && wrap(a.psi - b.psi).abs() < SAME_PLACE_RAD;
+                if same {
+                    if a.depth <= b.depth {
+                        keep[j] = false;
+                    } else {
+                        keep[i] = false;
+                    }
+                }
+            } else if (a.point - b.point).norm() < SAME_PLACE_M {
+                // an edge–edge crossing seen from both parts: count the overlap once, by the
+                // deeper view (the shallower one can be a sliver of a distributed face contact)
+                if a.depth >= b.depth {
                     keep[j] = false;
                 } else {
                     keep[i] = false;
