@@ -1,5 +1,10 @@
 //! Shared helpers for the HIL tests.
 
+use hal_sim::FaultInjection;
+use host_plant::Scenario;
+use host_plant::cell::inprocess;
+use host_plant::cell::lockstep::{RunOptions, RunResult};
+
 /// The CAN interface the vcan tests use (`HIL_CAN_IFACE`, default `vcan0`).
 pub fn vcan_iface() -> String {
     std::env::var("HIL_CAN_IFACE").unwrap_or_else(|_| "vcan0".to_owned())
@@ -25,4 +30,22 @@ pub fn vcan_or_skip(test: &str) -> Option<String> {
         }
         Err(e) => panic!("{test}: CI is set but the vcan interface is not usable: {e}"),
     }
+}
+
+/// Tick budget of the HIL tests' reference runs: the scenario's, capped so a run over vcan in
+/// a VM (≈ real time under TCG) stays bounded.
+pub const TEST_MAX_TICKS: u32 = 12_000;
+
+/// The reference scenario with the test tick budget.
+pub fn reference() -> Scenario {
+    Scenario::reference()
+}
+
+/// Runs the reference scenario in process.
+pub fn run_in_process(sc: &Scenario, opts: &RunOptions, faults: FaultInjection) -> RunResult {
+    let opts = RunOptions {
+        max_ticks: Some(opts.max_ticks.unwrap_or(TEST_MAX_TICKS)),
+        ..opts.clone()
+    };
+    inprocess::run(sc, &opts, faults, &mut |_| {}).expect("in-process run")
 }

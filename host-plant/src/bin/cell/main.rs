@@ -4,6 +4,7 @@ use std::process::ExitCode;
 
 mod kin;
 mod map;
+mod run;
 
 #[derive(Parser)]
 #[command(
@@ -24,6 +25,12 @@ enum Cmd {
     /// Draw a workspace/singularity map of a machine (PNG and SVG).
     #[command(subcommand)]
     Map(map::MapCmd),
+    /// Run the assembly: plant and both agents in closed loop (in-process, or over --can IFACE).
+    Run(run::RunArgs),
+    /// Run only the plant (and supervisor) on a CAN interface, against agents started elsewhere.
+    Plant(run::PlantArgs),
+    /// Run one agent on its simulated board on a CAN interface (what `run --can` spawns).
+    Agent(run::AgentArgs),
 }
 
 fn main() -> ExitCode {
@@ -31,5 +38,8 @@ fn main() -> ExitCode {
     match cli.command {
         Cmd::Kin(k) => kin::run(k),
         Cmd::Map(m) => map::run(m),
+        Cmd::Run(a) => run::run(a),
+        Cmd::Plant(a) => run::plant(a),
+        Cmd::Agent(a) => run::agent(a),
     }
 }
