@@ -1,8 +1,9 @@
 //! The plant: both machines, the six drives and the contact, advanced in whole control ticks.
 //!
-//! Integration: semi-implicit (symplectic) Euler — velocities from the forces at the start of the
-//! sub-step, then positions from the new velocities; the orientation by the exact exponential
-//! R ← exp([ω dt]) R. Fixed sub-steps per tick, chosen per tick from the contact proximity (a
+//! Integration: velocity Verlet (kick–drift–kick) with one force evaluation per sub-step (the
+//! accelerations of the end of a sub-step start the next); the orientation by the exact
+//! exponential R ← exp([ω dt]) R. Second order: the energy error of free motion is O(dt²)
+//! (tests/energy.rs). Fixed sub-steps per tick, chosen per tick from the contact proximity (a
 //! deterministic function of the state): `free_substeps` while the peg's lowest point is above the
 //! hole's top face by more than the margin (+ two ticks of travel), else the contact step.
 //!
@@ -23,7 +24,7 @@ use crate::contact::{
 };
 use crate::cpu_dynamics::CpuModel;
 use crate::digest::Digest;
-use crate::drive::{CurrentStep, DriveParams, DriveState, Encoder, end_stop_energy};
+use crate::drive::{CurrentStep, DriveParams, DriveState, Encoder, end_stop, end_stop_energy};
 use crate::energy::Energy;
 use crate::rcc_dynamics::RccModel;
 use crate::scenario::{Scenario, ScenarioError};
@@ -144,6 +145,8 @@ pub struct Plant {
     v: Vector3<f64>,
     q: UnitQuaternion<f64>,
     w: Vector3<f64>,
+    acc: Vector3<f64>,
+    alpha: Vector3<f64>,
     drives: [DriveState; 6],
     friction: FrictionState,
     tick: u32,
@@ -261,6 +264,8 @@ impl Plant {
             v: Vector3::zeros(),
             q,
             w: Vector3::zeros(),
+            acc: Vector3::zeros(),
+            alpha: Vector3::zeros(),
             drives: [DriveState::default(); 6],
             friction: FrictionState::default(),
             tick: 0,
@@ -271,6 +276,7 @@ impl Plant {
             thrust: [0.0; 6],
             substeps: 0,
         };
+        plant.prime_accelerations();
         plant.update_contact_observation();
         Ok(plant)
     }
@@ -338,6 +344,7 @@ impl Plant {
         self.v = v;
         self.q = q;
         self.w = w;
+        self.prime_accelerations();
         self.update_contact_observation();
     }
 
@@ -370,6 +377,21 @@ impl Plant {
         (self.world.peg_pose(&self.p), self.world.hole_pose(&self.q))
     }
 
+    /// A stroke end stop is within the margin (+ two ticks of travel): use the fine step.
+    fn near_stop(&self) -> bool {
+        let travel = 2.0 * f64::from(self.period_us) * 1e-6;
+        let rl = self.rcc.legs(&self.p);
+        let cl = self.cpu.legs(&self.q);
+        let near = |d: &DriveParams, q: f64, v: f64| {
+            let m = self.margin + travel * v.abs();
+            q < d.stroke[0] + m || q > d.stroke[1] - m
+        };
+        (0..3).any(|i| {
+            near(&self.rcc_drive, rl[i].d, rl[i].u.dot(&self.v))
+                || near(&self.cpu_drive, cl[i].a, cl[i].j.dot(&self.w))
+        })
+    }
+
     fn near_contact(&self) -> bool {
         let (peg, hole) = self.part_poses();
         let pih = hole.inverse() * peg;
@@ -388,7 +410,7 @@ impl Plant {
             self.drives[3 + i].command(&self.cpu_drive, cmd.cpu[i], cmd.cpu_enable);
         }
         let contact = self.contact_enabled && self.near_contact();
-        let n = if contact {
+        let n = if contact || self.near_stop() {
             self.contact_substeps
         } else {
             self.free_substeps
@@ -421,6 +443,13 @@ impl Plant {
     }
 
     fn substep(&mut self, dt: f64, cs_r: &CurrentStep, cs_c: &CurrentStep, contact: bool) {
+        // velocity Verlet (kick–drift–kick), forces evaluated once per sub-step at the new
+        // positions with the half-step velocities
+        self.v += self.acc * (0.5 * dt);
+        self.w += self.alpha * (0.5 * dt);
+        self.p += self.v * dt;
+        self.q = UnitQuaternion::from_scaled_axis(self.w * dt) * self.q;
+        self.q.renormalize_fast();
         let rl = self.rcc.legs(&self.p);
         let cl = self.cpu.legs(&self.q);
         let mut rhs = self.rcc.passive_forces(&rl, &self.v, &self.g_rcc);
@@ -459,11 +488,37 @@ impl Plant {
             .cholesky()
             .map(|c| c.solve(&rhs_c))
             .unwrap_or_else(Vector3::zeros);
-        self.v += acc * dt;
-        self.p += self.v * dt;
-        self.w += alpha * dt;
-        self.q = UnitQuaternion::from_scaled_axis(self.w * dt) * self.q;
-        self.q.renormalize_fast();
+        // second half kick; the accelerations are reused for the next sub-step's first half kick
+        self.v += acc * (0.5 * dt);
+        self.w += alpha * (0.5 * dt);
+        self.acc = acc;
+        self.alpha = alpha;
+    }
+
+    /// Accelerations of the current state from gravity, the velocity-product terms and the end
+    /// stops (no drive or contact state is advanced), for the first half kick of the integrator.
+    fn prime_accelerations(&mut self) {
+        let rl = self.rcc.legs(&self.p);
+        let cl = self.cpu.legs(&self.q);
+        let mut rhs = self.rcc.passive_forces(&rl, &self.v, &self.g_rcc);
+        let i_p = self.cpu.body_inertia(&self.q);
+        let mut rhs_c = self
+            .cpu
+            .passive_torques(&self.q, &cl, &i_p, &self.w, &self.g_cpu);
+        for i in 0..3 {
+            rhs += rl[i].u * end_stop(&self.rcc_drive, rl[i].d, rl[i].u.dot(&self.v));
+            rhs_c += cl[i].j * end_stop(&self.cpu_drive, cl[i].a, cl[i].j.dot(&self.w));
+        }
+        let m = self.rcc.mass_matrix(&rl);
+        self.acc = m
+            .cholesky()
+            .map(|c| c.solve(&rhs))
+            .unwrap_or_else(Vector3::zeros);
+        let mc = self.cpu.mass_matrix(&cl, &i_p);
+        self.alpha = mc
+            .cholesky()
+            .map(|c| c.solve(&rhs_c))
+            .unwrap_or_else(Vector3::zeros);
     }
 
     /// Contact forces for the current state: (force on the platform, base frame; torque on the

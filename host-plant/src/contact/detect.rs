@@ -22,8 +22,9 @@
 //! Filters: penetration deeper than [`MAX_DEPTH`] is not a contact with that primitive (the point
 //! lies deep inside the other solid and belongs to a nearer face); two contacts of one probe at the
 //! same place on adjacent primitives of a convex edge keep the shallower (the true signed
-//! distance); an edge–edge crossing seen by both parts' probes is counted once (the deeper view).
-use super::profile::{Primitive, Probe, Profile, Shape, Surface};
+//! distance); an edge–edge crossing seen by both parts' probes is counted once (the two views
+//! are blended smoothly with their distance).
+use super::profile::{Probe, Profile, Shape, Surface};
 use nalgebra::{Isometry3, Point3, Vector3};
 use std::f64::consts::PI;
 
@@ -31,8 +32,10 @@ use std::f64::consts::PI;
 pub const MAX_DEPTH: f64 = 5.0e-4;
 /// Capacity of a contact set.
 pub const MAX_CONTACTS: usize = 16;
-const SAME_PLACE_RAD: f64 = 0.02;
-const SAME_PLACE_M: f64 = 2.0e-4;
+const SAME_PLACE_RAD: f64 = 0.05;
+const SAME_PLACE_M: f64 = 3.0e-4;
+/// A probe seed farther than this outside the other solid is not refined.
+const GATE: f64 = 2.0e-3;
 
 /// One geometric contact, in the hole frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -155,28 +158,6 @@ fn meridian(x: &Vector3<f64>, dx: &Vector3<f64>, ddx: &Vector3<f64>) -> [f64; 6]
     [r, x.z, rd, dx.z, rdd, ddx.z]
 }
 
-/// Signed distance of a meridian point to a (non-plane) primitive: (sd, gradient, Hessian
-/// quadratic form on (r′, z′), valid).
-fn prim_sd(shape: &Shape, r: f64, z: f64, rd: f64, zd: f64) -> (f64, [f64; 2], f64, bool) {
-    match *shape {
-        Shape::Segment { a, b, n } => {
-            let sd = n[0] * (r - a[0]) + n[1] * (z - a[1]);
-            let (tx, tz) = (b[0] - a[0], b[1] - a[1]);
-            let t = ((r - a[0]) * tx + (z - a[1]) * tz) / (tx * tx + tz * tz);
-            (sd, n, 0.0, (0.0..=1.0).contains(&t))
-        }
-        Shape::Arc { c, rad, lo, hi } => {
-            let (dr, dz) = (r - c[0], z - c[1]);
-            let dist = dr.hypot(dz).max(1e-15);
-            let g = [dr / dist, dz / dist];
-            let along = rd * g[0] + zd * g[1];
-            let hq = (rd * rd + zd * zd - along * along) / dist;
-            let ang = dz.atan2(dr);
-            (dist - rad, g, hq, ang >= lo && ang <= hi)
-        }
-    }
-}
-
 /// Result of a probe–primitive test, in the primitive's frame.
 struct Raw {
     depth: f64,
@@ -199,11 +180,43 @@ fn normal3(x: &Vector3<f64>, g: [f64; 2]) -> Vector3<f64> {
     Vector3::new(g[0] * ux, g[0] * uy, g[1])
 }
 
-/// Deepest point of a probe circle against a curved/conical primitive.
-fn deepest(ci: &Circle, sweep: f64, shape: &Shape) -> Option<Raw> {
+/// Newton steps on δ′(ψ) = 0 for δ(ψ) = sweep − sd_solid(r(ψ), z(ψ)) from `psi`; None if the
+/// start is far outside the solid.
+fn refine(
+    ci: &Circle,
+    sweep: f64,
+    other: &Profile,
+    mut psi: f64,
+) -> Option<(f64, Vector3<f64>, super::profile::SdEval)> {
+    for it in 0..4 {
+        let (x, dx, ddx) = ci.at(psi);
+        let m = meridian(&x, &dx, &ddx);
+        let e = other.sd(m[0], m[1], m[2], m[3]);
+        if it == 0 && sweep - e.sd < -GATE {
+            return None; // far from this solid: no Newton steps
+        }
+        let d1 = -(e.g[0] * m[2] + e.g[1] * m[3]);
+        let d2 = -(e.g[0] * m[4] + e.g[1] * m[5] + e.hq);
+        let step = if d2 < -1e-30 {
+            -d1 / d2
+        } else {
+            d1.signum() * 0.05
+        };
+        psi += step.clamp(-0.3, 0.3);
+    }
+    let (x, dx, ddx) = ci.at(psi);
+    let m = meridian(&x, &dx, &ddx);
+    Some((psi, x, other.sd(m[0], m[1], m[2], m[3])))
+}
+
+/// Deepest point of a probe circle in the other solid, searched from the seed given by the
+/// first harmonic of δ against primitive `seed` (a cylinder, cone or fillet). The search uses the
+/// exact signed distance of the whole solid, so it is continuous across the solid's edges; the
+/// contact is attributed to the nearest primitive (planes are left to [`plane`]).
+fn deepest(ci: &Circle, sweep: f64, other: &Profile, seed: &Shape) -> Option<(Raw, usize)> {
     let p = ci.c.x * ci.e1.x + ci.c.y * ci.e1.y;
     let q = ci.c.x * ci.e2.x + ci.c.y * ci.e2.y;
-    let g0 = match *shape {
+    let g0 = match *seed {
         Shape::Segment { n, .. } => n,
         Shape::Arc { c, .. } => {
             let (dr, dz) = (ci.rho - c[0], ci.c.z - c[1]);
@@ -213,39 +226,25 @@ fn deepest(ci: &Circle, sweep: f64, shape: &Shape) -> Option<Raw> {
     };
     let alpha = -g0[0] * p - g0[1] * ci.rho * ci.e1.z;
     let beta = -g0[0] * q;
-    let mut psi = beta.atan2(alpha);
-    for _ in 0..3 {
-        let (x, dx, ddx) = ci.at(psi);
-        let m = meridian(&x, &dx, &ddx);
-        let (_, g, hq, _) = prim_sd(shape, m[0], m[1], m[2], m[3]);
-        let d1 = -(g[0] * m[2] + g[1] * m[3]);
-        let d2 = -(g[0] * m[4] + g[1] * m[5] + hq);
-        let step = if d2 < -1e-30 {
-            -d1 / d2
-        } else {
-            d1.signum() * 0.1
-        };
-        psi += step.clamp(-0.5, 0.5);
-    }
-    let (x, dx, ddx) = ci.at(psi);
-    let m = meridian(&x, &dx, &ddx);
-    let (sd, g, _, valid) = prim_sd(shape, m[0], m[1], m[2], m[3]);
-    let depth = sweep - sd;
-    if !valid || !(depth > 0.0 && depth <= MAX_DEPTH) {
+    let (psi, x, e) = refine(ci, sweep, other, beta.atan2(alpha))?;
+    let depth = sweep - e.sd;
+    if !(depth > 0.0 && depth <= MAX_DEPTH) || other.prims[e.prim].as_plane().is_some() {
         return None;
     }
-    let n = normal3(&x, g);
-    let ramp = 1.0;
-    Some(Raw {
-        depth,
-        point: x - n * (sweep - 0.5 * depth),
-        normal: n,
-        elastic: depth,
-        energy: 0.5 * depth * depth,
-        damp_weight: ramp,
-        distributed: false,
-        psi,
-    })
+    let n = normal3(&x, e.g);
+    Some((
+        Raw {
+            depth,
+            point: x - n * (sweep - 0.5 * depth),
+            normal: n,
+            elastic: depth,
+            energy: 0.5 * depth * depth,
+            damp_weight: 1.0,
+            distributed: false,
+            psi,
+        },
+        e.prim,
+    ))
 }
 
 /// An arc on the circle: centre angle and half width (≥ π: the whole circle).
@@ -308,7 +307,17 @@ fn intersect(a: ArcSet, b: ArcSet, out: &mut [(f64, f64); 2]) -> usize {
 }
 
 /// Distributed contact of a probe circle with a plane ⟂ the other axis.
-fn plane(ci: &Circle, sweep: f64, z0: f64, sigma: f64, r_lo: f64, r_hi: f64) -> Option<Raw> {
+#[allow(clippy::too_many_arguments)]
+fn plane(
+    ci: &Circle,
+    sweep: f64,
+    z0: f64,
+    sigma: f64,
+    r_lo: f64,
+    r_hi: f64,
+    other: &Profile,
+    qi: usize,
+) -> Option<Raw> {
     // δ(ψ) = δ0 + A cos ψ + B sin ψ
     let d0 = sweep - sigma * (ci.c.z - z0);
     let a = -sigma * ci.rho * ci.e1.z;
@@ -362,7 +371,29 @@ fn plane(ci: &Circle, sweep: f64, z0: f64, sigma: f64, r_lo: f64, r_hi: f64) -> 
             dmax = dmax.max(d0 + amp);
         }
     }
-    if !(i0 > 0.0) || dmax > MAX_DEPTH {
+    // Near the face's edge the deepest point is nearer to the neighbouring face than to this
+    // plane (the largest radial distance to the window's edge is smaller than the axial depth):
+    // then it is that face's contact (found by [`deepest`]), as the signed distance says.
+    let r_edge = if r_lo > 0.0 {
+        (k0 + m).max(0.0).sqrt() - r_lo
+    } else if r_hi.is_finite() {
+        r_hi - (k0 - m).max(0.0).sqrt()
+    } else {
+        f64::INFINITY
+    };
+    if !(i0 > 0.0 && dmax > 0.0) || dmax > MAX_DEPTH || dmax > r_edge {
+        return None;
+    }
+    // The depth is the solid's exact signed distance at the circle's deepest point near the
+    // centroid (so U = ½kδ² and the force along the plane normal are consistent, also where the
+    // circle leaves the face), attributed to this plane; only the point of application is the
+    // centroid of the distribution (well conditioned when the circle lies flat).
+    let (_, _, e) = refine(ci, sweep, other, is.atan2(ic))?;
+    if e.prim != qi {
+        return None;
+    }
+    let dmax = sweep - e.sd;
+    if !(dmax > 0.0 && dmax <= MAX_DEPTH) {
         return None;
     }
     let normal = Vector3::new(0.0, 0.0, sigma);
@@ -393,11 +424,14 @@ fn sector_ok(probe: &Probe, dir_in_probe_frame: &Vector3<f64>, centre: &Vector3<
     ang >= probe.lo - 1e-9 && ang <= probe.hi + 1e-9
 }
 
-fn test_pair(probe: &Probe, ci: &Circle, prim: &Primitive) -> Option<Raw> {
+/// Probe against one primitive of `other`: a distributed plane contact, or the deepest point
+/// seeded from that primitive; returns the contact and the primitive it is attributed to.
+fn test_pair(probe: &Probe, ci: &Circle, other: &Profile, qi: usize) -> Option<(Raw, usize)> {
+    let prim = &other.prims[qi];
     if let Some((z0, sigma, lo, hi)) = prim.as_plane() {
-        plane(ci, probe.sweep, z0, sigma, lo, hi)
+        plane(ci, probe.sweep, z0, sigma, lo, hi, other, qi).map(|r| (r, qi))
     } else {
-        deepest(ci, probe.sweep, &prim.shape)
+        deepest(ci, probe.sweep, other, &prim.shape)
     }
 }
 
@@ -424,8 +458,9 @@ impl ContactGeometry {
         // peg probes against the hole
         for (pi, probe) in self.peg.probes.iter().enumerate() {
             let ci = Circle::new(probe, peg_in_hole);
-            for (qi, prim) in self.hole.prims.iter().enumerate() {
-                if let Some(raw) = test_pair(probe, &ci, prim) {
+            for qi in 0..nh {
+                if let Some((raw, qa)) = test_pair(probe, &ci, &self.hole, qi) {
+                    let prim = &self.hole.prims[qa];
                     let dir_probe = hole_in_peg.rotation * (-raw.normal);
                     let centre_probe = hole_in_peg * Point3::from(raw.point);
                     if !sector_ok(probe, &dir_probe, &centre_probe.coords) {
@@ -434,7 +469,7 @@ impl ContactGeometry {
                     push(
                         out,
                         GeomContact {
-                            slot: (pi * nh + qi) as u8,
+                            slot: (pi * nh + qa) as u8,
                             peg_probe: true,
                             probe: pi as u8,
                             surface: prim.surface,
@@ -457,8 +492,9 @@ impl ContactGeometry {
         // hole probes against the peg (computed in the peg frame)
         for (hi, probe) in self.hole.probes.iter().enumerate() {
             let ci = Circle::new(probe, &hole_in_peg);
-            for (qi, prim) in self.peg.prims.iter().enumerate() {
-                if let Some(raw) = test_pair(probe, &ci, prim) {
+            for qi in 0..np {
+                if let Some((raw, qa)) = test_pair(probe, &ci, &self.peg, qi) {
+                    let prim = &self.peg.prims[qa];
                     let dir_probe = peg_in_hole.rotation * (-raw.normal);
                     let point = (peg_in_hole * Point3::from(raw.point)).coords;
                     if !sector_ok(probe, &dir_probe, &point) {
@@ -467,7 +503,7 @@ impl ContactGeometry {
                     push(
                         out,
                         GeomContact {
-                            slot: (base + hi * np + qi) as u8,
+                            slot: (base + hi * np + qa) as u8,
                             peg_probe: false,
                             probe: hi as u8,
                             surface: prim.surface,
@@ -516,16 +552,29 @@ fn dedup(out: &mut ContactSet) {
                         keep[i] = false;
                     }
                 }
-            } else if (a.point - b.point).norm() < SAME_PLACE_M {
-                // an edge–edge crossing seen from both parts: count the overlap once, by the
-                // deeper view (the shallower one can be a sliver of a distributed face contact)
-                if a.depth >= b.depth {
-                    keep[j] = false;
-                } else {
-                    keep[i] = false;
-                }
             }
         }
+    }
+    // An edge–edge crossing is seen from both parts (a peg edge in a hole face and a hole edge in
+    // a peg face at the same place): blend the two views so that together they count once, and
+    // continuously (no contact popping in and out at a distance threshold).
+    let mut scale = [1.0f64; MAX_CONTACTS];
+    for i in 0..n {
+        for j in (i + 1)..n {
+            let (a, b) = (&out.items[i], &out.items[j]);
+            if keep[i] && keep[j] && a.peg_probe != b.peg_probe {
+                let x = ((a.point - b.point).norm() / SAME_PLACE_M).min(1.0);
+                let f = 0.5 + 0.5 * x * x * (3.0 - 2.0 * x);
+                scale[i] *= f;
+                scale[j] *= f;
+            }
+        }
+    }
+    for i in 0..n {
+        let c = &mut out.items[i];
+        c.elastic *= scale[i];
+        c.energy *= scale[i];
+        c.damp_weight *= scale[i];
     }
     let mut w = 0;
     for i in 0..n {

@@ -104,6 +104,211 @@ pub struct Profile {
     pub prims: Vec<Primitive>,
     /// convex edges
     pub probes: Vec<Probe>,
+    /// the solid's extent, for the inside test
+    pub solid: Solid,
+}
+
+/// The meridian region of a part (for the inside test of the signed distance).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Solid {
+    /// ζ ∈ (0, length), ρ < radius(ζ)
+    Peg {
+        /// radius
+        r: f64,
+        /// chamfer radial width, axial length, kind
+        w: f64,
+        /// chamfer axial length
+        h: f64,
+        /// chamfer kind
+        kind: ChamferKind,
+        /// peg length
+        length: f64,
+    },
+    /// z < −depth, or z < 0 and r > radius(z)
+    Hole {
+        /// bore radius
+        r: f64,
+        /// chamfer radial width
+        w: f64,
+        /// chamfer axial length
+        h: f64,
+        /// chamfer kind
+        kind: ChamferKind,
+        /// bore depth
+        depth: f64,
+    },
+}
+
+/// Signed distance of a meridian point to a solid: value (negative inside), outward gradient,
+/// the curvature term (r′, z′)ᵀ H (r′, z′) for a direction (r′, z′), and the nearest primitive.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SdEval {
+    /// signed distance
+    pub sd: f64,
+    /// gradient (outward normal at the nearest point)
+    pub g: [f64; 2],
+    /// second-derivative term along the given direction
+    pub hq: f64,
+    /// index of the nearest primitive
+    pub prim: usize,
+}
+
+impl Solid {
+    /// Whether a meridian point is inside the material.
+    pub fn inside(&self, r: f64, z: f64) -> bool {
+        match *self {
+            Solid::Peg {
+                r: rp,
+                w,
+                h,
+                kind,
+                length,
+            } => {
+                if !(z > 0.0 && z < length) {
+                    return false;
+                }
+                let rad = if z >= h {
+                    rp
+                } else {
+                    match kind {
+                        ChamferKind::None => rp,
+                        ChamferKind::Linear => rp - w + z * w / h,
+                        ChamferKind::Rounded => {
+                            rp - w + (w * w - (w - z) * (w - z)).max(0.0).sqrt()
+                        }
+                    }
+                };
+                r < rad
+            }
+            Solid::Hole {
+                r: rh,
+                w,
+                h,
+                kind,
+                depth,
+            } => {
+                if z < -depth {
+                    return true;
+                }
+                if z >= 0.0 {
+                    return false;
+                }
+                let rad = if z <= -h {
+                    rh
+                } else {
+                    match kind {
+                        ChamferKind::None => rh,
+                        ChamferKind::Linear => rh + (z + h) * w / h,
+                        ChamferKind::Rounded => {
+                            rh + w - (w * w - (z + w) * (z + w)).max(0.0).sqrt()
+                        }
+                    }
+                };
+                r > rad
+            }
+        }
+    }
+}
+
+impl Profile {
+    /// Exact signed distance of the meridian point (r, z) to this solid; (rd, zd) is the direction
+    /// for the curvature term.
+    pub fn sd(&self, r: f64, z: f64, rd: f64, zd: f64) -> SdEval {
+        let inside = self.solid.inside(r, z);
+        let sign = if inside { -1.0 } else { 1.0 };
+        let mut best = SdEval {
+            sd: f64::INFINITY,
+            g: [0.0, 1.0],
+            hq: 0.0,
+            prim: 0,
+        };
+        let mut best_d = f64::INFINITY;
+        for (i, p) in self.prims.iter().enumerate() {
+            let (q, vertex_like, arc) = nearest_point(&p.shape, r, z);
+            let (dr, dz) = (r - q[0], z - q[1]);
+            let d = dr.hypot(dz);
+            if d < best_d {
+                best_d = d;
+                let g = if d > 1e-15 {
+                    [sign * dr / d, sign * dz / d]
+                } else {
+                    // on the surface: the primitive's own outward normal
+                    outward(&p.shape, r, z)
+                };
+                let along = rd * g[0] + zd * g[1];
+                let hq = match arc {
+                    Some(dist_c) if !vertex_like => {
+                        (rd * rd + zd * zd - along * along) / dist_c.max(1e-15)
+                    }
+                    _ if vertex_like => sign * (rd * rd + zd * zd - along * along) / d.max(1e-15),
+                    _ => 0.0,
+                };
+                best = SdEval {
+                    sd: sign * d,
+                    g,
+                    hq,
+                    prim: i,
+                };
+            }
+        }
+        best
+    }
+}
+
+/// Nearest point of a primitive to (r, z); whether it is an end point; for arcs the distance to
+/// the centre.
+fn nearest_point(shape: &Shape, r: f64, z: f64) -> ([f64; 2], bool, Option<f64>) {
+    match *shape {
+        Shape::Segment { a, b, .. } => {
+            if b[0].is_infinite() {
+                // ray from a along +r
+                return if r <= a[0] {
+                    (a, true, None)
+                } else {
+                    ([r, a[1]], false, None)
+                };
+            }
+            let (tx, tz) = (b[0] - a[0], b[1] - a[1]);
+            let t = ((r - a[0]) * tx + (z - a[1]) * tz) / (tx * tx + tz * tz);
+            if t <= 0.0 {
+                (a, true, None)
+            } else if t >= 1.0 {
+                (b, true, None)
+            } else {
+                ([a[0] + t * tx, a[1] + t * tz], false, None)
+            }
+        }
+        Shape::Arc { c, rad, lo, hi } => {
+            let (dr, dz) = (r - c[0], z - c[1]);
+            let ang = dz.atan2(dr);
+            let dc = dr.hypot(dz);
+            if ang >= lo && ang <= hi {
+                (
+                    [c[0] + rad * ang.cos(), c[1] + rad * ang.sin()],
+                    false,
+                    Some(dc),
+                )
+            } else {
+                // the nearer sector end
+                let pa = [c[0] + rad * lo.cos(), c[1] + rad * lo.sin()];
+                let pb = [c[0] + rad * hi.cos(), c[1] + rad * hi.sin()];
+                let da = (r - pa[0]).hypot(z - pa[1]);
+                let db = (r - pb[0]).hypot(z - pb[1]);
+                (if da <= db { pa } else { pb }, true, None)
+            }
+        }
+    }
+}
+
+fn outward(shape: &Shape, r: f64, z: f64) -> [f64; 2] {
+    match *shape {
+        Shape::Segment { n, .. } => n,
+        Shape::Arc { c, .. } => {
+            let (dr, dz) = (r - c[0], z - c[1]);
+            let d = dr.hypot(dz).max(1e-15);
+            [dr / d, dz / d]
+        }
+    }
 }
 
 const HALF_PI: f64 = std::f64::consts::FRAC_PI_2;
@@ -171,7 +376,18 @@ impl Profile {
                 n: [1.0, 0.0],
             },
         });
-        Profile { prims, probes }
+        let solid = Solid::Peg {
+            r: rp,
+            w,
+            h,
+            kind: p.peg_chamfer.kind,
+            length: top,
+        };
+        Profile {
+            prims,
+            probes,
+            solid,
+        }
     }
 
     /// The hole: top face, chamfer, wall, bottom (hole frame).
@@ -238,7 +454,18 @@ impl Profile {
                 n: [0.0, 1.0],
             },
         });
-        Profile { prims, probes }
+        let solid = Solid::Hole {
+            r: rh,
+            w,
+            h,
+            kind: p.hole_chamfer.kind,
+            depth,
+        };
+        Profile {
+            prims,
+            probes,
+            solid,
+        }
     }
 }
 

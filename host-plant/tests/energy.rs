@@ -1,0 +1,133 @@
+//! Energy: with friction, damping and drives off, free motion of both machines (gravity, the
+//! reflected drive inertias, the moving legs, elastic end stops) conserves the total energy;
+//! with them on and no input (drives disabled), the energy never increases — also through
+//! contact.
+use host_plant::plant::rotation_xyz;
+use host_plant::{DriveCommands, Plant, Scenario};
+use nalgebra::Vector3;
+
+fn conservative(mut sc: Scenario) -> Scenario {
+    sc.drive.coulomb_torque_n_m = 0.0;
+    sc.drive.viscous_n_m_s_per_rad = 0.0;
+    sc.drive.end_stop_damping_ratio = 0.0;
+    sc.contact.damping_ratio = 0.0;
+    sc
+}
+
+fn launch(plant: &mut Plant) {
+    plant.set_state(
+        Vector3::new(0.01, -0.005, 0.30),
+        Vector3::new(0.05, -0.03, 0.02),
+        rotation_xyz(&[5f64.to_radians(), -3f64.to_radians(), 2f64.to_radians()]),
+        Vector3::new(0.3, -0.2, 0.4),
+    );
+}
+
+#[test]
+fn free_motion_conserves_energy() {
+    // Tolerance: 2e-4 of the largest kinetic energy reached, over 2 s (2000 ticks, the platform
+    // falling onto its stroke end stops and bouncing, the wrist swinging as a pendulum).
+    // Measured: 6.4e-5 (5.1e-4 J of 8.0 J).
+    let sc = conservative(Scenario::reference());
+    let mut plant = Plant::new(&sc).unwrap();
+    plant.set_contact_enabled(false);
+    launch(&mut plant);
+    let e0 = plant.energy().total;
+    let (mut kmax, mut drift) = (0.0f64, 0.0f64);
+    let mut hit_stop = false;
+    for _ in 0..2000 {
+        plant.step(&DriveCommands::default());
+        let e = plant.energy();
+        kmax = kmax.max(e.kinetic);
+        drift = drift.max((e.total - e0).abs());
+        hit_stop |= e.drive_springs > 1e-6;
+        assert_eq!(e.work_in, 0.0);
+    }
+    println!(
+        "free motion: max |ΔE| = {drift:.3e} J, max kinetic {kmax:.3e} J, relative {:.2e}",
+        drift / kmax
+    );
+    assert!(hit_stop, "the test must exercise the end stops");
+    assert!(
+        drift < 2e-4 * kmax,
+        "energy drift {drift} J vs kinetic {kmax} J"
+    );
+}
+
+#[test]
+fn free_motion_energy_error_shrinks_with_the_step() {
+    // Velocity Verlet with velocity-dependent (Coriolis/centrifugal) forces evaluated at the
+    // half-step velocity: the energy error converges (measured ∝ dt); halving the step must
+    // shrink it.
+    let mut errs = Vec::new();
+    for n in [5u32, 10, 20] {
+        let mut sc = conservative(Scenario::reference());
+        sc.integrator.free_substeps = n;
+        let mut plant = Plant::new(&sc).unwrap();
+        plant.set_contact_enabled(false);
+        launch(&mut plant);
+        let e0 = plant.energy().total;
+        let mut drift = 0.0f64;
+        for _ in 0..300 {
+            plant.step(&DriveCommands::default());
+            drift = drift.max((plant.energy().total - e0).abs());
+        }
+        errs.push(drift);
+    }
+    println!("max |ΔE| over 0.3 s for 5/10/20 sub-steps: {errs:?}");
+    assert!(
+        errs[1] < 0.75 * errs[0] && errs[2] < 0.75 * errs[1],
+        "{errs:?}"
+    );
+}
+
+fn assert_non_increasing(mut sc: Scenario, ticks: u32, label: &str) {
+    sc.initial.rcc_platform_m = [0.0, 0.0, 0.2995]; // tip 0.5 mm above the mouth plane
+    let mut plant = Plant::new(&sc).unwrap();
+    let mut prev = plant.energy().total;
+    let e0 = prev;
+    let mut worst = 0.0f64;
+    let mut contact_ticks = 0;
+    for _ in 0..ticks {
+        plant.step(&DriveCommands::default());
+        let e = plant.energy();
+        assert_eq!(e.work_in, 0.0);
+        worst = worst.max(e.total - prev);
+        prev = e.total;
+        if plant.observe().contacts > 0 {
+            contact_ticks += 1;
+        }
+    }
+    println!(
+        "{label}: E {e0:.6} → {prev:.6} J, largest increase over a tick {worst:.2e} J, {contact_ticks} ticks in contact"
+    );
+    assert!(
+        contact_ticks > 10,
+        "{label}: the drop must reach the contact"
+    );
+    assert!(prev < e0);
+    // numerical tolerance: 1 µJ per tick (the stored contact energy at 1 µm is 50 µJ)
+    assert!(
+        worst < 1e-6,
+        "{label}: energy rose by {worst} J in one tick"
+    );
+}
+
+#[test]
+fn dissipation_never_increases_energy_on_the_top_face() {
+    // Drives disabled: zero current, no input. Drive friction, contact damping and friction on;
+    // both machines fall under gravity, the peg lands flat on the hole part's top face.
+    let face = Scenario::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../scenarios/hole-not-found.toml"
+    ))
+    .unwrap();
+    assert_non_increasing(face, 600, "hole-not-found (top face)");
+}
+
+#[test]
+fn dissipation_never_increases_energy_on_the_chamfer() {
+    // The reference hole: the peg falls onto the 45° chamfer, slides down it and lands on the
+    // chamfer's lower edge.
+    assert_non_increasing(Scenario::reference(), 600, "reference (chamfer)");
+}
