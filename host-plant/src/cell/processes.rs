@@ -38,12 +38,7 @@ pub struct RemoteAgents {
 impl RemoteAgents {
     /// Spawns `exe agent rcc|cpu --can IFACE [--scenario PATH]`.
     pub fn spawn(exe: &Path, iface: &str, scenario: Option<&Path>) -> Result<Self, CellError> {
-        let mut me = Self {
-            children: Vec::new(),
-            kill_at: None,
-            deadline: TICK_DEADLINE,
-        };
-        for node in [Node::Rcc, Node::Cpu] {
+        Self::spawn_with(&|node| {
             let mut cmd = Command::new(exe);
             cmd.arg("agent")
                 .arg(node_name(node))
@@ -52,15 +47,24 @@ impl RemoteAgents {
             if let Some(s) = scenario {
                 cmd.arg("--scenario").arg(s);
             }
+            cmd
+        })
+    }
+
+    /// Spawns one process per agent from `make(node)` (the tests re-enter their own binary).
+    pub fn spawn_with(make: &dyn Fn(Node) -> Command) -> Result<Self, CellError> {
+        let mut me = Self {
+            children: Vec::new(),
+            kill_at: None,
+            deadline: TICK_DEADLINE,
+        };
+        for node in [Node::Rcc, Node::Cpu] {
+            let mut cmd = make(node);
             cmd.stdin(Stdio::null())
                 .stdout(Stdio::null())
                 .stderr(Stdio::inherit());
             let child = cmd.spawn().map_err(|e| {
-                CellError::Process(format!(
-                    "cannot start `{} agent {}`: {e}",
-                    exe.display(),
-                    node_name(node)
-                ))
+                CellError::Process(format!("cannot start agent {}: {e}", node_name(node)))
             })?;
             // Pushed at once so the guard reaps it even if the second spawn fails.
             me.children.push((node, child));
