@@ -174,7 +174,8 @@ pub(crate) mod fixint_i32x3 {
 
 /// An activation value in \[0, 1\] as a little-endian u16 count of 1/65535. Encoding rounds to
 /// the nearest count (a value outside \[0, 1\] is rejected before serialisation; `as` saturates
-/// anyway), decoding is exact in f32 and re-encodes to the same count.
+/// anyway); decoding gives the f32 nearest count/65535, which re-encodes to the same count
+/// (the round-trip tests and the fuzzer check that).
 pub(crate) mod unit_u16 {
     use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
