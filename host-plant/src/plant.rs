@@ -9,13 +9,15 @@
 //!
 //! Contact step size. The contact stiffness k acts on the reduced mass of the two machines at the
 //! contact. On the 3-RCC side the reflected drive inertia, (J_r + J_s)(2π/lead)² ≈ 57 kg per
-//! actuator, dominates: M(p) ≈ m_p I + m_d J_tᵀJ_t, lightest eigenvalue ≈ 30 kg (lateral) at the
+//! actuator, dominates: M(p) ≈ m_p I + m_d J_tᵀJ_t, lightest eigenvalue ≈ 32 kg (lateral) at the
 //! reference pose, ≈ 120 kg axially. The wrist's effective mass at a point r from P is
-//! λ_min(M_cpu)/r² (≥ 500 kg at the bottom of the bore). So with k = 1e8 N/m and two contacts in
-//! parallel ω_c = √(2k/m_red) ≈ 2.6e3 rad/s (≈ 0.4 kHz, not the 1.6 kHz of a 1 kg peg) and the
-//! sub-step is sized for ω_c·dt ≤ `omega_dt` (0.1 → 27 sub-steps of 37 µs per tick); the
-//! explicit stability limit is ω_c·dt < 2. Symplectic Euler keeps the energy error bounded
-//! (no drift) at this step.
+//! λ_min(M_cpu)/r² (≥ 500 kg at the far end of the bore). The plant computes both at start-up
+//! (reduced mass m_red ≈ 32 kg for the reference cell), and with two contacts in parallel
+//! ω_c = √(2k/m_red) ≈ 2.5e3 rad/s (≈ 0.4 kHz — not the 1.6 kHz of a lone 1 kg peg). The contact
+//! sub-step is sized for ω_c·dt ≤ `integrator.omega_dt` = 0.14: 18 sub-steps of 56 µs per 1 ms
+//! tick (explicit stability needs ω_c·dt < 2; at 0.2 the energy test sees numerical energy gain
+//! of ~0.3 mJ in a chamfer impact, at 0.14 none). The same step is used within the margin of a
+//! stroke end stop. Free flight: 5 sub-steps of 200 µs.
 //!
 //! Nothing in [`Plant::step`] allocates: all per-step data are fixed-size arrays.
 use crate::contact::{

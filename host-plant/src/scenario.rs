@@ -7,6 +7,9 @@
 //! [`Scenario::reference`] is the default cell of `shared/spec/mechanics.md` §5 and equals
 //! `scenarios/reference.toml` (tested).
 
+// Range guards are written `!(x > lo && …)` on purpose: a NaN fails them and is rejected.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -481,7 +484,7 @@ impl Scenario {
             integrator: IntegratorConfig {
                 free_substeps: 5,
                 contact_substeps: 0,
-                omega_dt: 0.1,
+                omega_dt: 0.14,
                 proximity_margin_m: 0.001,
             },
         }

@@ -25,9 +25,9 @@ fn launch(plant: &mut Plant) {
 
 #[test]
 fn free_motion_conserves_energy() {
-    // Tolerance: 2e-4 of the largest kinetic energy reached, over 2 s (2000 ticks, the platform
+    // Tolerance: 3e-4 of the largest kinetic energy reached, over 2 s (2000 ticks, the platform
     // falling onto its stroke end stops and bouncing, the wrist swinging as a pendulum).
-    // Measured: 6.4e-5 (5.1e-4 J of 8.0 J).
+    // Measured: 1.8e-4 (1.4e-3 J of 8.0 J) with the default step (ω·dt = 0.14 near the stops).
     let sc = conservative(Scenario::reference());
     let mut plant = Plant::new(&sc).unwrap();
     plant.set_contact_enabled(false);

@@ -35,7 +35,9 @@ pub const MAX_CONTACTS: usize = 16;
 const SAME_PLACE_RAD: f64 = 0.05;
 const SAME_PLACE_M: f64 = 3.0e-4;
 /// A probe seed farther than this outside the other solid is not refined.
-const GATE: f64 = 2.0e-3;
+const GATE: f64 = 3.0e-4;
+const MAX_SEEDS: usize = 8;
+const SEED_MERGE: f64 = 0.1;
 
 /// One geometric contact, in the hole frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -152,7 +154,7 @@ impl Circle {
 
 /// Meridian coordinates and their ψ-derivatives: (r, z, r′, z′, r″, z″).
 fn meridian(x: &Vector3<f64>, dx: &Vector3<f64>, ddx: &Vector3<f64>) -> [f64; 6] {
-    let r = x.x.hypot(x.y).max(1e-15);
+    let r = (x.x * x.x + x.y * x.y).sqrt().max(1e-15);
     let rd = (x.x * dx.x + x.y * dx.y) / r;
     let rdd = (dx.x * dx.x + dx.y * dx.y + x.x * ddx.x + x.y * ddx.y - rd * rd) / r;
     [r, x.z, rd, dx.z, rdd, ddx.z]
@@ -171,7 +173,7 @@ struct Raw {
 }
 
 fn normal3(x: &Vector3<f64>, g: [f64; 2]) -> Vector3<f64> {
-    let r = x.x.hypot(x.y);
+    let r = (x.x * x.x + x.y * x.y).sqrt();
     let (ux, uy) = if r > 1e-15 {
         (x.x / r, x.y / r)
     } else {
@@ -188,7 +190,7 @@ fn refine(
     other: &Profile,
     mut psi: f64,
 ) -> Option<(f64, Vector3<f64>, super::profile::SdEval)> {
-    for it in 0..4 {
+    for it in 0..3 {
         let (x, dx, ddx) = ci.at(psi);
         let m = meridian(&x, &dx, &ddx);
         let e = other.sd(m[0], m[1], m[2], m[3]);
@@ -202,6 +204,9 @@ fn refine(
         } else {
             d1.signum() * 0.05
         };
+        if step.abs() < 1e-10 {
+            return Some((psi, x, e)); // converged (1e-10 rad = 1 pm on the rim)
+        }
         psi += step.clamp(-0.3, 0.3);
     }
     let (x, dx, ddx) = ci.at(psi);
@@ -213,20 +218,25 @@ fn refine(
 /// first harmonic of δ against primitive `seed` (a cylinder, cone or fillet). The search uses the
 /// exact signed distance of the whole solid, so it is continuous across the solid's edges; the
 /// contact is attributed to the nearest primitive (planes are left to [`plane`]).
-fn deepest(ci: &Circle, sweep: f64, other: &Profile, seed: &Shape) -> Option<(Raw, usize)> {
+/// Seed angle on the probe circle: the maximum of the first harmonic of δ against `seed`.
+fn seed_angle(ci: &Circle, seed: &Shape) -> f64 {
     let p = ci.c.x * ci.e1.x + ci.c.y * ci.e1.y;
     let q = ci.c.x * ci.e2.x + ci.c.y * ci.e2.y;
     let g0 = match *seed {
         Shape::Segment { n, .. } => n,
         Shape::Arc { c, .. } => {
             let (dr, dz) = (ci.rho - c[0], ci.c.z - c[1]);
-            let d = dr.hypot(dz).max(1e-15);
+            let d = (dr * dr + dz * dz).sqrt().max(1e-15);
             [dr / d, dz / d]
         }
     };
     let alpha = -g0[0] * p - g0[1] * ci.rho * ci.e1.z;
     let beta = -g0[0] * q;
-    let (psi, x, e) = refine(ci, sweep, other, beta.atan2(alpha))?;
+    beta.atan2(alpha)
+}
+
+fn deepest(ci: &Circle, sweep: f64, other: &Profile, psi0: f64) -> Option<(Raw, usize)> {
+    let (psi, x, e) = refine(ci, sweep, other, psi0)?;
     let depth = sweep - e.sd;
     if !(depth > 0.0 && depth <= MAX_DEPTH) || other.prims[e.prim].as_plane().is_some() {
         return None;
@@ -322,7 +332,7 @@ fn plane(
     let d0 = sweep - sigma * (ci.c.z - z0);
     let a = -sigma * ci.rho * ci.e1.z;
     let b = -sigma * ci.rho * ci.e2.z;
-    let amp = a.hypot(b);
+    let amp = (a * a + b * b).sqrt();
     if d0 + amp <= 0.0 {
         return None;
     }
@@ -333,7 +343,7 @@ fn plane(
     let k0 = ci.c.x * ci.c.x
         + ci.c.y * ci.c.y
         + ci.rho * ci.rho * (1.0 - 0.5 * (ci.e1.z * ci.e1.z + ci.e2.z * ci.e2.z));
-    let m = 2.0 * ci.rho * p.hypot(q);
+    let m = 2.0 * ci.rho * (p * p + q * q).sqrt();
     let phw = q.atan2(p);
     let win = if r_lo > 0.0 {
         arc_where(k0 - r_lo * r_lo, m, phw)?
@@ -426,12 +436,34 @@ fn sector_ok(probe: &Probe, dir_in_probe_frame: &Vector3<f64>, centre: &Vector3<
 
 /// Probe against one primitive of `other`: a distributed plane contact, or the deepest point
 /// seeded from that primitive; returns the contact and the primitive it is attributed to.
-fn test_pair(probe: &Probe, ci: &Circle, other: &Profile, qi: usize) -> Option<(Raw, usize)> {
+/// Seeds within `SEED_MERGE` of one already refined for this probe are skipped (they converge to
+/// the same deepest point).
+fn test_pair(
+    probe: &Probe,
+    ci: &Circle,
+    other: &Profile,
+    qi: usize,
+    seeds: &mut [f64; MAX_SEEDS],
+    nseeds: &mut usize,
+    warm: Option<f64>,
+) -> Option<(Raw, usize)> {
     let prim = &other.prims[qi];
     if let Some((z0, sigma, lo, hi)) = prim.as_plane() {
         plane(ci, probe.sweep, z0, sigma, lo, hi, other, qi).map(|r| (r, qi))
     } else {
-        deepest(ci, probe.sweep, other, &prim.shape)
+        // warm start from the last evaluation's deepest point on this pair, if any
+        let psi0 = warm.unwrap_or_else(|| seed_angle(ci, &prim.shape));
+        if seeds[..*nseeds]
+            .iter()
+            .any(|s| wrap(s - psi0).abs() < SEED_MERGE)
+        {
+            return None;
+        }
+        if *nseeds < MAX_SEEDS {
+            seeds[*nseeds] = psi0;
+            *nseeds += 1;
+        }
+        deepest(ci, probe.sweep, other, psi0)
     }
 }
 
@@ -452,14 +484,25 @@ impl ContactGeometry {
 
     /// All contacts for the peg pose `peg_in_hole` (peg frame → hole frame).
     pub fn detect(&self, peg_in_hole: &Isometry3<f64>, out: &mut ContactSet) {
+        // the previous set's deepest points seed the search (warm start, fewer Newton steps)
+        let mut warm = [None; MAX_CONTACTS];
+        for c in out.as_slice() {
+            if !c.distributed {
+                warm[usize::from(c.slot) % MAX_CONTACTS] = Some(c.psi);
+            }
+        }
         out.len = 0;
         let hole_in_peg = peg_in_hole.inverse();
         let nh = self.hole.prims.len();
         // peg probes against the hole
         for (pi, probe) in self.peg.probes.iter().enumerate() {
             let ci = Circle::new(probe, peg_in_hole);
+            let (mut seeds, mut ns) = ([0.0; MAX_SEEDS], 0);
             for qi in 0..nh {
-                if let Some((raw, qa)) = test_pair(probe, &ci, &self.hole, qi) {
+                let w = warm[(pi * nh + qi) % MAX_CONTACTS];
+                if let Some((raw, qa)) =
+                    test_pair(probe, &ci, &self.hole, qi, &mut seeds, &mut ns, w)
+                {
                     let prim = &self.hole.prims[qa];
                     let dir_probe = hole_in_peg.rotation * (-raw.normal);
                     let centre_probe = hole_in_peg * Point3::from(raw.point);
@@ -492,8 +535,12 @@ impl ContactGeometry {
         // hole probes against the peg (computed in the peg frame)
         for (hi, probe) in self.hole.probes.iter().enumerate() {
             let ci = Circle::new(probe, &hole_in_peg);
+            let (mut seeds, mut ns) = ([0.0; MAX_SEEDS], 0);
             for qi in 0..np {
-                if let Some((raw, qa)) = test_pair(probe, &ci, &self.peg, qi) {
+                let w = warm[(base + hi * np + qi) % MAX_CONTACTS];
+                if let Some((raw, qa)) =
+                    test_pair(probe, &ci, &self.peg, qi, &mut seeds, &mut ns, w)
+                {
                     let prim = &self.peg.prims[qa];
                     let dir_probe = peg_in_hole.rotation * (-raw.normal);
                     let point = (peg_in_hole * Point3::from(raw.point)).coords;
@@ -533,6 +580,7 @@ fn push(out: &mut ContactSet, c: GeomContact) {
     }
 }
 
+#[allow(clippy::needless_range_loop)] // pairwise passes over two parallel fixed arrays
 fn dedup(out: &mut ContactSet) {
     let n = out.len;
     let mut keep = [true; MAX_CONTACTS];

@@ -136,8 +136,8 @@ impl ContactLaw {
             out.total += f;
             out.energy += self.k * c.energy + 0.5 * self.k_t * xi.norm_squared();
         }
-        for s in 0..MAX_CONTACTS {
-            if !used[s] {
+        for (s, u) in used.iter().enumerate() {
+            if !u {
                 fr.xi[s] = Vector3::zeros();
                 fr.stick[s] = false;
             }

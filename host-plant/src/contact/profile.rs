@@ -226,7 +226,7 @@ impl Profile {
         for (i, p) in self.prims.iter().enumerate() {
             let (q, vertex_like, arc) = nearest_point(&p.shape, r, z);
             let (dr, dz) = (r - q[0], z - q[1]);
-            let d = dr.hypot(dz);
+            let d = (dr * dr + dz * dz).sqrt();
             if d < best_d {
                 best_d = d;
                 let g = if d > 1e-15 {
@@ -281,7 +281,7 @@ fn nearest_point(shape: &Shape, r: f64, z: f64) -> ([f64; 2], bool, Option<f64>)
         Shape::Arc { c, rad, lo, hi } => {
             let (dr, dz) = (r - c[0], z - c[1]);
             let ang = dz.atan2(dr);
-            let dc = dr.hypot(dz);
+            let dc = (dr * dr + dz * dz).sqrt();
             if ang >= lo && ang <= hi {
                 (
                     [c[0] + rad * ang.cos(), c[1] + rad * ang.sin()],

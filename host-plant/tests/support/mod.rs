@@ -127,6 +127,8 @@ pub struct TestController {
     pub fine_gap: f64,
     pub push_n: f64,
     pub d_push: f64,
+    /// fine motion: descend at this speed, the push limited to `push_n` (0: pure push)
+    pub v_fine: f64,
     pub k_rot: f64,
     pub d_rot: f64,
     pub pz0: f64,
@@ -143,6 +145,7 @@ impl Default for TestController {
             fine_gap: 2.0e-3,
             push_n: 20.0,
             d_push: 2.0e3,
+            v_fine: 0.0,
             k_rot: 20.0,
             d_rot: 3.0,
             pz0: 0.25,
@@ -166,6 +169,8 @@ impl TestController {
         if gap > self.fine_gap {
             let pz_d = self.pz0 + self.approach_speed * t;
             f.z += self.k_z * (pz_d - p.z) - self.d_z * v.z;
+        } else if self.v_fine > 0.0 {
+            f.z += (self.d_push * (self.v_fine - v.z)).min(self.push_n);
         } else {
             f.z += self.push_n - self.d_push * v.z;
         }
