@@ -18,6 +18,11 @@
 //! 1.9e-5°; warm Newton from a 2° guess 2.7e-5° (goal: 0.001°). J_s vs central differences:
 //! 7.4e-9 m/rad.
 //!
+//! Host timings (criterion, `benches/kinematics.rs`, x86-64 release): inverse (with the guard)
+//! 0.11 µs, jacobian 6 ns, forward_warm 0.43 µs, forward (closed form + Newton) 0.57 µs,
+//! orientation_error 57 ns. sin/cos come from `agent_core::trig` (libm's sinf/cosf compute in
+//! f64: soft float on the M4F).
+//!
 //! Numerics: closed forms or fixed, bounded iterations; nothing panics; Euler angles only as the
 //! user-facing set-point, the orientation error for control is an axis-angle vector.
 

@@ -180,3 +180,30 @@ fn forward_any_solves_outside_the_ball() {
     assert!(r::angle_between(&r::to64(&got), &rm) < 1e-4);
     assert!(k::forward(&G, &a).is_err());
 }
+
+#[test]
+fn spec_euler_box_minima() {
+    // mechanics.md §2: min det J_s/d³ over Euler boxes of ±30° / ±45° is 0.14 / −0.48 (so the
+    // safe set is a ball, not a box).
+    let min_over = |half_deg: f64| {
+        let n = 60;
+        let mut m = f64::INFINITY;
+        for i in 0..=n {
+            for j in 0..=n {
+                for k in 0..=n {
+                    let s =
+                        |t: usize| (-half_deg + 2.0 * half_deg * t as f64 / n as f64).to_radians();
+                    let e = Vector3::new(s(i), s(j), s(k));
+                    m = m.min(
+                        k::jacobian_det_ratio(&k::rotation_from_euler(&e.map(|x| x as f32))) as f64,
+                    );
+                }
+            }
+        }
+        m
+    };
+    let (m30, m45) = (min_over(30.0), min_over(45.0));
+    eprintln!("CPU min det J_s/d^3 over Euler boxes: +-30 deg {m30:.4}, +-45 deg {m45:.4}");
+    assert!((m30 - 0.14).abs() < 0.01, "{m30}");
+    assert!((m45 + 0.48).abs() < 0.01, "{m45}");
+}

@@ -18,6 +18,10 @@
 //! 8.8e-8 m; robust DK (bisection + Newton) 2.8e-7 m; warm Newton from a 5 mm guess 1.8e-7 m
 //! (goal: 1 µm). J_t vs central differences: 2.8e-7; 1/cond(J_t) 2e-7. The safe set's worst
 //! 1/cond(J_t) is 0.197 (cond 5.1), so the floor 0.05 only bites for other geometries.
+//!
+//! Host timings (criterion, `benches/kinematics.rs`, x86-64 release): inverse (with the guard)
+//! 0.62 µs, jacobian 0.08 µs, inverse_condition 0.37 µs, forward_warm 0.97 µs, forward 1.97 µs.
+//! sin/cos come from `agent_core::trig` (libm's sinf/cosf compute in f64: soft float on the M4F).
 
 // Guards are written `!(x <= limit)` on purpose: a NaN fails them and becomes a typed error.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
