@@ -9,6 +9,7 @@ pub mod activation;
 pub mod board;
 pub mod config;
 pub mod filter;
+pub mod friction;
 pub mod inbox;
 pub mod io;
 pub mod law;

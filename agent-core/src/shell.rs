@@ -325,7 +325,12 @@ impl Shell {
             state: self.sup.state(),
             phase: self.phase,
             fault: self.sup.fault(),
-            missed_frames: self.sensor.missed.saturating_add(self.peer.missed),
+            missed_frames: self
+                .sensor
+                .missed
+                .saturating_add(self.peer.missed)
+                .saturating_add(self.sensor.alive_gaps)
+                .saturating_add(self.peer.alive_gaps),
             stale_frames: self.sensor.stale.saturating_add(self.peer.stale),
             rejected_frames: self.rejected.saturating_add(self.tx.dropped),
         }

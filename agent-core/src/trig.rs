@@ -1,11 +1,13 @@
 //! Single-precision sine and cosine that stay in f32. `libm::sinf`/`cosf` are ports of musl,
 //! whose kernels and argument reduction compute in f64: on the M4F (single-precision FPU) that
 //! pulls in the soft-float `__aeabi_d*` routines. Here: reduction by multiples of π/2 in f32
-//! (two-part π/2 for accuracy; inputs are control angles, |x| ≲ 10 rad), then Taylor
+//! (Cody–Waite two-part π/2, exact for |x| < 400 rad; inputs are control angles), then Taylor
 //! polynomials on [−π/4, π/4] (truncation < 2e-11, far below f32's 6e-8 ulp at 1).
 
-const FRAC_PI_2_HI: f32 = 1.570_796_4; // f32 nearest to π/2
-const FRAC_PI_2_LO: f32 = -4.371_139e-8; // π/2 − FRAC_PI_2_HI
+// Cody–Waite split of π/2: HI has 16 significant bits (0x3FC9_0F80), so k·HI is exact for
+// |k| < 2^8 and x − k·HI loses nothing; LO = π/2 − HI carries the rest.
+const FRAC_PI_2_HI: f32 = 1.570_785_5;
+const FRAC_PI_2_LO: f32 = 1.080_433_4e-5;
 const TWO_OVER_PI: f32 = core::f32::consts::FRAC_2_PI;
 
 fn sin_kernel(x: f32) -> f32 {

@@ -27,6 +27,9 @@ pub struct StreamMonitor {
     pub missed: u16,
     /// Repeated or stale frames, saturating.
     pub stale: u16,
+    /// Fresh frames whose alive counter did not follow the previous one (frames of this ID lost
+    /// within a tick, or a sender restart), saturating.
+    pub alive_gaps: u16,
 }
 
 impl StreamMonitor {

@@ -5,7 +5,7 @@ use proptest::prelude::*;
 
 proptest! {
     #[test]
-    fn matches_f64_to_a_few_ulp(x in -10.0f32..10.0) {
+    fn matches_f64_to_a_few_ulp(x in -100.0f32..100.0) {
         let (s, c) = sin_cos(x);
         let xs = x as f64;
         prop_assert!((s as f64 - xs.sin()).abs() < 2.5e-7, "sin {x}: {s} vs {}", xs.sin());

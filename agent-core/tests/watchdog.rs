@@ -22,6 +22,18 @@ fn fresh_repeated_stale_and_gaps() {
     assert_eq!(m.missed, 3);
     assert_eq!(m.bad_run, 0);
     assert_eq!(m.last(), Some(h(15, 5)));
+    assert_eq!(
+        m.alive_gaps, 0,
+        "alive advanced with the ticks (1 → 5 over 11 → 15)"
+    );
+    // Next tick, but the alive counter jumped: a frame of this ID was lost within a tick.
+    assert_eq!(m.observe(&h(16, 9), 15_000), Freshness::Fresh);
+    assert_eq!(m.alive_gaps, 1);
+    // Wrapping is in sequence.
+    let mut w = StreamMonitor::default();
+    w.observe(&h(1, 255), 0);
+    w.observe(&h(2, 0), 1000);
+    assert_eq!(w.alive_gaps, 0);
 }
 
 #[test]

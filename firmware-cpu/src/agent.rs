@@ -67,6 +67,9 @@ pub struct CpuAgent {
     start: Matrix3<f32>,
     target: Matrix3<f32>,
     law: Law,
+    /// Actuator positions of the last tick and their filtered velocity.
+    q: Vector3<f32>,
+    qvel: DiffFilter,
     peg: Option<PegState>,
     f: f32,
     motion_ticks: u32,
@@ -93,6 +96,7 @@ impl CpuAgent {
             .try_normalize(1.0e-6)
             .map(|n| align_w_to(&n))
             .unwrap_or_else(Matrix3::identity);
+        let qvel = DiffFilter::new(config.velocity_cutoff_hz, config.supervision.dt());
         Self {
             omega: DiffFilter::new(config.velocity_cutoff_hz, config.supervision.dt()),
             config,
@@ -103,6 +107,8 @@ impl CpuAgent {
             start: Matrix3::identity(),
             target,
             law: Law::default(),
+            q: Vector3::zeros(),
+            qvel,
             peg: None,
             f: 0.0,
             motion_ticks: 0,
@@ -153,6 +159,7 @@ impl CpuAgent {
             scale.position_m(counts[1]),
             scale.position_m(counts[2]),
         ];
+        self.q = Vector3::new(a[0], a[1], a[2]);
         let g = &self.config.geometry;
         let r = match self.pose {
             Some(guess) => match kinematics::forward_warm(g, &a, &guess) {
@@ -247,6 +254,7 @@ impl Agent for CpuAgent {
         let measured = self.measure(&input.counts);
         let (r, w) = match measured {
             Ok(r) => {
+                self.qvel.update(&self.q, dt);
                 let raw = match self.pose {
                     Some(prev) if dt > 0.0 => kinematics::orientation_error(&r, &prev) / dt,
                     _ => Vector3::zeros(),
@@ -257,6 +265,7 @@ impl Agent for CpuAgent {
             Err(reason) => {
                 self.shell.sup.trip(reason);
                 self.omega.reset();
+                self.qvel.reset();
                 (None, Vector3::zeros())
             }
         };
@@ -337,6 +346,12 @@ impl Agent for CpuAgent {
             }
             match self.effort(&r, &w, freeze) {
                 Ok((fa, e)) => {
+                    // Drive friction compensation (and dither in fine motion, if configured).
+                    let fc = &self.config.friction;
+                    let dither = fc.dither_n > 0.0
+                        && (!fc.dither_fine_only
+                            || self.shell.sup.state() == AgentState::FineMotion);
+                    let fa = fa + fc.forces(&self.qvel.vel, self.shell.tick, dither);
                     let (duty, sat) = self.shell.duties(&fa);
                     self.saturated = sat;
                     effort = fa;

@@ -16,6 +16,7 @@ use crate::kinematics::CpuGeometry;
 use agent_core::config::{
     ActivationParams, DriveConfig, MotionLimits, SupervisionConfig, TaskGains, critical_damping,
 };
+use agent_core::friction::FrictionComp;
 use agent_core::law::LawGains;
 use agent_core::shell::TaskParams;
 
@@ -59,6 +60,8 @@ pub struct CpuConfig {
     pub reflected_mass_kg: f32,
     /// Velocity filter cut-off \[Hz\].
     pub velocity_cutoff_hz: f32,
+    /// Drive friction compensation (nominal drive friction; optional dither).
+    pub friction: FrictionComp,
     /// Angular speed above this is a `VelocityLimit` fault \[rad/s\].
     pub velocity_limit_rad_s: f32,
     /// Gross + fine motion longer than this is a `Timeout` \[ticks\].
@@ -110,6 +113,7 @@ impl Default for CpuConfig {
             payload_com_m: [0.0, 0.0, -0.02],
             reflected_mass_kg,
             velocity_cutoff_hz: 100.0,
+            friction: FrictionComp::default(),
             velocity_limit_rad_s: 1.0,
             timeout_ticks: 60_000,
         }
@@ -132,6 +136,7 @@ impl CpuConfig {
             && self.payload_mass_kg >= 0.0
             && self.payload_com_m.iter().all(|x| x.is_finite())
             && pos(self.velocity_cutoff_hz)
+            && self.friction.is_valid()
             && pos(self.velocity_limit_rad_s)
             && self.encoder.a_zero_m.is_finite()
     }

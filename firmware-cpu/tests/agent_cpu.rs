@@ -96,7 +96,10 @@ struct Cell {
 }
 
 impl Cell {
-    fn new(cfg: CpuConfig, rpy: [f64; 3]) -> Self {
+    fn new(mut cfg: CpuConfig, rpy: [f64; 3]) -> Self {
+        // The toy plant has no drive friction: no compensation either.
+        cfg.friction.coulomb_n = 0.0;
+        cfg.friction.viscous_n_s_per_m = 0.0;
         Self {
             agent: CpuAgent::new(cfg),
             wrist: Wrist::at(rpy),

@@ -94,6 +94,9 @@ pub struct RccAgent {
     vel: DiffFilter,
     tracker: Tracker,
     law: Law,
+    /// Actuator positions of the last tick and their filtered velocity.
+    q: Vector3<f32>,
+    qvel: DiffFilter,
     hole: Option<HolePose>,
     frame: TaskFrame,
     stage: Stage,
@@ -125,6 +128,7 @@ impl RccAgent {
             config.task,
             valid,
         );
+        let qvel = DiffFilter::new(config.velocity_cutoff_hz, config.supervision.dt());
         Self {
             vel: DiffFilter::new(config.velocity_cutoff_hz, config.supervision.dt()),
             config,
@@ -133,6 +137,8 @@ impl RccAgent {
             pose: None,
             tracker: Tracker::at(Vector3::zeros()),
             law: Law::default(),
+            q: Vector3::zeros(),
+            qvel,
             hole: None,
             frame: TaskFrame::world(),
             stage: Stage::PreMate,
@@ -211,6 +217,7 @@ impl RccAgent {
             scale.position_m(counts[1]),
             scale.position_m(counts[2]),
         ];
+        self.q = Vector3::new(d[0], d[1], d[2]);
         let g = &self.config.geometry;
         let p = match self.pose {
             Some(guess) => match kinematics::forward_warm(g, &d, &guess) {
@@ -319,7 +326,14 @@ impl RccAgent {
             _ => {
                 self.stage = Stage::Insert;
                 let goal = self.frame.mouth - axis * (depth + push_offset);
-                self.tracker.step(&goal, &c.insertion_limits, dt);
+                let near_mouth =
+                    self.distance < c.contact_zone_m && self.distance > -c.end.entry_depth_m;
+                let lim = if near_mouth {
+                    &c.contact_limits
+                } else {
+                    &c.insertion_limits
+                };
+                self.tracker.step(&goal, lim, dt);
                 // Programmed force: the reference never leads the tip by more than F/K_z.
                 let s = (self.tracker.pos - tip).dot(&axis);
                 self.pushing = false;
@@ -449,6 +463,7 @@ impl Agent for RccAgent {
         let measured = self.measure(&input.counts);
         let (p, tip, v) = match measured {
             Ok(p) => {
+                self.qvel.update(&self.q, dt);
                 let tip = self.tip_of(&p);
                 let v = self.vel.update(&tip, dt);
                 (Some(p), tip, v)
@@ -456,6 +471,7 @@ impl Agent for RccAgent {
             Err(r) => {
                 self.shell.sup.trip(r);
                 self.vel.reset();
+                self.qvel.reset();
                 (None, self.hold, Vector3::zeros())
             }
         };
@@ -551,6 +567,12 @@ impl Agent for RccAgent {
             }
             match self.effort(&p, &tip, &v, &frame, freeze) {
                 Ok((fa, e)) => {
+                    // Drive friction compensation (and dither in fine motion, if configured).
+                    let fc = &self.config.friction;
+                    let dither = fc.dither_n > 0.0
+                        && (!fc.dither_fine_only
+                            || self.shell.sup.state() == AgentState::FineMotion);
+                    let fa = fa + fc.forces(&self.qvel.vel, self.shell.tick, dither);
                     let (duty, sat) = self.shell.duties(&fa);
                     self.saturated = sat;
                     effort = fa;

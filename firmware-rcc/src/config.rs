@@ -21,6 +21,7 @@ use crate::kinematics::{self, RccGeometry};
 use agent_core::config::{
     ActivationParams, DriveConfig, MotionLimits, SupervisionConfig, TaskGains,
 };
+use agent_core::friction::FrictionComp;
 use agent_core::law::LawGains;
 use agent_core::shell::TaskParams;
 use nalgebra::Vector3;
@@ -72,6 +73,14 @@ pub struct RccConfig {
     pub approach_limits: MotionLimits,
     /// Set-point limits in fine motion (insertion speed).
     pub insertion_limits: MotionLimits,
+    /// Set-point limits near the mouth, where first contact happens: the impact force of the
+    /// reflected mass is ≈ v·√(k_contact·m) (≈ 85 N at 1 mm/s on 72 kg and 1e8 N/m steel,
+    /// 420 N at 5 mm/s). Default: the insertion limits. Slower is gentler but, against the
+    /// drives' Coulomb friction (≈ 12 N along z in total), a slow reference builds the
+    /// programmed force slowly (offset F/K_z at v_max): tune together with `end.stall_ticks`.
+    pub contact_limits: MotionLimits,
+    /// The contact zone: from this far above the mouth down to `end.entry_depth_m` below it \[m\].
+    pub contact_zone_m: f32,
     /// Pre-mate point: this far above the hole mouth along its axis \[m\] (at least the switch
     /// distance + 5 mm is used).
     pub approach_height_m: f32,
@@ -89,6 +98,8 @@ pub struct RccConfig {
     pub reflected_mass_kg: f32,
     /// Velocity filter cut-off \[Hz\].
     pub velocity_cutoff_hz: f32,
+    /// Drive friction compensation (nominal drive friction; optional dither).
+    pub friction: FrictionComp,
     /// Tip speed above this is a `VelocityLimit` fault \[m/s\].
     pub velocity_limit_m_s: f32,
     pub end: EndDetection,
@@ -163,6 +174,11 @@ impl Default for RccConfig {
                 v_max: 0.005,
                 a_max: 0.05,
             },
+            contact_limits: MotionLimits {
+                v_max: 0.005,
+                a_max: 0.05,
+            },
+            contact_zone_m: 1.0e-3,
             approach_height_m: 0.02,
             premate_tolerance_m: 5.0e-4,
             premate_speed_m_s: 5.0e-3,
@@ -171,6 +187,7 @@ impl Default for RccConfig {
             moving_mass_kg,
             reflected_mass_kg,
             velocity_cutoff_hz: 100.0,
+            friction: FrictionComp::default(),
             velocity_limit_m_s: 0.25,
             end: EndDetection {
                 depth_tolerance_m: 5.0e-4,
@@ -195,6 +212,9 @@ impl RccConfig {
             && self.gross_limits.is_valid()
             && self.approach_limits.is_valid()
             && self.insertion_limits.is_valid()
+            && self.contact_limits.is_valid()
+            && self.contact_zone_m.is_finite()
+            && self.contact_zone_m >= 0.0
             && pos(self.approach_height_m)
             && pos(self.premate_tolerance_m)
             && pos(self.premate_speed_m_s)
@@ -203,6 +223,7 @@ impl RccConfig {
             && self.moving_mass_kg.is_finite()
             && self.moving_mass_kg >= 0.0
             && pos(self.velocity_cutoff_hz)
+            && self.friction.is_valid()
             && pos(self.velocity_limit_m_s)
             && pos(e.depth_tolerance_m)
             && pos(e.settle_speed_m_s)

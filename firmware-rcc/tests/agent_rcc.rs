@@ -177,7 +177,10 @@ struct Cell {
 }
 
 impl Cell {
-    fn new(config: RccConfig, p: [f64; 3]) -> Self {
+    fn new(mut config: RccConfig, p: [f64; 3]) -> Self {
+        // The toy plant has no drive friction: no compensation either.
+        config.friction.coulomb_n = 0.0;
+        config.friction.viscous_n_s_per_m = 0.0;
         Self {
             agent: RccAgent::new(config),
             plant: Plant::at(p),
