@@ -253,6 +253,7 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
     pub fn tick(&mut self, k: u32) -> Result<TickReport, HostError> {
         self.poll();
         let mut keep = VecDeque::with_capacity(self.held.len());
+        let mut due_now: Vec<Frame> = Vec::new();
         for (tick, f) in self.held.drain(..) {
             let from_plant = sender_of(f.id()) == Some(Node::Plant);
             let due = match tick {
@@ -277,9 +278,13 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
             {
                 self.board.apply_sensor(&s, self.period_us);
             }
-            self.io.can.ready.push_back(f);
+            due_now.push(f);
         }
         self.held = keep;
+        // Hand them over in identifier order (stable), as arbitration would have serialised
+        // them: the agent sees the same order whatever the transport's arrival order was.
+        due_now.sort_by_key(|f| f.id());
+        self.io.can.ready.extend(due_now);
 
         let now_us = u64::from(k) * u64::from(self.period_us);
         let report = run_tick(&mut self.io, &mut self.agent, now_us).map_err(board_error)?;

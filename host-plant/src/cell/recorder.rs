@@ -60,8 +60,12 @@ pub struct Recorder {
 impl Recorder {
     /// Logs a frame seen at tick `seen_at` and updates the agent views from it.
     pub fn frame(&mut self, seen_at: u32, frame: Frame) -> Option<Message> {
-        self.seq += 1;
         let msg = Message::decode(&frame).ok();
+        // An agent's presence announcement from before the run is not part of it.
+        if msg.is_some_and(|m| m.header().tick == hal_sim::host::ANNOUNCE_TICK) {
+            return None;
+        }
+        self.seq += 1;
         let tick = msg.map_or(seen_at, |m| m.header().tick);
         if msg.is_none() {
             self.undecodable += 1;

@@ -101,8 +101,8 @@ pub fn agent_configs(sc: &Scenario, params: &ScenarioParams) -> (RccConfig, CpuC
             rcc.moving_mass_kg,
         );
         let imp: TaskGains = rcc.gains.impedance;
-        for i in 0..3 {
-            rcc.gains.impedance.kd[i] = critical_damping(imp.kp[i], m[i], zeta as f32);
+        for ((kd, kp), m) in rcc.gains.impedance.kd.iter_mut().zip(imp.kp).zip(m) {
+            *kd = critical_damping(kp, m, zeta as f32);
         }
     }
     set_all(&mut cpu.gains.pid.kp, g.cpu_kp_n_m_per_rad);

@@ -19,6 +19,7 @@ use host_plant::cell::processes::{self, ExternalAgents, RemoteAgents};
 use host_plant::cell::progress::Progress;
 use host_plant::cell::{CellError, inprocess, outputs, scenario_bridge};
 use protocol::Node;
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -96,9 +97,13 @@ fn fail(e: CellError) -> ExitCode {
 
 fn finish(r: &RunResult, out: &Path, iface: &str, progress: &mut Progress) -> ExitCode {
     progress.finish();
-    print!("{}", outputs::summary_text(r));
+    // A closed stdout (e.g. `| head`) must not turn the verdict into a panic.
+    let mut stdout = std::io::stdout().lock();
+    let _ = write!(stdout, "{}", outputs::summary_text(r));
     match outputs::write_all(out, r, iface) {
-        Ok(files) => println!("files in {}: {}", out.display(), files.join(", ")),
+        Ok(files) => {
+            let _ = writeln!(stdout, "files in {}: {}", out.display(), files.join(", "));
+        }
         Err(e) => {
             eprintln!("error: writing outputs: {e}");
             return ExitCode::from(1);
@@ -113,7 +118,7 @@ pub fn run(a: RunArgs) -> ExitCode {
         Err(e) => return fail(e),
     };
     if a.print_scenario {
-        print!("{}", sc.to_toml_string());
+        let _ = write!(std::io::stdout().lock(), "{}", sc.to_toml_string());
         return ExitCode::SUCCESS;
     }
     let max = a
