@@ -38,12 +38,17 @@ use nalgebra::{Matrix3, Vector3};
 pub struct RccLeg {
     /// limb length
     pub d: f64,
-    /// limb elevation (R-joint angle)
-    pub phi: f64,
     /// limb unit vector (base frame), ∇d
     pub u: Vector3<f64>,
     /// in-plane unit vector ⟂ u, ∂u/∂φ
     pub n: Vector3<f64>,
+}
+
+impl RccLeg {
+    /// Limb elevation φ (R-joint angle): u = (−cos φ r, sin φ), n = (sin φ r, cos φ).
+    pub fn phi(&self) -> f64 {
+        self.u.z.atan2(self.n.z)
+    }
 }
 
 /// Geometry and inertia of the 3-RCC (true values).
@@ -99,7 +104,6 @@ impl RccModel {
             let (c, s) = (x * inv, z * inv); // cos φ, sin φ
             RccLeg {
                 d,
-                phi: z.atan2(x),
                 u: Vector3::new(-c * r.x, -c * r.y, s),
                 n: Vector3::new(s * r.x, s * r.y, c),
             }

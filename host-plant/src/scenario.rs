@@ -451,7 +451,7 @@ impl Scenario {
                 rotor_inertia_kg_m2: 2.09e-5,
                 screw_inertia_kg_m2: 1.5e-5,
                 current_loop_time_constant_s: 2.0e-4,
-                coulomb_torque_n_m: 0.004,
+                coulomb_torque_n_m: 0.002,
                 viscous_n_m_s_per_rad: 2.0e-5,
                 friction_stiffness_n_per_m: 1.0e7,
                 end_stop_stiffness_n_per_m: 2.0e7,

@@ -1,6 +1,7 @@
 //! The plant's own f64 kinematics (used in its dynamics) and the firmware's f32 kinematics (used
 //! by the controllers) are written independently; on the nominal geometry they must agree to
 //! f32 precision over the working space.
+#![allow(clippy::needless_range_loop)] // parallel fixed arrays, indexed by leg
 use host_plant::cpu_dynamics::CpuModel;
 use host_plant::drive::DriveParams;
 use host_plant::plant::rotation_xyz;
