@@ -8,6 +8,7 @@ pub mod cpu_dynamics;
 pub mod digest;
 pub mod drive;
 pub mod energy;
+pub mod fonts;
 pub mod plant;
 pub mod rcc_dynamics;
 pub mod scenario;
