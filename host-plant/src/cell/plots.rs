@@ -108,6 +108,7 @@ fn draw_all<DB: DrawingBackend>(
 
 /// Writes `<base>.png` and `<base>.svg`.
 pub fn figure(base: &Path, panels: &[Panel]) -> Result<(), String> {
+    crate::fonts::register();
     let h = 420 * panels.len().max(1) as u32;
     let png = base.with_extension("png");
     let svg = base.with_extension("svg");
