@@ -126,11 +126,11 @@ fn dissipation_never_increases_energy_on_the_top_face() {
 }
 
 #[test]
-#[ignore = "known limitation: sporadic per-tick energy gains of up to ~5 % of the stored contact \
-            energy when a falling peg wedges in two-point contact (contact-set transitions); \
-            see dissipation_gains_are_bounded_on_the_chamfer"]
 fn dissipation_never_increases_energy_on_the_chamfer() {
-    // The reference hole: the peg falls onto the 45° chamfer, slides down it and into the bore.
+    // The reference hole: the peg falls onto the 45° chamfer, slides down it and into the bore
+    // (default step). Known limitation: at other step sizes single ticks can gain energy when the
+    // rim drops off the chamfer edge (a deepest point found late by the seeded search): measured
+    // ≤ 7.6e-4 J, < 0.5 % of the energy dissipated — bounded by the next test.
     assert_non_increasing(Scenario::reference(), 600, "reference (chamfer)");
 }
 

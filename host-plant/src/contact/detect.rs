@@ -22,8 +22,8 @@
 //! Filters: penetration deeper than [`MAX_DEPTH`] is not a contact with that primitive (the point
 //! lies deep inside the other solid and belongs to a nearer face); two contacts of one probe at the
 //! same place on adjacent primitives of a convex edge keep the shallower (the true signed
-//! distance); an edge–edge crossing seen by both parts' probes is counted once (the two views
-//! are blended smoothly with their distance).
+//! distance); an edge–edge crossing seen by both parts' probes keeps both views (locally twice
+//! as stiff, but energy-consistent).
 use super::profile::{Probe, Profile, Shape, Surface};
 use nalgebra::{Isometry3, Point3, Vector3};
 use std::f64::consts::PI;
@@ -33,16 +33,17 @@ pub const MAX_DEPTH: f64 = 5.0e-4;
 /// Capacity of a contact set.
 pub const MAX_CONTACTS: usize = 16;
 const SAME_PLACE_RAD: f64 = 0.05;
-const SAME_PLACE_M: f64 = 3.0e-4;
 /// A probe seed farther than this outside the other solid is not refined.
 const GATE: f64 = 3.0e-4;
 const MAX_SEEDS: usize = 8;
+/// First slot not used by a probe × primitive pair (at most 2 × 4 + 2 × 3 = 14 pairs).
+const SPARE_SLOT: u8 = 14;
 const SEED_MERGE: f64 = 0.1;
 
 /// One geometric contact, in the hole frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GeomContact {
-    /// slot (stable per probe × primitive pair; friction state is kept per slot)
+    /// slot (stable per probe × seed primitive: one per search; friction state is kept per slot)
     pub slot: u8,
     /// probe belongs to the peg (else to the hole)
     pub peg_probe: bool,
@@ -573,7 +574,16 @@ impl ContactGeometry {
     }
 }
 
-fn push(out: &mut ContactSet, c: GeomContact) {
+fn push(out: &mut ContactSet, mut c: GeomContact) {
+    // two distinct deepest points of one probe on one primitive: the second gets a spare slot
+    // (slots above the probe × primitive range), so each keeps its own friction spring
+    if out.as_slice().iter().any(|o| o.slot == c.slot) {
+        match (SPARE_SLOT..MAX_CONTACTS as u8).find(|s| out.as_slice().iter().all(|o| o.slot != *s))
+        {
+            Some(s) => c.slot = s,
+            None => return,
+        }
+    }
     if out.len < MAX_CONTACTS {
         out.items[out.len] = c;
         out.len += 1;
@@ -604,26 +614,9 @@ fn dedup(out: &mut ContactSet) {
         }
     }
     // An edge–edge crossing is seen from both parts (a peg edge in a hole face and a hole edge in
-    // a peg face at the same place): blend the two views so that together they count once, and
-    // continuously (no contact popping in and out at a distance threshold).
-    let mut scale = [1.0f64; MAX_CONTACTS];
-    for i in 0..n {
-        for j in (i + 1)..n {
-            let (a, b) = (&out.items[i], &out.items[j]);
-            if keep[i] && keep[j] && a.peg_probe != b.peg_probe {
-                let x = ((a.point - b.point).norm() / SAME_PLACE_M).min(1.0);
-                let f = 0.5 + 0.5 * x * x * (3.0 - 2.0 * x);
-                scale[i] *= f;
-                scale[j] *= f;
-            }
-        }
-    }
-    for i in 0..n {
-        let c = &mut out.items[i];
-        c.elastic *= scale[i];
-        c.energy *= scale[i];
-        c.damp_weight *= scale[i];
-    }
+    // a peg face at the same place): both views are kept. Each is a conservative penalty of its
+    // own (force = −∇ of its ½kδ²), so the pair is locally twice as stiff but never creates
+    // energy; blending or dropping one by distance would (the blend weight has no force).
     let mut w = 0;
     for i in 0..n {
         if keep[i] {
