@@ -3,16 +3,19 @@
 //! of fine motion that is enough to freeze the wrist (a 0.24 N·m two-point contact moment does
 //! not beat three slides' 5 N at 0.1 m) and to hold the peg off-centre. Two standard remedies,
 //! both per actuator and both bounded:
-//! - model compensation f = F_c·tanh(q̇ / v_s) + b·q̇ on the measured actuator velocity (the
-//!   nominal friction of the drive; the true one differs and is unknown);
+//! - model feedforward f = F_c·tanh(q̇ / v_s) + b·q̇ with q̇ the actuator velocity the set-point
+//!   asks for (the agents pass J·ẋ_ref): smooth, free of encoder noise, and non-zero exactly
+//!   when the drives must break away from rest — on the measured velocity it would be zero
+//!   there, and the peg stalled in free air (12.5 N of z friction > a 10 N programmed force).
+//!   The nominal friction of the drive; the true one differs and is unknown;
 //! - an optional dither (off by default): a square wave of amplitude A alternating every
 //!   `dither_half_period` ticks, which keeps the drives out of stiction so small contact forces
 //!   can move them. It averages to zero force; its position ripple is ≈ A/(m ω²). It must move
 //!   the drive beyond the friction's pre-sliding range (F_c / k_bristle ≈ 0.5 µm in the
 //!   reference plant) or the bristles absorb it: 6 N at 250 Hz on 33 kg (0.07 µm) did nothing,
 //!   6 N at 50 Hz (1.8 µm, `dither_half_period` 10) let a 0.2°-tilted hole realign in the HIL.
-//!   The velocity-based model term cannot help at rest (q̇ = 0): it only removes kinetic
-//!   friction once moving.
+//!   The feedforward does not help where the set-point is still (the compliant wrist in fine
+//!   motion): that is what the dither is for.
 
 use nalgebra::Vector3;
 
@@ -59,7 +62,7 @@ impl FrictionComp {
             && self.dither_half_period > 0
     }
 
-    /// The compensating actuator forces for actuator velocities `q_dot` \[m/s\] at control tick
+    /// The compensating actuator forces for (set-point) actuator velocities `q_dot` \[m/s\] at control tick
     /// `tick`, with the dither on if `dither`.
     pub fn forces(&self, q_dot: &Vector3<f32>, tick: u32, dither: bool) -> Vector3<f32> {
         let d = if dither && self.dither_n > 0.0 {

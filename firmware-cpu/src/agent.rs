@@ -351,7 +351,9 @@ impl Agent for CpuAgent {
                     let dither = fc.dither_n > 0.0
                         && (!fc.dither_fine_only
                             || self.shell.sup.state() == AgentState::FineMotion);
-                    let fa = fa + fc.forces(&self.qvel.vel, self.shell.tick, dither);
+                    // Friction feedforward on the set-point's slide velocities ȧ = J_s ω_ref.
+                    let q_ref = kinematics::jacobian(&self.config.geometry, &r) * self.tracker.vel;
+                    let fa = fa + fc.forces(&q_ref, self.shell.tick, dither);
                     let (duty, sat) = self.shell.duties(&fa);
                     self.saturated = sat;
                     effort = fa;

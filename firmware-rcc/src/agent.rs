@@ -572,7 +572,18 @@ impl Agent for RccAgent {
                     let dither = fc.dither_n > 0.0
                         && (!fc.dither_fine_only
                             || self.shell.sup.state() == AgentState::FineMotion);
-                    let fa = fa + fc.forces(&self.qvel.vel, self.shell.tick, dither);
+                    // Friction feedforward on the set-point's actuator velocities (smooth, noise
+                    // free, and non-zero when the drives must break away from rest).
+                    let q_ref = kinematics::jacobian(&self.config.geometry, &p)
+                        .map(|j| {
+                            j * Vector3::new(
+                                self.tracker.vel.x,
+                                -self.tracker.vel.y,
+                                -self.tracker.vel.z,
+                            )
+                        })
+                        .unwrap_or_else(|_| Vector3::zeros());
+                    let fa = fa + fc.forces(&q_ref, self.shell.tick, dither);
                     let (duty, sat) = self.shell.duties(&fa);
                     self.saturated = sat;
                     effort = fa;
