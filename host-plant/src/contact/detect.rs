@@ -4,26 +4,29 @@
 //!
 //! A probe circle of radius ρ, centre c and basis (e1, e2) in the other part's frame has the points
 //! x(ψ) = c + ρ(cos ψ e1 + sin ψ e2) with meridian coordinates r(ψ) = |x_⊥|, z(ψ) = x_z, and the
-//! penetration δ(ψ) = sweep − sd(r, z), sd the primitive's signed distance (exact in 3-D, see
-//! [`super::profile`]). e2 is chosen ⟂ the other axis, so z(ψ) = c_z + ρ e1_z cos ψ exactly and
-//! r(ψ) ≈ ρ + P cos ψ + Q sin ψ (P, Q = c_⊥·e1, c_⊥·e2) for near-coaxial parts.
+//! penetration δ(ψ) = sweep − sd(r, z), sd the exact signed distance of the other solid (the 3-D
+//! distance to a solid of revolution is the 2-D distance in its meridian plane, see
+//! [`super::profile`]), continuous across the solid's edges. e2 is chosen ⟂ the other axis, so
+//! z(ψ) = c_z + ρ e1_z cos ψ exactly and r(ψ) ≈ ρ + P cos ψ + Q sin ψ (P, Q = c_⊥·e1, c_⊥·e2)
+//! for near-coaxial parts.
 //!
-//! - Cylinders, cones and fillets (curved against the circle): the deepest point. Seed
-//!   ψ₀ = atan2(β, α) from that first harmonic of δ, then three Newton steps on δ′(ψ) = 0 with the
-//!   exact r′, r″, z′, z″ (and the fillet's curvature). One contact per pair.
-//! - Planes ⟂ the axis (top face, bottom, peg tip face) are flat against a near-coaxial circle, so a
-//!   deepest point is ill-conditioned (it jumps around the circle). δ(ψ) = δ₀ + A cos ψ + B sin ψ
-//!   is exact there; it is integrated in closed form over the arc where δ > 0 and the circle lies
-//!   on the face (the radial window from the first harmonic of r²), and the contact acts at the
-//!   centroid of that penetration distribution with the penalty of the deepest point (k·δ_max: a
-//!   sliver of an edge crossing a face is as stiff as a point contact, a flat seat is not softer
-//!   than one).
+//! - Deepest points (cylinders, cones, fillets): seed ψ₀ = atan2(β, α), the maximum of the first
+//!   harmonic of δ against each non-planar primitive (seeds closer than 0.1 rad are merged; the
+//!   last evaluation's deepest point is used as a warm start), then ≤ 3 Newton steps on
+//!   δ′(ψ) = 0 with the exact r′, r″, z′, z″ and the distance's curvature. The contact belongs to
+//!   the nearest primitive; seeds more than 0.3 mm outside the solid are not refined.
+//! - Planes ⟂ the axis (top face, bottom, peg tip face) are flat against a near-coaxial circle, so
+//!   the deepest point's location is ill-conditioned (it jumps around the circle).
+//!   δ(ψ) = δ₀ + A cos ψ + B sin ψ is exact there; it is integrated in closed form over the arc
+//!   where δ > 0 and the circle lies on the face (the radial window from the first harmonic of
+//!   r²), and the contact acts at the centroid of that penetration distribution with the depth of
+//!   the solid's signed distance at the deepest point near it (k·δ_max: a sliver of an edge
+//!   crossing a face is as stiff as a point contact, a flat seat is not softer than one).
 //!
 //! Filters: penetration deeper than [`MAX_DEPTH`] is not a contact with that primitive (the point
 //! lies deep inside the other solid and belongs to a nearer face); two contacts of one probe at the
-//! same place on adjacent primitives of a convex edge keep the shallower (the true signed
-//! distance); an edge–edge crossing seen by both parts' probes keeps both views (locally twice
-//! as stiff, but energy-consistent).
+//! same place keep the shallower (the true signed distance); an edge–edge crossing seen by both
+//! parts' probes keeps both views (locally twice as stiff, but energy-consistent).
 use super::profile::{Probe, Profile, Shape, Surface};
 use nalgebra::{Isometry3, Point3, Vector3};
 use std::f64::consts::PI;
