@@ -42,6 +42,11 @@ impl StreamMonitor {
                 self.missed = self
                     .missed
                     .saturating_add(gap.min(u32::from(u16::MAX)) as u16);
+                // One frame per tick: the alive counter advances by exactly the tick step.
+                let expected = l.alive.wrapping_add((h.tick - l.tick) as u8);
+                if h.alive != expected {
+                    self.alive_gaps = self.alive_gaps.saturating_add(1);
+                }
                 Freshness::Fresh
             }
             Some(l) if h.tick == l.tick => Freshness::Repeated,

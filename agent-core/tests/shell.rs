@@ -149,8 +149,9 @@ fn outgoing_tick_follows_the_plant_and_counters_reach_the_status() {
     begin(&mut s, 11, &[sensor(11)]);
     begin(&mut s, 12, &[sensor(11), Frame::new(0x7FF, &[1]).unwrap()]);
     let st = s.status(Header::default());
-    // Sensor 7 → 11: 3 missed; the peer's headers (tick = k: 0, 9, 11, 12): 8 + 1 missed.
-    assert_eq!(st.missed_frames, 3 + 9);
+    // Sensor 7 → 11: 3 missed; the peer's headers (tick = k: 0, 9, 11, 12): 8 + 1 missed,
+    // and its alive counter (always 0 here) out of sequence on each of its 3 fresh frames.
+    assert_eq!(st.missed_frames, 3 + 9 + 3);
     assert_eq!(st.stale_frames, 1);
     assert_eq!(st.rejected_frames, 1);
     let mut tx: heapless::Vec<Frame, 8> = TickOutput::disabled().tx;
