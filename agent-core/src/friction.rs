@@ -1,12 +1,14 @@
-//! Drive friction compensation. The ball-screw drives have Coulomb friction (≈ 5 N on the axis
-//! from preload and motor) and viscous friction (≈ 32 N·s/m); against the low impedance gains
-//! of fine motion that is enough to freeze the wrist (a 0.24 N·m two-point contact moment does
-//! not beat three slides' 5 N at 0.1 m) and to hold the peg off-centre. Two standard remedies,
+//! Drive friction compensation. The ball-screw drives have Coulomb friction (2.5–5 N on the
+//! axis from preload and motor; the reference plant: 0.002 N·m → 2.5 N) and viscous friction
+//! (≈ 32 N·s/m); against the low impedance gains of fine motion that is enough to freeze the
+//! wrist (a 0.24 N·m two-point contact moment against three slides' friction at 0.1 m) and to
+//! stall a slow peg (three limbs' friction along z vs a 10 N programmed force). Two standard remedies,
 //! both per actuator and both bounded:
 //! - model feedforward f = F_c·tanh(q̇ / v_s) + b·q̇ with q̇ the actuator velocity the set-point
 //!   asks for (the agents pass J·ẋ_ref): smooth, free of encoder noise, and non-zero exactly
 //!   when the drives must break away from rest — on the measured velocity it would be zero
-//!   there, and the peg stalled in free air (12.5 N of z friction > a 10 N programmed force).
+//!   there, and the peg stalled in free air (measured with 5 N drives: 12.5 N of z friction >
+//!   a 10 N programmed force).
 //!   The nominal friction of the drive; the true one differs and is unknown;
 //! - an optional dither (off by default): a square wave of amplitude A alternating every
 //!   `dither_half_period` ticks, which keeps the drives out of stiction so small contact forces
@@ -22,7 +24,8 @@ use nalgebra::Vector3;
 /// Friction compensation parameters (per actuator).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrictionComp {
-    /// Nominal Coulomb friction \[N\] (0 disables).
+    /// Nominal Coulomb friction \[N\] (0 disables). Default: the reference drive's 0.002 N·m
+    /// through the 5 mm lead (2.5 N).
     pub coulomb_n: f32,
     /// Nominal viscous friction \[N·s/m\].
     pub viscous_n_s_per_m: f32,
@@ -41,7 +44,7 @@ pub struct FrictionComp {
 impl Default for FrictionComp {
     fn default() -> Self {
         Self {
-            coulomb_n: 5.0,
+            coulomb_n: 2.5,
             viscous_n_s_per_m: 31.6,
             velocity_scale_m_s: 2.0e-3,
             dither_n: 0.0,

@@ -9,10 +9,10 @@ fn model_term_is_coulomb_tanh_plus_viscous() {
     let v = Vector3::new(0.0, 2.0e-3, -0.02);
     let out = f.forces(&v, 0, false);
     assert_eq!(out.x, 0.0);
-    // At v = v_s: 5·tanh(1) + 31.6·0.002 = 3.80797 + 0.0632.
-    assert!((out.y - (5.0 * 1f64.tanh() as f32 + 0.0632)).abs() < 1e-5);
-    // Far above v_s the Coulomb term is saturated: −5 − 0.632.
-    assert!((out.z + 5.632).abs() < 1e-4);
+    // At v = v_s: 2.5·tanh(1) + 31.6·0.002 = 1.90399 + 0.0632.
+    assert!((out.y - (2.5 * 1f64.tanh() as f32 + 0.0632)).abs() < 1e-5);
+    // Far above v_s the Coulomb term is saturated: −2.5 − 0.632.
+    assert!((out.z + 3.132).abs() < 1e-4);
 }
 
 #[test]
