@@ -470,7 +470,11 @@ impl Scenario {
                 switch_distance_m: 0.010,
                 blend_width_m: 0.002,
                 activation: Activation::Step,
-                insertion_force_n: 10.0,
+                // 30 N, not 10: with the 0.2° hole tilt (> the 1.2e-3 clearance ratio) the peg
+                // reaches two-point contact at ~7 mm (Whitney h₂) and the wrist, held by its
+                // drives' friction, only turns into line once the push is ≳ 20 N (HIL runs:
+                // 10 and 15 N jam, 20 and 30 N insert).
+                insertion_force_n: 30.0,
                 insertion_depth_m: 0.020,
                 watchdog_ticks: 20,
                 gains: GainOverrides::default(),
