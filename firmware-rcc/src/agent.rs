@@ -106,6 +106,9 @@ pub struct RccAgent {
     pushing: bool,
     best_distance: f32,
     stall: u16,
+    /// Insertion force multiplier, raised (up to `end.jam_force_factor`) while stuck inside the
+    /// bore.
+    boost: f32,
     settle: u16,
     motion_ticks: u32,
     saturated: [i8; 3],
@@ -147,6 +150,7 @@ impl RccAgent {
             pushing: false,
             best_distance: 0.0,
             stall: 0,
+            boost: 1.0,
             settle: 0,
             motion_ticks: 0,
             saturated: [0; 3],
@@ -293,6 +297,7 @@ impl RccAgent {
                     self.stage = Stage::Insert;
                     self.best_distance = self.distance;
                     self.stall = 0;
+                    self.boost = 1.0;
                     self.motion_ticks = 0;
                 }
                 c.approach_limits
@@ -307,7 +312,7 @@ impl RccAgent {
         let dt = c.supervision.dt();
         let (kp, _, _) = c.gains.at(self.f);
         let kz = kp[2];
-        let force = self.shell.task.insertion_force_n;
+        let force = self.shell.task.insertion_force_n * self.boost;
         let depth = self.shell.task.insertion_depth_m;
         let push_offset = if kz > 0.0 { force / kz } else { 0.0 };
         match self.stage {
@@ -337,7 +342,9 @@ impl RccAgent {
                 // Programmed force: the reference never leads the tip by more than F/K_z.
                 let s = (self.tracker.pos - tip).dot(&axis);
                 self.pushing = false;
-                if kz > 0.0 && s < -push_offset {
+                // While the force is being raised against a jam the reference is held exactly
+                // F/K_z below the tip (force control), not left to catch up at insertion speed.
+                if kz > 0.0 && (s < -push_offset || self.boost > 1.0) {
                     self.tracker.pos += axis * (-push_offset - s);
                     let va = self.tracker.vel.dot(&axis);
                     self.tracker.vel -= axis * va;
@@ -358,14 +365,23 @@ impl RccAgent {
                 } else if self.pushing {
                     self.stall = self.stall.saturating_add(1);
                 }
-                if self.stall >= c.end.stall_ticks {
-                    self.shell
-                        .sup
-                        .trip(if self.distance > -c.end.entry_depth_m {
-                            FaultReason::HoleNotFound
-                        } else {
-                            FaultReason::Timeout
-                        });
+                let on_face = self.distance > -c.end.entry_depth_m;
+                if on_face {
+                    // On the face a harder push only loads the face: hole not found.
+                    if self.stall >= c.end.stall_ticks {
+                        self.shell.sup.trip(FaultReason::HoleNotFound);
+                    }
+                } else {
+                    // Stuck inside the bore (two-point contact against drive friction in the
+                    // wrist): raise the force linearly to `jam_force_factor`× over one stall
+                    // period (the contact moments grow with it and realign the hole), then give
+                    // up after a second period at full force: a jam.
+                    let ramp = f32::from(self.stall) / f32::from(c.end.stall_ticks.max(1));
+                    let target = 1.0 + (c.end.jam_force_factor - 1.0) * ramp.min(1.0);
+                    self.boost = self.boost.max(target);
+                    if u32::from(self.stall) >= 2 * u32::from(c.end.stall_ticks) {
+                        self.shell.sup.trip(FaultReason::Timeout);
+                    }
                 }
             }
         }

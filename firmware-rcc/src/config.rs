@@ -53,6 +53,11 @@ pub struct EndDetection {
     /// A peg stuck less deep than this below the mouth is on the face: hole not found \[m\]
     /// (deeper: jammed inside, a timeout). Larger than a 0.5 mm chamfer.
     pub entry_depth_m: f32,
+    /// Stuck inside the bore: the insertion force is raised up to this factor over one stall
+    /// period before the jam is declared (1 disables). In the reference cell the drives'
+    /// friction holds the compliant wrist at its 0.2° calibration tilt until the two-point
+    /// contact moment grows with a ≈ 20 N push.
+    pub jam_force_factor: f32,
 }
 
 /// Everything the 3-RCC agent needs.
@@ -196,6 +201,7 @@ impl Default for RccConfig {
                 stall_ticks: 500,
                 progress_min_m: 1.0e-4,
                 entry_depth_m: 1.0e-3,
+                jam_force_factor: 2.0,
             },
             gross_timeout_ticks: 30_000,
             fine_timeout_ticks: 30_000,
@@ -229,6 +235,9 @@ impl RccConfig {
             && pos(e.settle_speed_m_s)
             && pos(e.progress_min_m)
             && pos(e.entry_depth_m)
+            && e.jam_force_factor.is_finite()
+            && e.jam_force_factor >= 1.0
+            && e.jam_force_factor <= 5.0
             && e.settle_ticks > 0
             && e.stall_ticks > 0
             && self.encoder.d_zero_m.is_finite()

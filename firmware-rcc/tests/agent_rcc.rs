@@ -53,8 +53,9 @@ fn ik(p: &Vector3<f64>) -> ([f64; 3], Matrix3<f64>) {
 struct Plant {
     p: Vector3<f64>,
     v: Vector3<f64>,
-    /// A flat face at the mouth plane (tip z_W ≥ 0 enforced by a stiff spring): no hole.
-    face: bool,
+    /// A flat face at this height in W (tip z_W ≥ face enforced by a stiff spring): at 0 the
+    /// hole's top face with no hole, below 0 a blocked bore.
+    face: Option<f64>,
 }
 
 impl Plant {
@@ -62,7 +63,7 @@ impl Plant {
         Self {
             p: Vector3::from(p),
             v: Vector3::zeros(),
-            face: false,
+            face: None,
         }
     }
     fn counts(&self) -> [i32; 3] {
@@ -88,10 +89,12 @@ impl Plant {
             let m = j.transpose() * j * M_ACT + Matrix3::identity() * M_P;
             let mut f = j.transpose() * fa + Vector3::new(0.0, 0.0, M_P * 9.81);
             let tip_z = H - self.p.z - L;
-            if self.face && tip_z < 0.0 {
+            if let Some(face) = self.face
+                && tip_z < face
+            {
                 // Face pushes the tip up (+z_W = −z_base).
                 let vz_w = -self.v.z;
-                f.z -= 1.0e6 * (-tip_z) - 2.0e3 * vz_w.min(0.0);
+                f.z -= 1.0e6 * (face - tip_z) - 2.0e3 * vz_w.min(0.0);
             }
             let acc = m.try_inverse().unwrap() * f;
             self.v += acc * 1e-4;
@@ -411,7 +414,7 @@ fn smooth_activation_from_scenario_params_is_used() {
 #[test]
 fn peg_on_the_face_ends_with_hole_not_found() {
     let mut c = Cell::armed(RccConfig::default(), HOME);
-    c.plant.face = true;
+    c.plant.face = Some(0.0);
     c.command(Command::Start);
     let t = c.run_until(30_000, |c| c.agent.state() == AgentState::Fault);
     assert!(t.is_some(), "states {:?}", c.states);
@@ -744,4 +747,36 @@ fn a_gravity_model_error_learned_in_gross_motion_is_kept_in_fine_motion() {
     assert!((c.plant.tip_w().z - sp.z as f64).abs() < 2e-3);
     c.run_until(20_000, |c| c.agent.state() == AgentState::Inserted)
         .unwrap();
+}
+
+#[test]
+fn stuck_inside_the_bore_pushes_up_to_twice_the_force_then_declares_a_jam() {
+    let cfg = RccConfig::default();
+    let stall = cfg.end.stall_ticks as usize;
+    let mut c = Cell::armed(cfg, HOME);
+    let face = -0.005;
+    c.plant.face = Some(face);
+    c.command(Command::Start);
+    c.run_until(30_000, |c| c.plant.tip_w().z < face + 1e-4)
+        .unwrap();
+    // Contact force from the face spring's deflection (1e6 N/m), every tick until the fault.
+    let mut force = Vec::new();
+    while c.agent.state() != AgentState::Fault && force.len() < 20_000 {
+        c.tick();
+        force.push((face - c.plant.tip_w().z).max(0.0) * 1.0e6);
+    }
+    assert_eq!(
+        c.agent.fault(),
+        FaultReason::Timeout,
+        "inside the bore: a jam, not the face"
+    );
+    let n = force.len();
+    // The programmed 10 N was reached and held (no progress) for a stall period, then the
+    // force rose to 2 × 10 N over one more period and stayed there for a last one.
+    let plateau = force[n - 3 * stall - 50..n - 3 * stall].iter().sum::<f64>() / 50.0;
+    let top = force[n - 50..n - 1].iter().sum::<f64>() / 49.0;
+    assert!((plateau - 10.0).abs() < 1.5, "programmed force {plateau} N");
+    assert!((top - 20.0).abs() < 2.0, "boosted force {top} N");
+    // After the impact transient (5 mm/s into the stiff face), never above the 2× bound.
+    assert!(force[500..].iter().all(|f| *f < 23.0), "never above the bound");
 }
