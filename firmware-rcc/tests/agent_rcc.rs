@@ -778,5 +778,8 @@ fn stuck_inside_the_bore_pushes_up_to_twice_the_force_then_declares_a_jam() {
     assert!((plateau - 10.0).abs() < 1.5, "programmed force {plateau} N");
     assert!((top - 20.0).abs() < 2.0, "boosted force {top} N");
     // After the impact transient (5 mm/s into the stiff face), never above the 2× bound.
-    assert!(force[500..].iter().all(|f| *f < 23.0), "never above the bound");
+    assert!(
+        force[500..].iter().all(|f| *f < 23.0),
+        "never above the bound"
+    );
 }
