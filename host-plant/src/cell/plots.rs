@@ -130,15 +130,27 @@ fn series(
     label: &str,
     f: impl Fn(&TickRecord) -> f64,
 ) -> Series {
-    // At most ~4000 points per curve: plenty for a figure, small SVGs.
-    let stride = (ticks.len() / 4000).max(1);
+    // At most ~4000 points per curve (small SVGs), decimated by min/max per chunk so that
+    // short spikes (impacts) stay visible.
+    let stride = (ticks.len() / 2000).max(1);
+    let mut points = Vec::with_capacity(2 * ticks.len() / stride + 2);
+    for chunk in ticks.chunks(stride) {
+        let vals: Vec<(f64, f64)> = chunk.iter().map(|t| (time_s(t, period_us), f(t))).collect();
+        if stride == 1 {
+            points.extend(vals);
+            continue;
+        }
+        let lo = vals.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1));
+        let hi = vals.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1));
+        if let (Some(lo), Some(hi)) = (lo, hi) {
+            let (a, b) = if lo.0 <= hi.0 { (lo, hi) } else { (hi, lo) };
+            points.push(a);
+            points.push(b);
+        }
+    }
     Series {
         label: label.to_owned(),
-        points: ticks
-            .iter()
-            .step_by(stride)
-            .map(|t| (time_s(t, period_us), f(t)))
-            .collect(),
+        points,
     }
 }
 

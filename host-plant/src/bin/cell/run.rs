@@ -169,7 +169,6 @@ pub fn run(a: RunArgs) -> ExitCode {
             }
         }
     };
-    drop(on_event);
     match result {
         Ok(r) => finish(
             &r,
@@ -210,7 +209,6 @@ pub fn plant(a: PlantArgs) -> ExitCode {
         &opts,
         &mut on_event,
     );
-    drop(on_event);
     match result {
         Ok(r) => finish(&r, &a.out, &a.can, &mut progress),
         Err(e) => {
