@@ -20,6 +20,15 @@ fn reference_run() -> &'static RunResult {
 #[test]
 fn reference_scenario_assembles_in_process() {
     let r = reference_run();
+    eprintln!(
+        "reference in process: {}, {} ticks, insertion {:?} s, peak force {:.1} N, bus {:.1} %, digest {:016x}",
+        r.verdict,
+        r.ticks_run,
+        r.insertion_time_s(),
+        r.peak_force_n,
+        r.bus.mean * 100.0,
+        r.digest
+    );
     assert_eq!(
         r.verdict,
         Verdict::Inserted,
