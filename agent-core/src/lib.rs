@@ -7,6 +7,7 @@
 
 pub mod activation;
 pub mod board;
+pub mod conditioning;
 pub mod config;
 pub mod filter;
 pub mod friction;

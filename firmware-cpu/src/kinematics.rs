@@ -29,7 +29,6 @@
 // Guards are written `!(x <= limit)` on purpose: a NaN fails them and becomes a typed error.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-mod conditioning;
 mod direct;
 mod error;
 mod geometry;
@@ -37,7 +36,8 @@ mod inverse;
 mod rotation;
 mod workspace;
 
-pub use conditioning::{inverse_condition, singular_values_3x3};
+// The conditioning measure is plain 3×3 linear algebra, shared by both machines (agent-core).
+pub use agent_core::conditioning::{inverse_condition, singular_values_3x3};
 pub use direct::{NEWTON_MAX_ITER, forward, forward_any, forward_candidates, forward_warm};
 pub use error::KinError;
 pub use geometry::CpuGeometry;

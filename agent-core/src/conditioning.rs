@@ -3,6 +3,8 @@
 //! Jacobi is used rather than the closed-form cubic because the latter loses half the digits at
 //! repeated eigenvalues (the 3-RCC at ρ = 0 has one); Jacobi gives each eigenvalue of M to
 //! ~ε·‖M‖, i.e. σ_min to a relative ~ε·cond²/2 (2e-5 at cond 20).
+//!
+//! Used by both machines' kinematics (firmware_rcc and firmware_cpu re-export it).
 use libm::sqrtf;
 use nalgebra::Matrix3;
 
