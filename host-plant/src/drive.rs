@@ -93,7 +93,7 @@ impl CurrentStep {
     /// Factors for sub-step `dt`.
     pub fn new(tau: f64, dt: f64) -> CurrentStep {
         let x = dt / tau;
-        let decay = (-x).exp();
+        let decay = libm::exp(-x);
         CurrentStep {
             decay,
             mean_decay: (1.0 - decay) / x,

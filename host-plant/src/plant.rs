@@ -167,9 +167,9 @@ fn arr(v: &Vector3<f64>) -> [f64; 3] {
 
 /// Euler X-Y-Z angles of a rotation (R = Rx(α) Ry(β) Rz(γ)).
 pub fn euler_xyz(r: &Matrix3<f64>) -> [f64; 3] {
-    let b = r[(0, 2)].clamp(-1.0, 1.0).asin();
-    let a = (-r[(1, 2)]).atan2(r[(2, 2)]);
-    let g = (-r[(0, 1)]).atan2(r[(0, 0)]);
+    let b = libm::asin(r[(0, 2)].clamp(-1.0, 1.0));
+    let a = libm::atan2(-r[(1, 2)], r[(2, 2)]);
+    let g = libm::atan2(-r[(0, 1)], r[(0, 0)]);
     [a, b, g]
 }
 
@@ -610,7 +610,7 @@ impl Plant {
         let mouth = hole.translation.vector;
         let ha = hole.rotation * Vector3::z();
         let tip_task = hole.inverse() * Point3::from(tip);
-        let tilt = pa.dot(&ha).clamp(-1.0, 1.0).acos();
+        let tilt = libm::acos(pa.dot(&ha).clamp(-1.0, 1.0));
         // wrench on the peg in the task frame, moment about the tip centre
         let tip_h = tip_task.coords;
         let mut f = Vector3::zeros();

@@ -47,7 +47,7 @@ pub struct RccLeg {
 impl RccLeg {
     /// Limb elevation φ (R-joint angle): u = (−cos φ r, sin φ), n = (sin φ r, cos φ).
     pub fn phi(&self) -> f64 {
-        self.u.z.atan2(self.n.z)
+        libm::atan2(self.u.z, self.n.z)
     }
 }
 
@@ -79,7 +79,7 @@ impl RccModel {
         let th0 = c.theta0_deg.to_radians();
         let r = core::array::from_fn(|i| {
             let th = th0 + (i as f64) * 2.0 * std::f64::consts::PI / 3.0;
-            Vector3::new(th.cos(), th.sin(), 0.0)
+            Vector3::new(libm::cos(th), libm::sin(th), 0.0)
         });
         RccModel {
             e: c.a_m - c.b_m,
@@ -99,7 +99,7 @@ impl RccModel {
             let r = self.r[i];
             let x = self.e - r.dot(p); // e − s_i  (> 0 in the working mode)
             let z = p.z;
-            let d = x.hypot(z);
+            let d = libm::hypot(x, z);
             let inv = if d > 0.0 { 1.0 / d } else { 0.0 };
             let (c, s) = (x * inv, z * inv); // cos φ, sin φ
             RccLeg {

@@ -160,7 +160,10 @@ impl Chamfer {
     pub fn width_height(&self) -> (f64, f64) {
         match self.kind {
             ChamferKind::None => (0.0, 0.0),
-            ChamferKind::Linear => (self.size_m * self.angle_deg.to_radians().tan(), self.size_m),
+            ChamferKind::Linear => (
+                self.size_m * libm::tan(self.angle_deg.to_radians()),
+                self.size_m,
+            ),
             ChamferKind::Rounded => (self.size_m, self.size_m),
         }
     }
@@ -728,7 +731,7 @@ impl Scenario {
             closed(&format!("initial.rcc_platform_m[{k}]"), *v, -2.0, 3.0)?;
         }
         let ee = self.rcc.a_m - self.rcc.b_m;
-        let rho = ini.rcc_platform_m[0].hypot(ini.rcc_platform_m[1]);
+        let rho = libm::hypot(ini.rcc_platform_m[0], ini.rcc_platform_m[1]);
         if !(ini.rcc_platform_m[2] > 0.0 && rho < ee) {
             return invalid(
                 "initial.rcc_platform_m",

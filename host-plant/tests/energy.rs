@@ -128,9 +128,9 @@ fn dissipation_never_increases_energy_on_the_top_face() {
 #[test]
 fn dissipation_never_increases_energy_on_the_chamfer() {
     // The reference hole: the peg falls onto the 45° chamfer, slides down it and into the bore
-    // (default step). Known limitation: at other step sizes single ticks can gain energy when the
-    // rim drops off the chamfer edge (a deepest point found late by the seeded search): measured
-    // ≤ 7.6e-4 J, < 0.5 % of the energy dissipated — bounded by the next test.
+    // (default step). The rim dropping off the chamfer edge is the hard part: the deepest point
+    // lies on the ridge between chamfer and bore (contact::detect). Measured: largest per-tick
+    // increase 1.1e-14 J (rounding), also at the other step sizes of the next test.
     assert_non_increasing(Scenario::reference(), 600, "reference (chamfer)");
 }
 

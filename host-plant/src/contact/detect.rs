@@ -15,6 +15,14 @@
 //!   last evaluation's deepest point is used as a warm start), then ≤ 3 Newton steps on
 //!   δ′(ψ) = 0 with the exact r′, r″, z′, z″ and the distance's curvature. The contact belongs to
 //!   the nearest primitive; seeds more than 0.3 mm outside the solid are not refined.
+//! - Ridges: inside the solid δ is the minimum over its faces, so where a circle crosses a convex
+//!   edge (the rim dropping off the chamfer into the bore) its maximum is a kink on the ridge
+//!   between two faces, often far from either face's seed. Extra seeds: where the two faces' first
+//!   harmonics are equal, and the other part's contact points of the last evaluation (an edge–edge
+//!   crossing is seen by both). The kink is solved for (regula falsi on D_a − D_b) and its normal
+//!   is the Lagrange blend of the two faces' normals, the exact gradient of ½kδ²: without this the
+//!   deepest point was found late, with µm of penetration already built up, and each such tick
+//!   put energy in.
 //! - Planes ⟂ the axis (top face, bottom, peg tip face) are flat against a near-coaxial circle, so
 //!   the deepest point's location is ill-conditioned (it jumps around the circle).
 //!   δ(ψ) = δ₀ + A cos ψ + B sin ψ is exact there; it is integrated in closed form over the arc
@@ -27,7 +35,7 @@
 //! lies deep inside the other solid and belongs to a nearer face); two contacts of one probe at the
 //! same place keep the shallower (the true signed distance); an edge–edge crossing seen by both
 //! parts' probes keeps both views (locally twice as stiff, but energy-consistent).
-use super::profile::{Probe, Profile, Shape, Surface};
+use super::profile::{Primitive, Probe, Profile, Shape, Surface};
 use nalgebra::{Isometry3, Point3, Vector3};
 use std::f64::consts::PI;
 
@@ -149,7 +157,7 @@ impl Circle {
 
     /// point, first and second derivative in ψ
     fn at(&self, psi: f64) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
-        let (s, co) = psi.sin_cos();
+        let (s, co) = libm::sincos(psi);
         let u = self.e1 * co + self.e2 * s;
         let du = self.e2 * co - self.e1 * s;
         (self.c + u * self.rho, du * self.rho, -u * self.rho)
@@ -165,6 +173,7 @@ fn meridian(x: &Vector3<f64>, dx: &Vector3<f64>, ddx: &Vector3<f64>) -> [f64; 6]
 }
 
 /// Result of a probe–primitive test, in the primitive's frame.
+#[derive(Clone, Copy)]
 struct Raw {
     depth: f64,
     point: Vector3<f64>,
@@ -186,15 +195,26 @@ fn normal3(x: &Vector3<f64>, g: [f64; 2]) -> Vector3<f64> {
     Vector3::new(g[0] * ux, g[0] * uy, g[1])
 }
 
+/// The deepest point found on a probe circle.
+struct Found {
+    psi: f64,
+    x: Vector3<f64>,
+    e: super::profile::SdEval,
+    /// the deepest point lies on a ridge (see [`ridge`]): the meridian gradient of −δ there
+    /// (not unit) and the primitive it is attributed to
+    ridge: Option<([f64; 2], usize)>,
+}
+
 /// Newton steps on δ′(ψ) = 0 for δ(ψ) = sweep − sd_solid(r(ψ), z(ψ)) from `psi`; None if the
-/// start is far outside the solid.
-fn refine(
-    ci: &Circle,
-    sweep: f64,
-    other: &Profile,
-    mut psi: f64,
-) -> Option<(f64, Vector3<f64>, super::profile::SdEval)> {
-    for it in 0..3 {
+/// start is far outside the solid. Inside the solid δ = min over the primitives, so its maximum
+/// can be a kink (the circle crosses the ridge above a convex edge, e.g. the rim dropping off
+/// the chamfer into the bore): a Newton step from one primitive's piece that lands on another's
+/// (a linear piece overshoots) may bracket it; [`ridge`] solves for it and checks that it is a
+/// maximum inside the solid.
+fn refine(ci: &Circle, sweep: f64, other: &Profile, mut psi: f64) -> Option<Found> {
+    // previous iterate: ψ, primitive, δ′, sd
+    let mut prev: Option<(f64, usize, f64, f64)> = None;
+    for it in 0..4 {
         let (x, dx, ddx) = ci.at(psi);
         let m = meridian(&x, &dx, &ddx);
         let e = other.sd(m[0], m[1], m[2], m[3]);
@@ -202,6 +222,22 @@ fn refine(
             return None; // far from this solid: no Newton steps
         }
         let d1 = -(e.g[0] * m[2] + e.g[1] * m[3]);
+        if let Some((pp, pprim, pd1, psd)) = prev
+            && pprim != e.prim
+            && (psd < 0.0 || e.sd < 0.0)
+            && pd1 * (psi - pp) > 0.0
+            && let Some(f) = ridge(ci, other, (pp, pprim), (psi, e.prim))
+        {
+            return Some(f);
+        }
+        if it == 3 {
+            return Some(Found {
+                psi,
+                x,
+                e,
+                ridge: None,
+            });
+        }
         let d2 = -(e.g[0] * m[4] + e.g[1] * m[5] + e.hq);
         let step = if d2 < -1e-30 {
             -d1 / d2
@@ -209,13 +245,105 @@ fn refine(
             d1.signum() * 0.05
         };
         if step.abs() < 1e-10 {
-            return Some((psi, x, e)); // converged (1e-10 rad = 1 pm on the rim)
+            // converged (1e-10 rad = 1 pm on the rim)
+            return Some(Found {
+                psi,
+                x,
+                e,
+                ridge: None,
+            });
         }
+        prev = Some((psi, e.prim, d1, e.sd));
         psi += step.clamp(-0.3, 0.3);
+    }
+    None
+}
+
+/// The deepest point of a circle inside the solid where δ = sweep + min(D_a, D_b) has a kink
+/// (D_i the distance to primitive i), bracketed by ψ_a (a nearest, slope towards ψ_b) and ψ_b:
+/// the crossing D_a = D_b by Illinois regula falsi (the difference is smooth). The potential
+/// ½kδ² there has the gradient of the Lagrangian of max_ψ min(δ_a, δ_b): −(λ∇δ_a + (1−λ)∇δ_b)
+/// with λ from ψ-stationarity, λδ_a′ + (1−λ)δ_b′ = 0 — a blend of the two faces' normals that
+/// moves continuously from one face to the other (using the nearest face's normal alone is not
+/// the gradient and pumps energy in). None if it is not a maximum or a plane is involved (planes
+/// are distributed contacts, [`plane`]).
+fn ridge(
+    ci: &Circle,
+    other: &Profile,
+    (pa, a): (f64, usize),
+    (pb, b): (f64, usize),
+) -> Option<Found> {
+    if other.prims[a].as_plane().is_some() || other.prims[b].as_plane().is_some() {
+        return None;
+    }
+    let gap = |psi: f64| {
+        let (x, dx, ddx) = ci.at(psi);
+        let m = meridian(&x, &dx, &ddx);
+        other.prim_distance(a, m[0], m[1]).0 - other.prim_distance(b, m[0], m[1]).0
+    };
+    let (mut lo, mut hi) = (pa, pb);
+    let (mut flo, mut fhi) = (gap(lo), gap(hi));
+    if !(flo < 0.0 && fhi > 0.0) {
+        return None;
+    }
+    let mut psi = lo;
+    let mut side = 0i8;
+    for _ in 0..40 {
+        psi = (lo * fhi - hi * flo) / (fhi - flo);
+        let f = gap(psi);
+        if f == 0.0 {
+            break;
+        }
+        if f < 0.0 {
+            lo = psi;
+            flo = f;
+            if side < 0 {
+                fhi *= 0.5;
+            }
+            side = -1;
+        } else {
+            hi = psi;
+            fhi = f;
+            if side > 0 {
+                flo *= 0.5;
+            }
+            side = 1;
+        }
+        if (hi - lo).abs() < 1e-12 || f.abs() < 1e-15 {
+            break;
+        }
     }
     let (x, dx, ddx) = ci.at(psi);
     let m = meridian(&x, &dx, &ddx);
-    Some((psi, x, other.sd(m[0], m[1], m[2], m[3])))
+    let e = other.sd(m[0], m[1], m[2], m[3]);
+    let (da, ua) = other.prim_distance(a, m[0], m[1]);
+    let (db, ub) = other.prim_distance(b, m[0], m[1]);
+    // inside: the outward gradient of sd is −(direction from the nearest point)
+    let (ga, gb) = ([-ua[0], -ua[1]], [-ub[0], -ub[1]]);
+    if e.sd >= 0.0
+        || e.sd.is_nan()
+        || (e.prim != a && e.prim != b)
+        || (e.sd + da.min(db)).abs() > 1e-12
+    {
+        return None; // another primitive is nearer
+    }
+    let sa = -(ga[0] * m[2] + ga[1] * m[3]);
+    let sb = -(gb[0] * m[2] + gb[1] * m[3]);
+    let dir = pb - pa;
+    if sa * dir < 0.0 || sb * dir > 0.0 || sb == sa {
+        return None; // the maximum is a smooth one of a single face
+    }
+    let lam = sb / (sb - sa);
+    let g = [
+        lam * ga[0] + (1.0 - lam) * gb[0],
+        lam * ga[1] + (1.0 - lam) * gb[1],
+    ];
+    Some(Found {
+        psi,
+        x,
+        e,
+        ridge: Some((g, if lam >= 0.5 { a } else { b })),
+    })
 }
 
 /// Deepest point of a probe circle in the other solid, searched from the seed given by the
@@ -236,28 +364,36 @@ fn seed_angle(ci: &Circle, seed: &Shape) -> f64 {
     };
     let alpha = -g0[0] * p - g0[1] * ci.rho * ci.e1.z;
     let beta = -g0[0] * q;
-    beta.atan2(alpha)
+    libm::atan2(beta, alpha)
 }
 
 fn deepest(ci: &Circle, sweep: f64, other: &Profile, psi0: f64) -> Option<(Raw, usize)> {
-    let (psi, x, e) = refine(ci, sweep, other, psi0)?;
+    let Found { psi, x, e, ridge } = refine(ci, sweep, other, psi0)?;
     let depth = sweep - e.sd;
-    if !(depth > 0.0 && depth <= MAX_DEPTH) || other.prims[e.prim].as_plane().is_some() {
+    let prim = ridge.map_or(e.prim, |r| r.1);
+    if !(depth > 0.0 && depth <= MAX_DEPTH) || other.prims[prim].as_plane().is_some() {
         return None;
     }
-    let n = normal3(&x, e.g);
+    // on a ridge the force is k·δ·|g| along g (g the blended gradient), U = ½kδ² still
+    let (n, elastic) = match ridge {
+        Some((g, _)) => {
+            let gn = (g[0] * g[0] + g[1] * g[1]).sqrt();
+            (normal3(&x, [g[0] / gn, g[1] / gn]), depth * gn)
+        }
+        None => (normal3(&x, e.g), depth),
+    };
     Some((
         Raw {
             depth,
             point: x - n * (sweep - 0.5 * depth),
             normal: n,
-            elastic: depth,
+            elastic,
             energy: 0.5 * depth * depth,
             damp_weight: 1.0,
             distributed: false,
             psi,
         },
-        e.prim,
+        prim,
     ))
 }
 
@@ -293,7 +429,10 @@ fn arc_where(k0: f64, m: f64, c: f64) -> Option<ArcSet> {
     } else if x >= 1.0 {
         None
     } else {
-        Some(ArcSet { c, hw: x.acos() })
+        Some(ArcSet {
+            c,
+            hw: libm::acos(x),
+        })
     }
 }
 
@@ -340,7 +479,7 @@ fn plane(
     if d0 + amp <= 0.0 {
         return None;
     }
-    let pos = arc_where(d0, amp, b.atan2(a))?;
+    let pos = arc_where(d0, amp, libm::atan2(b, a))?;
     // radial window from r² ≈ K0 + 2ρ(P cos ψ + Q sin ψ)
     let p = ci.c.x * ci.e1.x + ci.c.y * ci.e1.y;
     let q = ci.c.x * ci.e2.x + ci.c.y * ci.e2.y;
@@ -348,7 +487,7 @@ fn plane(
         + ci.c.y * ci.c.y
         + ci.rho * ci.rho * (1.0 - 0.5 * (ci.e1.z * ci.e1.z + ci.e2.z * ci.e2.z));
     let m = 2.0 * ci.rho * (p * p + q * q).sqrt();
-    let phw = q.atan2(p);
+    let phw = libm::atan2(q, p);
     let win = if r_lo > 0.0 {
         arc_where(k0 - r_lo * r_lo, m, phw)?
     } else if r_hi.is_finite() {
@@ -359,11 +498,11 @@ fn plane(
     let mut iv = [(0.0, 0.0); 2];
     let n = intersect(pos, win, &mut iv);
     let (mut i0, mut ic, mut is, mut i2, mut len, mut dmax) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0f64);
-    let peak = b.atan2(a);
+    let peak = libm::atan2(b, a);
     for &(l, u) in &iv[..n] {
-        let (sl, cl) = l.sin_cos();
-        let (su, cu) = u.sin_cos();
-        let (s2l, s2u) = ((2.0 * l).sin(), (2.0 * u).sin());
+        let (sl, cl) = libm::sincos(l);
+        let (su, cu) = libm::sincos(u);
+        let (s2l, s2u) = (libm::sin(2.0 * l), libm::sin(2.0 * u));
         let hc = 0.5 * (u - l) + 0.25 * (s2u - s2l); // ∫cos²
         let hs = 0.5 * (u - l) - 0.25 * (s2u - s2l); // ∫sin²
         let sc = 0.5 * (su * su - sl * sl); // ∫sin cos
@@ -402,7 +541,7 @@ fn plane(
     // centroid (so U = ½kδ² and the force along the plane normal are consistent, also where the
     // circle leaves the face), attributed to this plane; only the point of application is the
     // centroid of the distribution (well conditioned when the circle lies flat).
-    let (_, _, e) = refine(ci, sweep, other, is.atan2(ic))?;
+    let e = refine(ci, sweep, other, libm::atan2(is, ic))?.e;
     if e.prim != qi {
         return None;
     }
@@ -423,7 +562,7 @@ fn plane(
         energy: 0.5 * dmax * dmax,
         damp_weight: 1.0,
         distributed: true,
-        psi: is.atan2(ic),
+        psi: libm::atan2(is, ic),
     })
 }
 
@@ -432,10 +571,88 @@ fn sector_ok(probe: &Probe, dir_in_probe_frame: &Vector3<f64>, centre: &Vector3<
     if probe.sweep <= 0.0 {
         return true;
     }
-    let r = centre.x.hypot(centre.y).max(1e-15);
+    let r = libm::hypot(centre.x, centre.y).max(1e-15);
     let radial = (dir_in_probe_frame.x * centre.x + dir_in_probe_frame.y * centre.y) / r;
-    let ang = dir_in_probe_frame.z.atan2(radial);
+    let ang = libm::atan2(dir_in_probe_frame.z, radial);
     ang >= probe.lo - 1e-9 && ang <= probe.hi + 1e-9
+}
+
+/// Seeds on the ridge between two adjacent faces (cones or cylinders) of the other solid: where
+/// the first harmonics of the two faces' penetrations are equal. The deepest point of a circle
+/// crossing a convex edge lies there, often far from either face's own maximum (the rim dropping
+/// off the chamfer into the bore: the chamfer's maximum is where the rim is lowest, in the free
+/// bore, the wall's where it is highest, above the edge), so neither face's seed reaches it.
+fn ridge_seeds(ci: &Circle, a: &Primitive, b: &Primitive) -> [Option<f64>; 2] {
+    let p = ci.c.x * ci.e1.x + ci.c.y * ci.e1.y;
+    let q = ci.c.x * ci.e2.x + ci.c.y * ci.e2.y;
+    // δ_i ≈ K + α cos ψ + β sin ψ for a face through `o` with outward normal `n`
+    let harmonic = |pr: &Primitive| match pr.shape {
+        Shape::Segment { a: o, n, .. } if pr.as_plane().is_none() => Some((
+            -n[0] * (ci.rho - o[0]) - n[1] * (ci.c.z - o[1]),
+            -n[0] * p - n[1] * ci.rho * ci.e1.z,
+            -n[0] * q,
+        )),
+        _ => None,
+    };
+    let (Some(ha), Some(hb)) = (harmonic(a), harmonic(b)) else {
+        return [None, None];
+    };
+    let (dk, da, db) = (ha.0 - hb.0, ha.1 - hb.1, ha.2 - hb.2);
+    let m = (da * da + db * db).sqrt();
+    if m <= 1e-300 || dk.abs() >= m {
+        return [None, None];
+    }
+    let phi = libm::atan2(db, da);
+    let h = libm::acos(-dk / m);
+    [Some(phi + h), Some(phi - h)]
+}
+
+/// Candidates per probe: one per primitive, two ridge seeds per pair of adjacent primitives.
+const MAX_CAND: usize = 16;
+/// Cross seeds taken from the other part's contacts.
+const MAX_CROSS: usize = 4;
+
+/// All candidate contacts of one probe circle with the other solid: the per-primitive searches
+/// ([`test_pair`], `warm` the last evaluation's deepest point per primitive) and the deepest
+/// points from the ridge seeds between adjacent faces.
+fn probe_candidates(
+    probe: &Probe,
+    ci: &Circle,
+    other: &Profile,
+    warm: impl Fn(usize) -> Option<f64>,
+    cross: &[Vector3<f64>],
+    out: &mut [Option<(Raw, usize)>; MAX_CAND],
+) -> usize {
+    let (mut seeds, mut ns) = ([0.0; MAX_SEEDS], 0);
+    let mut n = 0;
+    let np = other.prims.len();
+    for qi in 0..np {
+        if let Some(c) = test_pair(probe, ci, other, qi, &mut seeds, &mut ns, warm(qi))
+            && n < MAX_CAND
+        {
+            out[n] = Some(c);
+            n += 1;
+        }
+    }
+    // ridge seeds between adjacent faces, then the other part's contact points of the last
+    // evaluation (an edge–edge crossing is seen by both parts' probes; the other view locates
+    // this one's deepest point)
+    let ridges = (0..np.saturating_sub(1))
+        .flat_map(|qi| ridge_seeds(ci, &other.prims[qi], &other.prims[qi + 1]))
+        .flatten();
+    let crossings = cross.iter().map(|x| {
+        let d = x - ci.c;
+        libm::atan2(d.dot(&ci.e2), d.dot(&ci.e1))
+    });
+    for psi0 in ridges.chain(crossings) {
+        if let Some(c) = deepest(ci, probe.sweep, other, psi0)
+            && n < MAX_CAND
+        {
+            out[n] = Some(c);
+            n += 1;
+        }
+    }
+    n
 }
 
 /// Probe against one primitive of `other`: a distributed plane contact, or the deepest point
@@ -495,18 +712,35 @@ impl ContactGeometry {
                 warm[usize::from(c.slot) % MAX_CONTACTS] = Some(c.psi);
             }
         }
-        out.len = 0;
         let hole_in_peg = peg_in_hole.inverse();
+        // the last evaluation's contact points of each part's probes: cross seeds for the other's
+        let (mut of_hole, mut nh_pts) = ([Vector3::zeros(); MAX_CROSS], 0); // hole frame
+        let (mut of_peg, mut np_pts) = ([Vector3::zeros(); MAX_CROSS], 0); // peg frame
+        for c in out.as_slice() {
+            if c.peg_probe && np_pts < MAX_CROSS {
+                of_peg[np_pts] = (hole_in_peg * Point3::from(c.point)).coords;
+                np_pts += 1;
+            } else if !c.peg_probe && nh_pts < MAX_CROSS {
+                of_hole[nh_pts] = c.point;
+                nh_pts += 1;
+            }
+        }
+        out.len = 0;
         let nh = self.hole.prims.len();
         // peg probes against the hole
         for (pi, probe) in self.peg.probes.iter().enumerate() {
             let ci = Circle::new(probe, peg_in_hole);
-            let (mut seeds, mut ns) = ([0.0; MAX_SEEDS], 0);
-            for qi in 0..nh {
-                let w = warm[(pi * nh + qi) % MAX_CONTACTS];
-                if let Some((raw, qa)) =
-                    test_pair(probe, &ci, &self.hole, qi, &mut seeds, &mut ns, w)
-                {
+            let mut cand = [None; MAX_CAND];
+            let n = probe_candidates(
+                probe,
+                &ci,
+                &self.hole,
+                |qi| warm[(pi * nh + qi) % MAX_CONTACTS],
+                &of_hole[..nh_pts],
+                &mut cand,
+            );
+            for c in &cand[..n] {
+                if let Some((raw, qa)) = *c {
                     let prim = &self.hole.prims[qa];
                     let dir_probe = hole_in_peg.rotation * (-raw.normal);
                     let centre_probe = hole_in_peg * Point3::from(raw.point);
@@ -539,12 +773,17 @@ impl ContactGeometry {
         // hole probes against the peg (computed in the peg frame)
         for (hi, probe) in self.hole.probes.iter().enumerate() {
             let ci = Circle::new(probe, &hole_in_peg);
-            let (mut seeds, mut ns) = ([0.0; MAX_SEEDS], 0);
-            for qi in 0..np {
-                let w = warm[(base + hi * np + qi) % MAX_CONTACTS];
-                if let Some((raw, qa)) =
-                    test_pair(probe, &ci, &self.peg, qi, &mut seeds, &mut ns, w)
-                {
+            let mut cand = [None; MAX_CAND];
+            let n = probe_candidates(
+                probe,
+                &ci,
+                &self.peg,
+                |qi| warm[(base + hi * np + qi) % MAX_CONTACTS],
+                &of_peg[..np_pts],
+                &mut cand,
+            );
+            for c in &cand[..n] {
+                if let Some((raw, qa)) = *c {
                     let prim = &self.peg.prims[qa];
                     let dir_probe = peg_in_hole.rotation * (-raw.normal);
                     let point = (peg_in_hole * Point3::from(raw.point)).coords;

@@ -126,7 +126,16 @@ impl ContactLaw {
                 } else {
                     Vector3::zeros()
                 };
-                xi = -ft / self.k_t;
+                // the spring holds the slip force, but never stretches beyond its trial
+                // deflection: the damping part of the trial force is no spring energy (taking
+                // it into ξ would store energy no work put in)
+                let hold = -ft / self.k_t;
+                let (hn, tn) = (hold.norm(), xi.norm());
+                xi = if hn > tn && hn > 0.0 {
+                    hold * (tn / hn)
+                } else {
+                    hold
+                };
             }
             fr.xi[s] = xi;
             fr.stick[s] = stick;

@@ -255,6 +255,22 @@ impl Profile {
     }
 }
 
+impl Profile {
+    /// Distance of the meridian point (r, z) to primitive `i` alone and the unit direction from
+    /// its nearest point to (r, z) (the primitive's own normal when on it).
+    pub fn prim_distance(&self, i: usize, r: f64, z: f64) -> (f64, [f64; 2]) {
+        let shape = &self.prims[i].shape;
+        let (q, _, _) = nearest_point(shape, r, z);
+        let (dr, dz) = (r - q[0], z - q[1]);
+        let d = (dr * dr + dz * dz).sqrt();
+        if d > 1e-15 {
+            (d, [dr / d, dz / d])
+        } else {
+            (d, outward(shape, r, z))
+        }
+    }
+}
+
 /// Nearest point of a primitive to (r, z); whether it is an end point; for arcs the distance to
 /// the centre.
 fn nearest_point(shape: &Shape, r: f64, z: f64) -> ([f64; 2], bool, Option<f64>) {
@@ -280,20 +296,20 @@ fn nearest_point(shape: &Shape, r: f64, z: f64) -> ([f64; 2], bool, Option<f64>)
         }
         Shape::Arc { c, rad, lo, hi } => {
             let (dr, dz) = (r - c[0], z - c[1]);
-            let ang = dz.atan2(dr);
+            let ang = libm::atan2(dz, dr);
             let dc = (dr * dr + dz * dz).sqrt();
             if ang >= lo && ang <= hi {
                 (
-                    [c[0] + rad * ang.cos(), c[1] + rad * ang.sin()],
+                    [c[0] + rad * libm::cos(ang), c[1] + rad * libm::sin(ang)],
                     false,
                     Some(dc),
                 )
             } else {
                 // the nearer sector end
-                let pa = [c[0] + rad * lo.cos(), c[1] + rad * lo.sin()];
-                let pb = [c[0] + rad * hi.cos(), c[1] + rad * hi.sin()];
-                let da = (r - pa[0]).hypot(z - pa[1]);
-                let db = (r - pb[0]).hypot(z - pb[1]);
+                let pa = [c[0] + rad * libm::cos(lo), c[1] + rad * libm::sin(lo)];
+                let pb = [c[0] + rad * libm::cos(hi), c[1] + rad * libm::sin(hi)];
+                let da = libm::hypot(r - pa[0], z - pa[1]);
+                let db = libm::hypot(r - pb[0], z - pb[1]);
                 (if da <= db { pa } else { pb }, true, None)
             }
         }
@@ -305,7 +321,7 @@ fn outward(shape: &Shape, r: f64, z: f64) -> [f64; 2] {
         Shape::Segment { n, .. } => n,
         Shape::Arc { c, .. } => {
             let (dr, dz) = (r - c[0], z - c[1]);
-            let d = dr.hypot(dz).max(1e-15);
+            let d = libm::hypot(dr, dz).max(1e-15);
             [dr / d, dz / d]
         }
     }
@@ -315,7 +331,7 @@ const HALF_PI: f64 = std::f64::consts::FRAC_PI_2;
 const PI: f64 = std::f64::consts::PI;
 
 fn unit(x: f64, y: f64) -> [f64; 2] {
-    let n = x.hypot(y);
+    let n = libm::hypot(x, y);
     [x / n, y / n]
 }
 
