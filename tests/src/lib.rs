@@ -15,8 +15,16 @@ pub fn in_ci() -> bool {
     std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "false" && v != "0")
 }
 
+/// Whether CI has deferred the vcan tests to its VM step (env `HIL_VCAN_IN_VM` set): `.ci/run`
+/// sets it for the plain test command on the host, whose kernel has no SocketCAN, and then runs
+/// the same tests with CI set in the VM, where they must pass.
+pub fn deferred_to_vm() -> bool {
+    std::env::var("HIL_VCAN_IN_VM").is_ok_and(|v| !v.is_empty() && v != "0")
+}
+
 /// The vcan interface to test on, or `None` to skip. Skips (loudly) only when the interface
-/// does not exist and CI is not set; in CI a missing interface fails the test.
+/// does not exist and CI is not set (or CI deferred them to its VM step); otherwise in CI a
+/// missing interface fails the test.
 pub fn vcan_or_skip(test: &str) -> Option<String> {
     let iface = vcan_iface();
     match hal_sim::SocketCanPort::open(&iface) {
@@ -25,6 +33,14 @@ pub fn vcan_or_skip(test: &str) -> Option<String> {
             eprintln!(
                 "SKIPPED {test}: no usable CAN interface `{iface}` ({e}). CI is not set, so this \
                  vcan test is skipped; scripts/vcan-hil.sh runs it in a VM."
+            );
+            None
+        }
+        Err(e) if hal_sim::is_unavailable(&e) && deferred_to_vm() => {
+            eprintln!(
+                "DEFERRED {test}: no CAN interface `{iface}` on this kernel ({e}); \
+                 HIL_VCAN_IN_VM is set, so CI runs this test in the VM step (scripts/vcan-hil.sh), \
+                 where a missing interface fails it."
             );
             None
         }
