@@ -645,6 +645,14 @@ fn probe_candidates(
         libm::atan2(d.dot(&ci.e2), d.dot(&ci.e1))
     });
     for psi0 in ridges.chain(crossings) {
+        // a deepest point already found there (it converged from a nearby seed)
+        if out[..n]
+            .iter()
+            .flatten()
+            .any(|(r, _)| wrap(r.psi - psi0).abs() < SEED_MERGE)
+        {
+            continue;
+        }
         if let Some(c) = deepest(ci, probe.sweep, other, psi0)
             && n < MAX_CAND
         {
