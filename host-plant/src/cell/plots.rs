@@ -165,15 +165,22 @@ pub fn paper_figures(
     let figs = [
         (
             "fig11_mutual_position_errors",
-            vec![Panel {
-                title: "Fig. 11 — peg/hole mutual position errors in the task frame".into(),
-                y_label: "error [mm]".into(),
-                series: vec![
-                    s("x", &|t| t.plant.tip_task[0] * mm),
-                    s("y", &|t| t.plant.tip_task[1] * mm),
-                    s("z (mutual distance)", &|t| t.plant.tip_task[2] * mm),
-                ],
-            }],
+            // Lateral errors are µm while z spans 50 mm: one panel each, or x and y vanish.
+            vec![
+                Panel {
+                    title: "Fig. 11a — lateral mutual errors in the task frame".into(),
+                    y_label: "error [µm]".into(),
+                    series: vec![
+                        s("x", &|t| t.plant.tip_task[0] * 1e6),
+                        s("y", &|t| t.plant.tip_task[1] * 1e6),
+                    ],
+                },
+                Panel {
+                    title: "Fig. 11b — mutual distance along the hole axis".into(),
+                    y_label: "z [mm]".into(),
+                    series: vec![s("z (mutual distance)", &|t| t.plant.tip_task[2] * mm)],
+                },
+            ],
         ),
         (
             "fig12_peg_height",
