@@ -93,17 +93,18 @@ RUN="$CACHE/guest-run.sh"
 cat >"$RUN" <<GUEST
 #!/bin/sh
 cd "$ROOT"
-export CI=true HOME=/tmp TMPDIR=/tmp RUST_BACKTRACE=1 PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin
+export CI=true HOME=/run/hil TMPDIR=/run/hil RUST_BACKTRACE=1 PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin
+mkdir -p /run/hil
 ip link add dev vcan0 type vcan && ip link set up vcan0 || { echo "VCAN-HIL-RESULT: rc=97 (cannot create vcan0)"; exit 0; }
-candump -L any >/tmp/candump.log 2>/tmp/candump.err &
+candump -L any >/run/hil/candump.log 2>/run/hil/candump.err &
 CANDUMP=\$!
 "$TEST_BIN" --test-threads=1 --nocapture $FILTER
 RC=\$?
 sleep 0.2
 kill \$CANDUMP 2>/dev/null
 wait \$CANDUMP 2>/dev/null
-echo "candump (a third-party client on the same bus) saw \$(wc -l </tmp/candump.log) frames; first lines:"
-head -n 5 /tmp/candump.log
+echo "candump (a third-party client on the same bus) saw \$(wc -l </run/hil/candump.log) frames; first lines:"
+head -n 5 /run/hil/candump.log
 echo "VCAN-HIL-RESULT: rc=\$RC"
 GUEST
 chmod 0755 "$RUN"
