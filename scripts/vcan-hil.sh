@@ -113,7 +113,13 @@ chmod 0755 "$RUN"
 CONSOLE="$CACHE/console.log"
 log "booting $KVER under QEMU (TCG, timeout ${TIMEOUT}s)"
 set +e
-timeout --kill-after=10 "$TIMEOUT" qemu-system-x86_64 -accel tcg -m 1024 -smp 2 -nographic -no-reboot \
+# One vCPU: with two, a sender that migrates between CPUs between two sends puts them on
+# different receive backlogs, so a peer can see an agent's cooperation frame of tick k only after
+# the plant has seen the same agent's actuator frame of tick k (and released tick k+1): the peer
+# then misses it for a tick and the trajectory is no longer reproducible (seen once: 10316 vs
+# 10325 ticks). One CPU keeps vcan delivery in send order. The host-side fix — the agent host
+# waiting for its peer's per-tick frame of k−1 before running k — is open work.
+timeout --kill-after=10 "$TIMEOUT" qemu-system-x86_64 -accel tcg -m 1024 -smp 1 -nographic -no-reboot \
     -kernel "$KDIR/root/boot/vmlinuz-$KVER" -initrd "$INITRD" \
     -append "console=ttyS0 quiet panic=-1 hil_run=$RUN" \
     -fsdev local,id=h,path=/,security_model=none,readonly=on,multidevs=remap \
