@@ -9,7 +9,8 @@
 #   sudo modprobe vcan; sudo ip link add dev vcan0 type vcan; sudo ip link set up vcan0
 #   CI=true cargo test -p hil-tests --test vcan
 #
-# Environment: VCAN_VM_TIMEOUT (seconds, default 900), VCAN_TEST_FILTER (test name filter).
+# Environment: VCAN_VM_TIMEOUT (seconds, default 900), VCAN_TEST_FILTER (test name filter),
+# VCAN_VM_CPUS (vCPUs, default 2).
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -113,13 +114,12 @@ chmod 0755 "$RUN"
 CONSOLE="$CACHE/console.log"
 log "booting $KVER under QEMU (TCG, timeout ${TIMEOUT}s)"
 set +e
-# One vCPU: with two, a sender that migrates between CPUs between two sends puts them on
-# different receive backlogs, so a peer can see an agent's cooperation frame of tick k only after
-# the plant has seen the same agent's actuator frame of tick k (and released tick k+1): the peer
-# then misses it for a tick and the trajectory is no longer reproducible (seen once: 10316 vs
-# 10325 ticks). One CPU keeps vcan delivery in send order. The host-side fix — the agent host
-# waiting for its peer's per-tick frame of k−1 before running k — is open work.
-timeout --kill-after=10 "$TIMEOUT" qemu-system-x86_64 -accel tcg -m 1024 -smp 1 -nographic -no-reboot \
+# Two vCPUs by default (VCAN_VM_CPUS): the plant and the two agent processes then run in
+# parallel and vcan's delivery order between senders is not their send order — the plant's
+# sensor frame of tick k can reach an agent before its peer's frames of tick k−1. The agent hosts
+# wait for those (hal-sim AgentHost::wait_peer), so the digest must still match the in-process
+# run here; VCAN_VM_CPUS=1 serialises everything.
+timeout --kill-after=10 "$TIMEOUT" qemu-system-x86_64 -accel tcg -m 1024 -smp "${VCAN_VM_CPUS:-2}" -nographic -no-reboot \
     -kernel "$KDIR/root/boot/vmlinuz-$KVER" -initrd "$INITRD" \
     -append "console=ttyS0 quiet panic=-1 hil_run=$RUN" \
     -fsdev local,id=h,path=/,security_model=none,readonly=on,multidevs=remap \

@@ -10,6 +10,15 @@
 //! its peer's frames for ticks < k (frames that arrive early are held), so what the agent sees
 //! does not depend on process scheduling: the same run gives the same frames in-process and over
 //! a real bus.
+//!
+//! Frames that arrive late are the other half: over SocketCAN on a multi-core host the plant's
+//! sensor frame of tick k (sent once it has both actuator frames of k − 1) can reach this board
+//! before the peer's cooperation frame of k − 1 (another sender, another CPU's receive queue).
+//! So a process runner calls [`AgentHost::wait_peer`] before [`AgentHost::tick`]: it waits
+//! (bounded) for the peer's end-of-tick marker of k − 1 — the peer's `Actuator` frame, which its
+//! host sends after the agent's own frames, read here below the acceptance filter as a bus
+//! monitor would — and, while the peer sends one cooperation frame per tick, for that frame too.
+//! A peer that missed a tick is not waited for again (it is silent: the watchdog's business).
 
 use crate::board::{SimBoard, SimDrive, SimEncoder};
 use crate::error::TransportError;
@@ -58,6 +67,22 @@ pub fn sender_of(id: u16) -> Option<Node> {
             Node::Cpu
         }
     })
+}
+
+/// The other machine.
+fn peer_of(node: Node) -> Node {
+    match node {
+        Node::Cpu => Node::Rcc,
+        _ => Node::Cpu,
+    }
+}
+
+/// The peer's end-of-tick marker (its host's `Actuator` frame) and its per-tick cooperation frame.
+fn peer_ids(node: Node) -> (u16, u16) {
+    match peer_of(node) {
+        Node::Cpu => (MessageId::ActuatorCpu.raw(), MessageId::HolePose.raw()),
+        _ => (MessageId::ActuatorRcc.raw(), MessageId::PegState.raw()),
+    }
 }
 
 fn sensor_id(node: Node) -> u16 {
@@ -115,6 +140,13 @@ pub struct AgentHost<A, C> {
     latest_sensor_tick: Option<u32>,
     last_tick: Option<u32>,
     rx_errors: u64,
+    /// newest tick of the peer's `Actuator` frame seen (the peer's tick is complete)
+    peer_done: Option<u32>,
+    /// newest tick of the peer's cooperation frame seen
+    peer_coop: Option<u32>,
+    peer_wait_timeouts: u64,
+    /// the first tick run
+    first_tick: Option<u32>,
 }
 
 impl<A: Agent, C: BusPort> AgentHost<A, C> {
@@ -141,6 +173,10 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
             latest_sensor_tick: None,
             last_tick: None,
             rx_errors: 0,
+            peer_done: None,
+            peer_coop: None,
+            peer_wait_timeouts: 0,
+            first_tick: None,
         }
     }
 
@@ -193,6 +229,52 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
         self.rx_errors
     }
 
+    /// Times [`AgentHost::wait_peer`] gave up on a peer frame it expected.
+    pub fn peer_wait_timeouts(&self) -> u64 {
+        self.peer_wait_timeouts
+    }
+
+    /// Whether the peer's frames of tick `k − 1` that this board expects have all arrived: its
+    /// end-of-tick marker if it completed `k − 2` (from the first tick on, both boards start at
+    /// the same sensor frame), and its cooperation frame if it sent one at `k − 2`.
+    fn peer_complete(&self, k: u32) -> bool {
+        let (Some(prev), Some(first_done)) = (k.checked_sub(1), self.first_tick) else {
+            return true;
+        };
+        if prev < first_done {
+            return true;
+        }
+        // the peer counts as having completed the tick before this board's first one
+        let done = self.peer_done.unwrap_or(first_done.wrapping_sub(1));
+        let expected = |newest: u32| newest.wrapping_add(1) >= prev && newest < prev;
+        let marker_missing = expected(done) || (self.peer_done.is_none() && prev == first_done);
+        let coop_missing = self.peer_coop.is_some_and(expected);
+        !(marker_missing || coop_missing)
+    }
+
+    /// Waits up to `timeout` until the peer's frames of tick `k − 1` are in (see the module
+    /// docs); true if they are, false on timeout (counted in [`AgentHost::peer_wait_timeouts`]).
+    /// Over the in-process bus everything is delivered before a tick: this returns at once.
+    pub fn wait_peer(&mut self, k: u32, timeout: Duration) -> bool {
+        let deadline = std::time::Instant::now() + timeout;
+        loop {
+            self.poll();
+            if self.peer_complete(k) {
+                return true;
+            }
+            let now = std::time::Instant::now();
+            if now >= deadline {
+                self.peer_wait_timeouts += 1;
+                return false;
+            }
+            match self.io.can.inner.receive_timeout(deadline - now) {
+                Ok(Some(f)) => self.hold(f),
+                Ok(None) => {}
+                Err(_) => self.rx_errors += 1,
+            }
+        }
+    }
+
     /// Moves everything the port has into the hold queue. Returns the newest sensor tick for this
     /// node seen so far.
     pub fn poll(&mut self) -> Option<u32> {
@@ -227,11 +309,20 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
     }
 
     fn hold(&mut self, f: Frame) {
-        if !accepts(self.node, f.id()) {
-            return;
-        }
         let tick = Message::decode(&f).ok().map(|m| m.header().tick);
         if tick == Some(ANNOUNCE_TICK) {
+            return;
+        }
+        if let Some(t) = tick {
+            let (marker, coop) = peer_ids(self.node);
+            let newest = |n: Option<u32>| Some(n.map_or(t, |l| l.max(t)));
+            if f.id() == marker {
+                self.peer_done = newest(self.peer_done);
+            } else if f.id() == coop {
+                self.peer_coop = newest(self.peer_coop);
+            }
+        }
+        if !accepts(self.node, f.id()) {
             return;
         }
         if f.id() == sensor_id(self.node)
@@ -286,6 +377,7 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
         due_now.sort_by_key(|f| f.id());
         self.io.can.ready.extend(due_now);
 
+        self.first_tick.get_or_insert(k);
         let now_us = u64::from(k) * u64::from(self.period_us);
         let report = run_tick(&mut self.io, &mut self.agent, now_us).map_err(board_error)?;
         // Anything the agent left unread (drain limit) stays for the next tick.
@@ -451,5 +543,130 @@ mod tests {
         host.tick(0).unwrap();
         assert_eq!(host.agent().seen[0].2, vec![0x100]);
         assert_eq!(host.agent().seen[0].1, [0, 0, 0], "not latched: wrong tick");
+    }
+
+    /// A port whose arrivals the test scripts (frames arrive when pushed, in push order).
+    #[derive(Clone, Default)]
+    struct Scripted(std::rc::Rc<std::cell::RefCell<VecDeque<Frame>>>);
+
+    impl CanTransport for Scripted {
+        type Error = TransportError;
+        fn transmit(&mut self, _: &Frame) -> Result<(), TransportError> {
+            Ok(())
+        }
+        fn receive(&mut self) -> Result<Option<Frame>, TransportError> {
+            Ok(self.0.borrow_mut().pop_front())
+        }
+    }
+
+    impl BusPort for Scripted {
+        fn receive_timeout(&mut self, _: Duration) -> Result<Option<Frame>, TransportError> {
+            self.receive()
+        }
+    }
+
+    impl Scripted {
+        fn arrive(&self, f: Frame) {
+            self.0.borrow_mut().push_back(f);
+        }
+    }
+
+    fn rcc_done(tick: u32) -> Frame {
+        Message::Actuator(
+            Node::Rcc,
+            protocol::ActuatorCommand {
+                header: Header { tick, alive: 0 },
+                duty: [0.0; 3],
+                enable: false,
+            },
+        )
+        .encode()
+        .unwrap()
+    }
+
+    fn peg_state(tick: u32) -> Frame {
+        Message::PegState(protocol::PegState {
+            header: Header { tick, alive: 0 },
+            tip: [0.0; 3],
+            distance_z: 0.0,
+            state: AgentState::Idle,
+            phase: Phase::None,
+        })
+        .encode()
+        .unwrap()
+    }
+
+    const SHORT: Duration = Duration::from_millis(5);
+
+    #[test]
+    fn a_late_peer_frame_is_waited_for_and_seen_in_its_tick() {
+        let port = Scripted::default();
+        let mut cpu = AgentHost::new(Node::Cpu, Probe::default(), port.clone(), 1000);
+        port.arrive(sensor(Node::Cpu, 0, 1));
+        assert!(
+            cpu.wait_peer(0, SHORT),
+            "nothing is expected before the first tick"
+        );
+        cpu.tick(0).unwrap();
+        // the plant's sensor frame of tick 1 overtakes the translator's frames of tick 0
+        port.arrive(sensor(Node::Cpu, 1, 1));
+        assert!(
+            !cpu.wait_peer(1, SHORT),
+            "the peer's tick 0 is not complete yet"
+        );
+        assert_eq!(cpu.peer_wait_timeouts(), 1);
+        port.arrive(peg_state(0));
+        port.arrive(rcc_done(0));
+        assert!(cpu.wait_peer(1, SHORT));
+        cpu.tick(1).unwrap();
+        let peg = MessageId::PegState.raw();
+        assert!(
+            cpu.agent().seen[1].2.contains(&peg),
+            "the late PegState of tick 0 is handed over at tick 1, as in process"
+        );
+        assert_eq!(cpu.peer_wait_timeouts(), 1);
+    }
+
+    #[test]
+    fn a_cooperation_frame_behind_its_marker_is_waited_for_while_the_peer_sends_them() {
+        let port = Scripted::default();
+        let mut cpu = AgentHost::new(Node::Cpu, Probe::default(), port.clone(), 1000);
+        port.arrive(sensor(Node::Cpu, 0, 1));
+        cpu.tick(0).unwrap();
+        port.arrive(peg_state(0));
+        port.arrive(rcc_done(0));
+        port.arrive(sensor(Node::Cpu, 1, 1));
+        assert!(cpu.wait_peer(1, SHORT));
+        cpu.tick(1).unwrap();
+        // tick 1's marker is in, its PegState (sent before it) is not: wait for it
+        port.arrive(rcc_done(1));
+        port.arrive(sensor(Node::Cpu, 2, 1));
+        assert!(!cpu.wait_peer(2, SHORT));
+        port.arrive(peg_state(1));
+        assert!(cpu.wait_peer(2, SHORT));
+        cpu.tick(2).unwrap();
+        // the peer stops sending PegState (no measurement): its marker alone completes tick 2
+        port.arrive(rcc_done(2));
+        port.arrive(sensor(Node::Cpu, 3, 1));
+        cpu.tick(3).unwrap();
+        port.arrive(rcc_done(3));
+        assert!(cpu.wait_peer(4, SHORT));
+        assert_eq!(cpu.peer_wait_timeouts(), 1);
+    }
+
+    #[test]
+    fn a_silent_peer_is_waited_for_once_only() {
+        let port = Scripted::default();
+        let mut rcc = AgentHost::new(Node::Rcc, Probe::default(), port.clone(), 1000);
+        for k in 0..5 {
+            port.arrive(sensor(Node::Rcc, k, 1));
+            rcc.wait_peer(k, SHORT);
+            rcc.tick(k).unwrap();
+        }
+        assert_eq!(
+            rcc.peer_wait_timeouts(),
+            1,
+            "tick 1 waits for the wrist's tick 0; after that it counts as silent"
+        );
     }
 }

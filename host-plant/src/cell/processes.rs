@@ -25,6 +25,9 @@ pub const STARTUP_TIMEOUT: Duration = Duration::from_secs(30);
 pub const TICK_DEADLINE: Duration = Duration::from_millis(500);
 /// An agent waits this long for its sensor frame before it ticks on its own clock.
 pub const AGENT_SENSOR_WAIT: Duration = Duration::from_millis(500);
+/// How long an agent process waits for its peer's frames of the previous tick before it runs a
+/// tick without them (a peer that stays away is then not waited for again).
+pub const PEER_WAIT: Duration = Duration::from_millis(100);
 /// An agent exits once the plant has been silent this long.
 pub const AGENT_EXIT_AFTER: Duration = Duration::from_secs(2);
 
@@ -237,6 +240,9 @@ pub fn serve<A: Agent>(mut host: AgentHost<A, SocketCanPort>) -> Result<(), Cell
                 }
             }
         }
+        // the peer's frames of k − 1 may still be on their way (another sender): wait for them
+        // so the agent sees the same frames as in process
+        host.wait_peer(k, PEER_WAIT);
         host.tick(k)?;
         k = k.wrapping_add(1);
     }
