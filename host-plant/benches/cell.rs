@@ -1,6 +1,6 @@
 //! Real-time factor of the full plant (both machines, six drives, contact) during insertion:
 //! the reference peg inside the bore, riding on the wall under a 40 N push at ≈ 2 mm/s, stepped
-//! in whole 1 ms control ticks (the contact sub-step count the plant derives, ≈ 25 per tick).
+//! in whole 1 ms control ticks (the contact sub-step count the plant derives: 18 per tick).
 //! Also the free-flight step for comparison. Prints the real-time factor = simulated time /
 //! wall time (goal ≥ 50×).
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
@@ -58,10 +58,17 @@ fn real_time_factor(plant: &Plant, cmd: &DriveCommands) -> (f64, u32) {
 
 fn bench(c: &mut Criterion) {
     let (plant, cmd) = in_the_bore();
-    let (rtf, ct) = real_time_factor(&plant, &cmd);
+    // one untimed run warms caches and the clock; then the median of five 2 s simulated runs
+    let _ = real_time_factor(&plant, &cmd);
+    let mut runs: Vec<(f64, u32)> = (0..5).map(|_| real_time_factor(&plant, &cmd)).collect();
+    runs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let (rtf, ct) = runs[2];
     println!(
-        "insertion: {} sub-steps per contact tick, real-time factor {rtf:.0}× ({ct}/2000 ticks in contact)",
-        plant.substeps_per_tick().1
+        "insertion: {} sub-steps per contact tick, real-time factor {rtf:.0}× (median of 5 runs, \
+         {:.0}–{:.0}×; {ct}/2000 ticks in contact; goal ≥ 50×)",
+        plant.substeps_per_tick().1,
+        runs[0].0,
+        runs[4].0
     );
     c.bench_function("plant_insertion_100_ticks", |b| {
         b.iter_batched(

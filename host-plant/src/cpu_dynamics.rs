@@ -23,7 +23,7 @@
 //!
 //! Potential V = −m g·r_c − Σ m_leg (g·e_i) a_i. The kinetic energy is ½ ωᵀ[…]ω.
 use crate::scenario::CpuConfig;
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 /// Per-leg quantities at an orientation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -86,7 +86,11 @@ impl CpuModel {
 
     /// Leg quantities (inverse kinematics a_i = c + e_i·B_i and the Jacobian rows).
     pub fn legs(&self, q: &UnitQuaternion<f64>) -> [CpuLeg; 3] {
-        let r = q.to_rotation_matrix();
+        self.legs_at(&q.to_rotation_matrix())
+    }
+
+    /// [`CpuModel::legs`] from the rotation matrix (the integrator converts once per sub-step).
+    pub fn legs_at(&self, r: &Rotation3<f64>) -> [CpuLeg; 3] {
         let m = r.matrix();
         // b1 = −v, b2 = −w, b3 = −u (platform axes = columns of R)
         let bs = [-m.column(1), -m.column(2), -m.column(0)];
@@ -108,7 +112,11 @@ impl CpuModel {
 
     /// Inertia of the platform + part about P, fixed frame.
     pub fn body_inertia(&self, q: &UnitQuaternion<f64>) -> Matrix3<f64> {
-        let r = q.to_rotation_matrix();
+        self.body_inertia_at(&q.to_rotation_matrix())
+    }
+
+    /// [`CpuModel::body_inertia`] from the rotation matrix.
+    pub fn body_inertia_at(&self, r: &Rotation3<f64>) -> Matrix3<f64> {
         r.matrix() * self.i_body_p * r.matrix().transpose()
     }
 

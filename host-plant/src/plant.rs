@@ -453,9 +453,10 @@ impl Plant {
         self.q = UnitQuaternion::from_scaled_axis(self.w * dt) * self.q;
         self.q.renormalize_fast();
         let rl = self.rcc.legs(&self.p);
-        let cl = self.cpu.legs(&self.q);
+        let rot = self.q.to_rotation_matrix();
+        let cl = self.cpu.legs_at(&rot);
         let mut rhs = self.rcc.passive_forces(&rl, &self.v, &self.g_rcc);
-        let i_p = self.cpu.body_inertia(&self.q);
+        let i_p = self.cpu.body_inertia_at(&rot);
         let mut rhs_c = self
             .cpu
             .passive_torques(&self.q, &cl, &i_p, &self.w, &self.g_cpu);
@@ -534,28 +535,25 @@ impl Plant {
             self.friction = FrictionState::default();
             return (Vector3::zeros(), Vector3::zeros());
         }
+        // everything in the hole frame: the relative velocity at x is v_peg − ω × (x − P) with
+        // P (the wrist's centre) at −o in hole coordinates; one rotation back per part at the end
         let r_h = hole.rotation;
-        let v_peg_w = self.world.rcc_base.rotation * self.v;
-        let w_w = self.world.cpu_base.rotation * self.w;
-        let pc = self.world.cpu_base.translation.vector;
-        let rel = |x: &Vector3<f64>| {
-            let xw = (hole * Point3::from(*x)).coords;
-            r_h.inverse() * (v_peg_w - w_w.cross(&(xw - pc)))
-        };
+        let v_h = r_h.inverse() * (self.world.rcc_base.rotation * self.v);
+        let w_h = r_h.inverse() * (self.world.cpu_base.rotation * self.w);
+        let o = r_h.inverse() * (hole.translation.vector - self.world.cpu_base.translation.vector);
+        let rel = |x: &Vector3<f64>| v_h - w_h.cross(&(x + o));
         self.forces = self.law.forces(&self.set, rel, &mut self.friction, dt);
-        let mut f_w = Vector3::zeros();
-        let mut tau_w = Vector3::zeros();
+        let mut tau_h = Vector3::zeros();
         for (c, f) in self
             .set
             .as_slice()
             .iter()
             .zip(self.forces.per_contact.iter())
         {
-            let fw = r_h * f;
-            let xw = (hole * Point3::from(c.point)).coords;
-            f_w += fw;
-            tau_w += (xw - pc).cross(&(-fw));
+            tau_h -= (c.point + o).cross(f);
         }
+        let f_w = r_h * self.forces.total;
+        let tau_w = r_h * tau_h;
         (
             self.world.rcc_base.rotation.inverse() * f_w,
             self.world.cpu_base.rotation.inverse() * tau_w,

@@ -99,7 +99,8 @@ impl RccModel {
             let r = self.r[i];
             let x = self.e - r.dot(p); // e − s_i  (> 0 in the working mode)
             let z = p.z;
-            let d = libm::hypot(x, z);
+            // x, z are tenths of a metre: no overflow, so no need for hypot's scaling
+            let d = (x * x + z * z).sqrt();
             let inv = if d > 0.0 { 1.0 / d } else { 0.0 };
             let (c, s) = (x * inv, z * inv); // cos φ, sin φ
             RccLeg {

@@ -155,6 +155,23 @@ impl Circle {
         }
     }
 
+    /// A disc in the other part's meridian plane that holds the whole circle: centre (r, z) and
+    /// radius. With e2 horizontal, z(ψ) = c_z + ρ e1_z cos ψ and
+    /// ρ√(1 − e1_z²) − |c_⊥| ≤ r(ψ) ≤ ρ + |c_⊥|.
+    fn meridian_bound(&self) -> (f64, f64, f64) {
+        let cp = (self.c.x * self.c.x + self.c.y * self.c.y).sqrt();
+        let ez = self.e1.z.abs();
+        let r_lo = (self.rho * (1.0 - ez * ez).max(0.0).sqrt() - cp).max(0.0);
+        let r_hi = self.rho + cp;
+        let dz = self.rho * ez;
+        let dr = r_hi - r_lo;
+        (
+            0.5 * (r_lo + r_hi),
+            self.c.z,
+            0.5 * (dr * dr + 4.0 * dz * dz).sqrt(),
+        )
+    }
+
     /// point, first and second derivative in ψ
     fn at(&self, psi: f64) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
         let (s, co) = libm::sincos(psi);
@@ -476,7 +493,9 @@ fn plane(
     let a = -sigma * ci.rho * ci.e1.z;
     let b = -sigma * ci.rho * ci.e2.z;
     let amp = (a * a + b * b).sqrt();
-    if d0 + amp <= 0.0 {
+    // nowhere in contact, or everywhere deeper than MAX_DEPTH (the probe lies deep inside the
+    // plane's half-space, behind another face: the tip rim in the bore against the top face)
+    if d0 + amp <= 0.0 || d0 - amp > MAX_DEPTH {
         return None;
     }
     let pos = arc_where(d0, amp, libm::atan2(b, a))?;
@@ -605,6 +624,18 @@ fn ridge_seeds(ci: &Circle, a: &Primitive, b: &Primitive) -> [Option<f64>; 2] {
     let phi = libm::atan2(db, da);
     let h = libm::acos(-dk / m);
     [Some(phi + h), Some(phi - h)]
+}
+
+/// Whether no point of the probe circle can be a contact: the whole circle is farther outside
+/// the other solid than the refinement gate, or deeper inside than [`MAX_DEPTH`]. The signed
+/// distance is 1-Lipschitz, so one evaluation at the centre of the circle's meridian disc bounds
+/// it everywhere; every search of such a probe would end at the gate or the depth filter, so
+/// skipping it changes no result (tens of µm of lateral offset against a 0.5 mm chamfer or the
+/// bore's far end: most of the hole's edges during an insertion).
+fn out_of_reach(probe: &Probe, ci: &Circle, other: &Profile) -> bool {
+    let (r, z, h) = ci.meridian_bound();
+    let sd = other.sd(r, z, 0.0, 0.0).sd;
+    sd - h > probe.sweep + GATE || sd + h < probe.sweep - MAX_DEPTH
 }
 
 /// Candidates per probe: one per primitive, two ridge seeds per pair of adjacent primitives.
@@ -738,6 +769,9 @@ impl ContactGeometry {
         // peg probes against the hole
         for (pi, probe) in self.peg.probes.iter().enumerate() {
             let ci = Circle::new(probe, peg_in_hole);
+            if out_of_reach(probe, &ci, &self.hole) {
+                continue;
+            }
             let mut cand = [None; MAX_CAND];
             let n = probe_candidates(
                 probe,
@@ -781,6 +815,9 @@ impl ContactGeometry {
         // hole probes against the peg (computed in the peg frame)
         for (hi, probe) in self.hole.probes.iter().enumerate() {
             let ci = Circle::new(probe, &hole_in_peg);
+            if out_of_reach(probe, &ci, &self.peg) {
+                continue;
+            }
             let mut cand = [None; MAX_CAND];
             let n = probe_candidates(
                 probe,
@@ -875,4 +912,140 @@ fn dedup(out: &mut ContactSet) {
         }
     }
     out.len = w;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::{Chamfer, ChamferKind, Scenario};
+    use nalgebra::{Translation3, UnitQuaternion};
+    use proptest::prelude::*;
+
+    /// The reference parts with both chamfers of one kind (all three kinds are exercised).
+    fn geometry(kind: u8) -> ContactGeometry {
+        let mut parts = Scenario::reference().parts;
+        let ch = match kind {
+            0 => Chamfer {
+                kind: ChamferKind::None,
+                size_m: 0.0,
+                angle_deg: 45.0,
+            },
+            1 => Chamfer {
+                kind: ChamferKind::Linear,
+                size_m: 5e-4,
+                angle_deg: 45.0,
+            },
+            _ => Chamfer {
+                kind: ChamferKind::Rounded,
+                size_m: 5e-4,
+                angle_deg: 45.0,
+            },
+        };
+        parts.peg_chamfer = ch;
+        parts.hole_chamfer = ch;
+        ContactGeometry::new(Profile::peg(&parts), Profile::hole(&parts))
+    }
+
+    /// A peg pose near the hole mouth or in the bore: lateral offset up to 0.4 mm, height from
+    /// 3 mm into the bore to 1 mm above, tilt up to 1.5°.
+    fn pose(x: f64, y: f64, z: f64, ax: f64, ay: f64) -> Isometry3<f64> {
+        Isometry3::from_parts(
+            Translation3::new(x, y, z),
+            UnitQuaternion::from_euler_angles(ax, ay, 0.0),
+        )
+    }
+
+    fn pose_strategy() -> impl Strategy<Value = Isometry3<f64>> {
+        (
+            -4e-4..4e-4f64,
+            -4e-4..4e-4f64,
+            -3e-3..1e-3f64,
+            -0.026..0.026f64,
+            -0.026..0.026f64,
+        )
+            .prop_map(|(x, y, z, ax, ay)| pose(x, y, z, ax, ay))
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(300))]
+
+        /// The meridian disc holds every point of the circle (sampled every 0.5°).
+        #[test]
+        fn the_meridian_bound_holds_the_whole_circle(t in pose_strategy(), kind in 0u8..3) {
+            let g = geometry(kind);
+            for probe in &g.peg.probes {
+                let ci = Circle::new(probe, &t);
+                let (rc, zc, h) = ci.meridian_bound();
+                for k in 0..720 {
+                    let (x, _, _) = ci.at(f64::from(k) * PI / 360.0);
+                    let (r, z) = ((x.x * x.x + x.y * x.y).sqrt(), x.z);
+                    let d = ((r - rc).powi(2) + (z - zc).powi(2)).sqrt();
+                    prop_assert!(d <= h * (1.0 + 1e-12) + 1e-15, "point {d} outside bound {h}");
+                }
+            }
+        }
+
+        /// The solids' signed distance is 1-Lipschitz in the meridian plane (what the skip
+        /// relies on), checked on random point pairs within 1 mm of the mouth.
+        #[test]
+        fn the_signed_distance_is_one_lipschitz(
+            kind in 0u8..3,
+            a in (0.0095..0.0106f64, -1.5e-3..1e-3f64),
+            b in (-3e-4..3e-4f64, -3e-4..3e-4f64),
+        ) {
+            let g = geometry(kind);
+            for prof in [&g.peg, &g.hole] {
+                let za = if std::ptr::eq(prof, &g.peg) { a.1 + 1e-3 } else { a.1 };
+                let sa = prof.sd(a.0, za, 0.0, 0.0).sd;
+                let sb = prof.sd(a.0 + b.0, za + b.1, 0.0, 0.0).sd;
+                let dist = (b.0 * b.0 + b.1 * b.1).sqrt();
+                prop_assert!((sa - sb).abs() <= dist * (1.0 + 1e-9) + 1e-15,
+                    "|Δsd| {} > distance {dist}", (sa - sb).abs());
+            }
+        }
+
+        /// A probe that `out_of_reach` skips would have produced no contact: its full search
+        /// (every seed, with and without warm starts) finds nothing.
+        #[test]
+        fn a_skipped_probe_has_no_contact(t in pose_strategy(), kind in 0u8..3) {
+            let g = geometry(kind);
+            let inv = t.inverse();
+            let sides = [(&g.peg, &g.hole, t), (&g.hole, &g.peg, inv)];
+            for (own, other, tf) in sides {
+                for probe in &own.probes {
+                    let ci = Circle::new(probe, &tf);
+                    if !out_of_reach(probe, &ci, other) {
+                        continue;
+                    }
+                    let mut cand = [None; MAX_CAND];
+                    let cross = [ci.c + ci.e1 * ci.rho, ci.c - ci.e2 * ci.rho];
+                    let n = probe_candidates(probe, &ci, other, |_| None, &cross, &mut cand);
+                    prop_assert!(cand[..n].iter().all(Option::is_none));
+                    let n = probe_candidates(probe, &ci, other, |_| Some(1.0), &[], &mut cand);
+                    prop_assert!(cand[..n].iter().all(Option::is_none));
+                }
+            }
+        }
+    }
+
+    /// The skip fires in the state the plant spends most contact time in (else it would be dead
+    /// weight), and only there: the chamfered peg 2 mm deep in the bore, 10 µm off centre. The
+    /// edges that ride on the wall (the peg's chamfer/side edge, the hole's chamfer/bore edge) are
+    /// searched; the chamfers' outer edges, 0.5 mm from the other part, are not.
+    #[test]
+    fn only_the_edges_away_from_the_wall_are_out_of_reach_in_the_bore() {
+        let g = geometry(1);
+        let t = pose(1e-5, 0.0, -2e-3, 0.0, 0.0);
+        let inv = t.inverse();
+        let reach = |own: &Profile, other: &Profile, tf: &Isometry3<f64>| -> Vec<bool> {
+            own.probes
+                .iter()
+                .map(|p| !out_of_reach(p, &Circle::new(p, tf), other))
+                .collect()
+        };
+        // peg: tip-face rim (r − w, 0), chamfer/side edge (r, h)
+        assert_eq!(reach(&g.peg, &g.hole, &t), vec![false, true]);
+        // hole: top-face rim (R + w, 0), chamfer/bore edge (R, −h)
+        assert_eq!(reach(&g.hole, &g.peg, &inv), vec![false, true]);
+    }
 }

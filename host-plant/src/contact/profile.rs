@@ -222,34 +222,40 @@ impl Profile {
             hq: 0.0,
             prim: 0,
         };
-        let mut best_d = f64::INFINITY;
+        // nearest primitive by squared distance; the gradient and curvature for that one only
+        let mut nearest = None;
+        let mut best_d2 = f64::INFINITY;
         for (i, p) in self.prims.iter().enumerate() {
             let (q, vertex_like, arc) = nearest_point(&p.shape, r, z);
             let (dr, dz) = (r - q[0], z - q[1]);
-            let d = (dr * dr + dz * dz).sqrt();
-            if d < best_d {
-                best_d = d;
-                let g = if d > 1e-15 {
-                    [sign * dr / d, sign * dz / d]
-                } else {
-                    // on the surface: the primitive's own outward normal
-                    outward(&p.shape, r, z)
-                };
-                let along = rd * g[0] + zd * g[1];
-                let hq = match arc {
-                    Some(dist_c) if !vertex_like => {
-                        (rd * rd + zd * zd - along * along) / dist_c.max(1e-15)
-                    }
-                    _ if vertex_like => sign * (rd * rd + zd * zd - along * along) / d.max(1e-15),
-                    _ => 0.0,
-                };
-                best = SdEval {
-                    sd: sign * d,
-                    g,
-                    hq,
-                    prim: i,
-                };
+            let d2 = dr * dr + dz * dz;
+            if d2 < best_d2 {
+                best_d2 = d2;
+                nearest = Some((i, dr, dz, vertex_like, arc));
             }
+        }
+        if let Some((i, dr, dz, vertex_like, arc)) = nearest {
+            let d = best_d2.sqrt();
+            let g = if d > 1e-15 {
+                [sign * dr / d, sign * dz / d]
+            } else {
+                // on the surface: the primitive's own outward normal
+                outward(&self.prims[i].shape, r, z)
+            };
+            let along = rd * g[0] + zd * g[1];
+            let hq = match arc {
+                Some(dist_c) if !vertex_like => {
+                    (rd * rd + zd * zd - along * along) / dist_c.max(1e-15)
+                }
+                _ if vertex_like => sign * (rd * rd + zd * zd - along * along) / d.max(1e-15),
+                _ => 0.0,
+            };
+            best = SdEval {
+                sd: sign * d,
+                g,
+                hq,
+                prim: i,
+            };
         }
         best
     }
