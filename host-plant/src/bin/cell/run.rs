@@ -33,37 +33,60 @@ pub struct RunArgs {
     /// Run plant and agents as separate processes on this SocketCAN interface (e.g. vcan0).
     #[arg(long)]
     pub can: Option<String>,
-    /// Override the scenario's tick budget.
-    #[arg(long)]
-    pub max_ticks: Option<u32>,
-    /// Pace the ticks to the wall clock (for real hardware in the loop).
-    #[arg(long)]
-    pub paced: bool,
+    #[command(flatten)]
+    pub ticks: TickArgs,
     /// Random frame loss on the in-process bus (0..1), seeded from the scenario.
     #[arg(long, default_value_t = 0.0)]
     pub loss: f64,
-    /// No progress output.
-    #[arg(long, short)]
-    pub quiet: bool,
     /// Print the scenario (the reference one if none given) as TOML and exit: a starting point
     /// for your own.
     #[arg(long)]
     pub print_scenario: bool,
 }
 
+/// How the plant runs its ticks (`cell run` and `cell plant`).
 #[derive(Args)]
-pub struct PlantArgs {
-    pub scenario: Option<PathBuf>,
-    #[arg(long, default_value = "out")]
-    pub out: PathBuf,
-    #[arg(long)]
-    pub can: String,
+pub struct TickArgs {
+    /// Override the scenario's tick budget.
     #[arg(long)]
     pub max_ticks: Option<u32>,
+    /// Pace the ticks to the wall clock (for real hardware in the loop).
     #[arg(long)]
     pub paced: bool,
+    /// No progress output.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+impl TickArgs {
+    /// The progress display and the run options for scenario `sc`.
+    fn setup(&self, sc: &Scenario) -> (Progress, RunOptions) {
+        let max = self
+            .max_ticks
+            .or_else(|| scenario_bridge::max_ticks(sc).ok())
+            .unwrap_or(0);
+        let progress = Progress::new(max, sc.run.period_us, self.quiet);
+        let opts = RunOptions {
+            max_ticks: self.max_ticks,
+            paced: self.paced,
+            ..RunOptions::default()
+        };
+        (progress, opts)
+    }
+}
+
+#[derive(Args)]
+pub struct PlantArgs {
+    /// Scenario file (TOML); the reference cell when absent.
+    pub scenario: Option<PathBuf>,
+    /// Where the figures, the candump log, the CSV and the summary go.
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+    /// The SocketCAN interface the agents are on (e.g. vcan0, can0).
+    #[arg(long)]
+    pub can: String,
+    #[command(flatten)]
+    pub ticks: TickArgs,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -121,16 +144,7 @@ pub fn run(a: RunArgs) -> ExitCode {
         let _ = write!(std::io::stdout().lock(), "{}", sc.to_toml_string());
         return ExitCode::SUCCESS;
     }
-    let max = a
-        .max_ticks
-        .or_else(|| scenario_bridge::max_ticks(&sc).ok())
-        .unwrap_or(0);
-    let mut progress = Progress::new(max, sc.run.period_us, a.quiet);
-    let opts = RunOptions {
-        max_ticks: a.max_ticks,
-        paced: a.paced,
-        ..RunOptions::default()
-    };
+    let (mut progress, opts) = a.ticks.setup(&sc);
     let mut on_event = |e: Event| progress.event(e);
     let result = match &a.can {
         None => {
@@ -188,16 +202,7 @@ pub fn plant(a: PlantArgs) -> ExitCode {
         Ok(s) => s,
         Err(e) => return fail(e),
     };
-    let max = a
-        .max_ticks
-        .or_else(|| scenario_bridge::max_ticks(&sc).ok())
-        .unwrap_or(0);
-    let mut progress = Progress::new(max, sc.run.period_us, a.quiet);
-    let opts = RunOptions {
-        max_ticks: a.max_ticks,
-        paced: a.paced,
-        ..RunOptions::default()
-    };
+    let (mut progress, opts) = a.ticks.setup(&sc);
     let mut on_event = |e: Event| progress.event(e);
     let result = processes::run_plant(
         &sc,
