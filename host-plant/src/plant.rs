@@ -15,9 +15,12 @@
 //! (reduced mass m_red ≈ 32 kg for the reference cell), and with two contacts in parallel
 //! ω_c = √(2k/m_red) ≈ 2.5e3 rad/s (≈ 0.4 kHz — not the 1.6 kHz of a lone 1 kg peg). The contact
 //! sub-step is sized for ω_c·dt ≤ `integrator.omega_dt` = 0.14: 18 sub-steps of 56 µs per 1 ms
-//! tick (explicit stability needs ω_c·dt < 2; at 0.2 the energy test sees numerical energy gain
-//! of ~0.3 mJ in a chamfer impact, at 0.14 none). The same step is used within the margin of a
-//! stroke end stop. Free flight: 5 sub-steps of 200 µs.
+//! tick (explicit stability needs ω_c·dt < 2; Verlet's frequency error is ≈ (ω_c·dt)²/24, 0.08 %
+//! here). The energy test drops the peg on the chamfer with everything dissipative on and no
+//! input: at ω_c·dt = 0.07 … 0.3 the largest per-tick energy rise is ≈ 1e-14 J (rounding; it
+//! was ~0.3 mJ at 0.2 before the ridge seeds of [`contact::detect`]), so 0.14 is chosen for
+//! accuracy, not stability. The same step is used within the margin of a stroke end stop. Free
+//! flight: 5 sub-steps of 200 µs.
 //!
 //! Nothing in [`Plant::step`] allocates: all per-step data are fixed-size arrays.
 use crate::contact::{

@@ -136,9 +136,10 @@ fn dissipation_never_increases_energy_on_the_chamfer() {
 
 #[test]
 fn dissipation_gains_are_bounded_on_the_chamfer() {
-    // Same fall (drives disabled, no input) for several step sizes: the energy falls overall,
-    // and the sum of all per-tick increases stays below 1 % of the energy dissipated.
-    for omega_dt in [0.14, 0.1, 0.07] {
+    // Same fall (drives disabled, no input) for several step sizes, up to twice the default:
+    // the energy falls overall, and the sum of all per-tick increases stays below 1 % of the
+    // energy dissipated (measured: ≤ 4e-13 J against 0.19 J, rounding, at every step size).
+    for omega_dt in [0.3, 0.2, 0.14, 0.1, 0.07] {
         let mut sc = Scenario::reference();
         sc.initial.rcc_platform_m = [0.0, 0.0, 0.2995];
         sc.integrator.omega_dt = omega_dt;
