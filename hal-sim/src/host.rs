@@ -197,6 +197,11 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
         &mut self.io.can.inner
     }
 
+    /// The raw port.
+    pub fn port_ref(&self) -> &C {
+        &self.io.can.inner
+    }
+
     /// Sends this board's presence announcement (see [`ANNOUNCE_TICK`]).
     pub fn announce(&mut self) -> Result<(), HostError> {
         let hb = match self.node {

@@ -1,5 +1,6 @@
 //! Simulated boards for the agents (PWM, direction and enable pins, encoders, clock, CAN port) and
-//! the bus transports: an in-process bus with CAN semantics and SocketCAN.
+//! the bus transports: an in-process bus with CAN semantics, SocketCAN, and a bus between threads
+//! with asynchronous delivery (for testing the process runners without a CAN interface).
 //!
 //! Every transport implements the firmware's own [`agent_core::board::CanTransport`] (what an agent
 //! sees) and [`BusPort`] (what the plant and the host runners need on top: a bounded wait), so the
@@ -13,6 +14,7 @@ pub mod host;
 pub mod inproc;
 pub mod port;
 pub mod socketcan_port;
+pub mod threadbus;
 
 pub use board::{SimBoard, SimEncoder, SimPin, SimPwm};
 pub use error::TransportError;
@@ -20,3 +22,4 @@ pub use host::{AgentHost, HostError};
 pub use inproc::{FaultInjection, InProcessBus, InProcessPort};
 pub use port::BusPort;
 pub use socketcan_port::{SocketCanPort, SocketCanStats, is_unavailable};
+pub use threadbus::{ThreadBus, ThreadPort};

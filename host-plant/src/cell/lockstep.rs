@@ -157,9 +157,13 @@ pub fn run<P: PlantModel, B: BusPort, A: AgentSide>(
 
     for k in 0..max_ticks {
         ticks_run = k + 1;
-        // 1. Publish: sensor frames, then the supervisor's commands.
+        // 1. Publish: the supervisor's commands, then the sensor frames. An agent process runs
+        //    tick k as soon as its sensor frame of k is in, so that frame goes last: every other
+        //    plant frame of k is then already on its way (one sender's frames stay in order).
+        //    In process the order is immaterial (the board hands frames over by identifier).
         let s = plant.sensors();
-        let mut msgs = vec![
+        let mut msgs = sup.messages(k, &rec.rcc, &rec.cpu);
+        msgs.extend([
             Message::Sensor(
                 Node::Rcc,
                 SensorReadings {
@@ -176,8 +180,7 @@ pub fn run<P: PlantModel, B: BusPort, A: AgentSide>(
                     drive_fault: s.cpu_drive_fault,
                 },
             ),
-        ];
-        msgs.extend(sup.messages(k, &rec.rcc, &rec.cpu));
+        ]);
         for m in &msgs {
             let f = m
                 .encode()

@@ -204,7 +204,23 @@ pub fn wait_for_agents<B: BusPort>(
 
 /// The agent process: hosts one agent on its simulated board on a SocketCAN interface, in
 /// lockstep with the plant's sensor frames.
-pub fn serve<A: Agent>(mut host: AgentHost<A, SocketCanPort>) -> Result<(), CellError> {
+pub fn serve<A: Agent>(host: AgentHost<A, SocketCanPort>) -> Result<(), CellError> {
+    let iface = host_iface(&host);
+    serve_on(host, &iface, Some(PEER_WAIT))
+}
+
+fn host_iface<A: Agent>(host: &AgentHost<A, SocketCanPort>) -> String {
+    host.port_ref().iface().to_owned()
+}
+
+/// [`serve`] on any bus (`bus` names it in errors). `peer_wait`: how long to wait for the
+/// peer's frames of the previous tick before each tick (`None`: not at all — only to show in a
+/// test what the wait is for).
+pub fn serve_on<A: Agent, C: BusPort>(
+    mut host: AgentHost<A, C>,
+    bus: &str,
+    peer_wait: Option<Duration>,
+) -> Result<(), CellError> {
     let t0 = Instant::now();
     // Announce until the plant's first sensor frame arrives.
     let mut k = loop {
@@ -216,7 +232,7 @@ pub fn serve<A: Agent>(mut host: AgentHost<A, SocketCanPort>) -> Result<(), Cell
             return Err(CellError::Process(format!(
                 "agent {}: no plant on {} within {:?}",
                 node_name(host.node()),
-                host.port_mut().iface(),
+                bus,
                 STARTUP_TIMEOUT
             )));
         }
@@ -242,7 +258,9 @@ pub fn serve<A: Agent>(mut host: AgentHost<A, SocketCanPort>) -> Result<(), Cell
         }
         // the peer's frames of k − 1 may still be on their way (another sender): wait for them
         // so the agent sees the same frames as in process
-        host.wait_peer(k, PEER_WAIT);
+        if let Some(w) = peer_wait {
+            host.wait_peer(k, w);
+        }
         host.tick(k)?;
         k = k.wrapping_add(1);
     }

@@ -1,0 +1,237 @@
+//! A CAN bus between threads with asynchronous delivery, for testing the process runners (plant
+//! and agents each on their own thread, as on SocketCAN) without a kernel CAN interface.
+//!
+//! It has the ordering a real multi-core host gives a vcan interface, made adversarial on purpose:
+//! one sender's frames reach each receiver in send order, but different senders' frames reach a
+//! receiver in no fixed order — each (sender → receiver) path may hold its frames back by a
+//! configurable delay, so a frame sent later by one node can overtake an earlier one of another.
+//! That is the race the lockstep has to be immune to (see [`crate::host`]); a run over this bus
+//! must give the in-process trajectory.
+//!
+//! Broadcast as on SocketCAN without `CAN_RAW_RECV_OWN_MSGS`: every node but the sender. Waiting
+//! is on the wall clock (it is a transport between threads, like a socket), never in the plant.
+
+use crate::error::TransportError;
+use crate::port::BusPort;
+use agent_core::board::CanTransport;
+use protocol::Frame;
+use std::collections::VecDeque;
+use std::sync::{Arc, Condvar, Mutex, MutexGuard};
+use std::time::{Duration, Instant};
+
+/// How long a frame from `from` to `to` is held back (node names as attached).
+pub type DelayRule = dyn Fn(&str, &str, &Frame) -> Duration + Send + Sync;
+
+struct Path {
+    from: usize,
+    /// frames in send order, each with the instant it may be received
+    queue: VecDeque<(Instant, Frame)>,
+}
+
+struct Node {
+    name: String,
+    /// one path per other sender (per-sender order kept)
+    paths: Vec<Path>,
+}
+
+struct Shared {
+    nodes: Mutex<Vec<Node>>,
+    arrived: Condvar,
+    delay: Box<DelayRule>,
+}
+
+/// The bus; attach one [`ThreadPort`] per node (ports are `Send`).
+#[derive(Clone)]
+pub struct ThreadBus {
+    shared: Arc<Shared>,
+}
+
+impl Default for ThreadBus {
+    fn default() -> Self {
+        Self::with_delay(|_, _, _| Duration::ZERO)
+    }
+}
+
+impl ThreadBus {
+    /// A bus whose (sender → receiver) paths hold frames back by `delay(from, to, frame)`.
+    pub fn with_delay(
+        delay: impl Fn(&str, &str, &Frame) -> Duration + Send + Sync + 'static,
+    ) -> Self {
+        Self {
+            shared: Arc::new(Shared {
+                nodes: Mutex::new(Vec::new()),
+                arrived: Condvar::new(),
+                delay: Box::new(delay),
+            }),
+        }
+    }
+
+    /// Adds a node.
+    pub fn attach(&self, name: &str) -> ThreadPort {
+        let mut nodes = lock(&self.shared);
+        nodes.push(Node {
+            name: name.to_owned(),
+            paths: Vec::new(),
+        });
+        ThreadPort {
+            shared: Arc::clone(&self.shared),
+            index: nodes.len() - 1,
+        }
+    }
+}
+
+fn lock(shared: &Shared) -> MutexGuard<'_, Vec<Node>> {
+    // a thread that panicked while holding the lock left the queues consistent (every update
+    // is a single push or pop): keep going
+    shared.nodes.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// One node's port on a [`ThreadBus`].
+pub struct ThreadPort {
+    shared: Arc<Shared>,
+    index: usize,
+}
+
+impl ThreadPort {
+    /// The earliest-released frame due now, or the instant the next one is due.
+    fn take(&self, now: Instant) -> Result<Frame, Option<Instant>> {
+        let mut nodes = lock(&self.shared);
+        let me = &mut nodes[self.index];
+        let mut best: Option<(usize, Instant)> = None;
+        for (i, p) in me.paths.iter().enumerate() {
+            if let Some(&(at, _)) = p.queue.front()
+                && best.is_none_or(|(_, b)| at < b)
+            {
+                best = Some((i, at));
+            }
+        }
+        match best {
+            Some((i, at)) if at <= now => me.paths[i].queue.pop_front().map(|(_, f)| f).ok_or(None),
+            Some((_, at)) => Err(Some(at)),
+            None => Err(None),
+        }
+    }
+}
+
+impl CanTransport for ThreadPort {
+    type Error = TransportError;
+
+    fn transmit(&mut self, frame: &Frame) -> Result<(), TransportError> {
+        let now = Instant::now();
+        let mut nodes = lock(&self.shared);
+        let from = nodes[self.index].name.clone();
+        for (i, node) in nodes.iter_mut().enumerate() {
+            if i == self.index {
+                continue;
+            }
+            let hold = (self.shared.delay)(&from, &node.name, frame);
+            let path = match node.paths.iter().position(|p| p.from == self.index) {
+                Some(p) => &mut node.paths[p],
+                None => {
+                    node.paths.push(Path {
+                        from: self.index,
+                        queue: VecDeque::new(),
+                    });
+                    let last = node.paths.len() - 1;
+                    &mut node.paths[last]
+                }
+            };
+            // never before this sender's previous frame: one sender's order is kept
+            let at = path
+                .queue
+                .back()
+                .map_or(now + hold, |&(prev, _)| prev.max(now + hold));
+            path.queue.push_back((at, *frame));
+        }
+        drop(nodes);
+        self.shared.arrived.notify_all();
+        Ok(())
+    }
+
+    fn receive(&mut self) -> Result<Option<Frame>, TransportError> {
+        Ok(self.take(Instant::now()).ok())
+    }
+}
+
+impl BusPort for ThreadPort {
+    fn receive_timeout(&mut self, timeout: Duration) -> Result<Option<Frame>, TransportError> {
+        let deadline = Instant::now() + timeout;
+        loop {
+            let now = Instant::now();
+            let next = match self.take(now) {
+                Ok(f) => return Ok(Some(f)),
+                Err(next) => next,
+            };
+            if now >= deadline {
+                return Ok(None);
+            }
+            // sleep until a frame is sent or the next held one is due
+            let until = next.map_or(deadline, |n| n.min(deadline));
+            let nodes = lock(&self.shared);
+            let _ = self
+                .shared
+                .arrived
+                .wait_timeout(nodes, until.saturating_duration_since(now))
+                .unwrap_or_else(|e| e.into_inner());
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn f(id: u16, b: u8) -> Frame {
+        Frame::new(id, &[b; 8]).unwrap()
+    }
+
+    #[test]
+    fn broadcast_reaches_every_other_node_in_send_order() {
+        let bus = ThreadBus::default();
+        let mut a = bus.attach("a");
+        let mut b = bus.attach("b");
+        let mut c = bus.attach("c");
+        a.transmit(&f(0x300, 1)).unwrap();
+        a.transmit(&f(0x100, 2)).unwrap();
+        assert_eq!(a.receive().unwrap(), None, "not to the sender");
+        for p in [&mut b, &mut c] {
+            assert_eq!(p.receive().unwrap(), Some(f(0x300, 1)));
+            assert_eq!(p.receive().unwrap(), Some(f(0x100, 2)));
+            assert_eq!(p.receive().unwrap(), None);
+        }
+    }
+
+    #[test]
+    fn a_held_path_is_overtaken_by_another_sender_but_keeps_its_own_order() {
+        let hold = Duration::from_millis(30);
+        let bus = ThreadBus::with_delay(
+            move |from, _, _| {
+                if from == "slow" { hold } else { Duration::ZERO }
+            },
+        );
+        let mut slow = bus.attach("slow");
+        let mut fast = bus.attach("fast");
+        let mut rx = bus.attach("rx");
+        let t0 = Instant::now();
+        slow.transmit(&f(0x200, 1)).unwrap();
+        slow.transmit(&f(0x201, 2)).unwrap();
+        fast.transmit(&f(0x100, 3)).unwrap();
+        let got: Vec<Frame> = (0..3)
+            .map(|_| rx.receive_timeout(Duration::from_secs(5)).unwrap().unwrap())
+            .collect();
+        assert_eq!(got, vec![f(0x100, 3), f(0x200, 1), f(0x201, 2)]);
+        assert!(t0.elapsed() >= hold, "the held frames waited their delay");
+        assert_eq!(rx.receive_timeout(Duration::from_millis(1)).unwrap(), None);
+    }
+
+    #[test]
+    fn a_receiver_on_another_thread_is_woken_by_a_send() {
+        let bus = ThreadBus::default();
+        let mut tx = bus.attach("tx");
+        let mut rx = bus.attach("rx");
+        let t = std::thread::spawn(move || rx.receive_timeout(Duration::from_secs(10)).unwrap());
+        std::thread::sleep(Duration::from_millis(20));
+        tx.transmit(&f(0x123, 9)).unwrap();
+        assert_eq!(t.join().unwrap(), Some(f(0x123, 9)));
+    }
+}
