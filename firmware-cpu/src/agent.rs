@@ -30,7 +30,7 @@ pub fn fault_of(e: KinError) -> FaultReason {
     }
 }
 
-/// Rotation exp([φ]×) (Rodrigues), for a rotation vector φ \[rad\].
+/// Rotation exp(\[φ\]×) (Rodrigues), for a rotation vector φ \[rad\].
 pub fn exp_rotation(phi: &Vector3<f32>) -> Matrix3<f32> {
     let th = phi.norm();
     if th.is_nan() || th <= 1.0e-9 {
