@@ -7,7 +7,7 @@
 //! - [`processes`]: plant and agents as separate processes on a SocketCAN interface.
 //! - [`supervisor`]: the cell supervisor's sequence (scenario parameters, arm, start).
 //! - [`timeline`], [`recorder`], [`verdict`]: what happened, and how it ended.
-//! - [`candump`], [`csv`], [`plots`], [`outputs`]: the files a run leaves behind.
+//! - [`candump`], [`csv`], [`mcap_out`], [`plots`], [`outputs`]: the files a run leaves behind.
 //! - [`progress`]: the phase timeline while it runs.
 
 pub mod candump;
@@ -16,6 +16,7 @@ pub mod digest;
 pub mod error;
 pub mod inprocess;
 pub mod lockstep;
+pub mod mcap_out;
 pub mod outputs;
 pub mod plant_model;
 pub mod plots;

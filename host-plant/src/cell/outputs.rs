@@ -1,9 +1,9 @@
-//! The files a run leaves: the paper's figures, the candump log, the trajectory CSV and a JSON
-//! summary; and the summary printed at the end.
+//! The files a run leaves: the paper's figures, the candump log, the trajectory CSV, the whole
+//! run as MCAP (Foxglove) and a JSON summary; and the summary printed at the end.
 
 use super::lockstep::RunResult;
 use super::verdict::node_name;
-use super::{candump, csv, plots};
+use super::{candump, csv, mcap_out, plots};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -113,6 +113,9 @@ pub fn write_all(dir: &Path, r: &RunResult, iface: &str) -> Result<Vec<String>, 
         &candump::log(&r.recorder.canonical_frames(), r.period_us, iface),
     )?;
     written.push("bus.log".to_owned());
+    let name = "trajectory.mcap";
+    mcap_out::write_file(&dir.join(name), r).map_err(|e| format!("{name}: {e}"))?;
+    written.push(name.to_owned());
     let json = serde_json::to_string_pretty(&summary_json(r)).map_err(|e| e.to_string())?;
     put("summary.json", &json)?;
     written.push("summary.json".to_owned());
