@@ -27,7 +27,7 @@ use std::process::ExitCode;
 pub struct RunArgs {
     /// Scenario file (TOML); the reference cell when absent.
     pub scenario: Option<PathBuf>,
-    /// Where the figures, the candump log, the CSV and the summary go.
+    /// Where the figures, the candump log, the CSV, the MCAP file and the summary go.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
     /// Run plant and agents as separate processes on this SocketCAN interface (e.g. vcan0).
@@ -79,7 +79,7 @@ impl TickArgs {
 pub struct PlantArgs {
     /// Scenario file (TOML); the reference cell when absent.
     pub scenario: Option<PathBuf>,
-    /// Where the figures, the candump log, the CSV and the summary go.
+    /// Where the figures, the candump log, the CSV, the MCAP file and the summary go.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
     /// The SocketCAN interface the agents are on (e.g. vcan0, can0).
