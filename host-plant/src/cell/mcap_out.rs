@@ -828,6 +828,67 @@ mod tests {
         );
     }
 
+    fn read_back(bytes: &[u8]) -> Vec<(String, Value)> {
+        mcap::MessageStream::new(bytes)
+            .unwrap()
+            .map(|m| {
+                let m = m.unwrap();
+                (
+                    m.channel.topic.clone(),
+                    serde_json::from_slice(&m.data).unwrap(),
+                )
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_diverged_tick_and_an_undecodable_frame_are_written_not_refused() {
+        use crate::cell::plant_model::PlantSample;
+        use crate::cell::recorder::TelemetryView;
+        use crate::cell::timeline::AgentView;
+        let rec = TickRecord {
+            tick: 3,
+            plant: PlantSample {
+                depth_m: f64::NAN,
+                tilt_rad: f64::INFINITY,
+                ..PlantSample::default()
+            },
+            cmd: DriveCmd::default(),
+            arrived: [true, true],
+            rcc: AgentView::default(),
+            cpu: AgentView::default(),
+            rcc_tel: TelemetryView::default(),
+            cpu_tel: TelemetryView::default(),
+        };
+        // 0x7FF is not in the ID plan.
+        let junk = LoggedFrame {
+            tick: 3,
+            seq: 1,
+            frame: protocol::Frame::new(0x7FF, &[0xAB; 12]).unwrap(),
+        };
+        let bytes = write_parts(
+            std::io::Cursor::new(Vec::new()),
+            &[rec],
+            &[junk],
+            &Timeline::default(),
+            1000,
+            &BTreeMap::new(),
+        )
+        .unwrap()
+        .into_inner();
+        let msgs = read_back(&bytes);
+        assert_eq!(msgs.len(), 2, "{msgs:?}");
+        let state = &msgs.iter().find(|m| m.0 == PLANT_TOPIC).unwrap().1;
+        // JSON has no NaN/inf: null, the rest of the message intact.
+        assert!(state["depth_m"].is_null() && state["tilt_rad"].is_null());
+        assert_eq!(state["tick"], 3);
+        let frame = &msgs.iter().find(|m| m.0 == FRAMES_TOPIC).unwrap().1;
+        assert_eq!(frame["name"], "unknown");
+        assert_eq!(frame["decoded"], false);
+        assert_eq!(frame["dlc"], 9);
+        assert_eq!(frame["data"], "AB".repeat(12));
+    }
+
     #[test]
     fn dlc_codes_follow_iso_11898_fd() {
         // ISO 11898-1 FD: codes 0..8 are the length, then 12, 16, 20, 24, 32, 48, 64.
