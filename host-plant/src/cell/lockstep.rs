@@ -100,7 +100,9 @@ impl RunResult {
     /// Time from `Start` to both agents reporting the insertion complete \[s\].
     pub fn insertion_time_s(&self) -> Option<f64> {
         let (s, i) = (self.start_tick?, self.inserted_tick?);
-        Some(f64::from(i.saturating_sub(s)) * f64::from(self.period_us) * 1e-6)
+        // µs → s by division: an exact integer over 1e6 rounds to the nearest decimal (1.949, not
+        // 1.9489999999999998)
+        Some(f64::from(i.saturating_sub(s)) * f64::from(self.period_us) / 1e6)
     }
 
     /// The plant's state at the end.

@@ -90,7 +90,7 @@ pub fn summary_json(r: &RunResult) -> serde_json::Value {
         "period_us": r.period_us,
         "digest": format!("{:016x}", r.digest),
         "timeline": r.timeline.first_entries().iter().map(|(t, p)| serde_json::json!({
-            "tick": t, "time_s": f64::from(*t) * f64::from(r.period_us) * 1e-6, "phase": p.label()
+            "tick": t, "time_s": (f64::from(*t) * f64::from(r.period_us)) / 1e6, "phase": p.label()
         })).collect::<Vec<_>>(),
     })
 }
