@@ -13,6 +13,7 @@
 #![no_main]
 
 mod cell_config;
+mod insns;
 mod replay;
 mod stack;
 // The writer half of the format is the host generator's.
@@ -69,6 +70,15 @@ fn report(name: &str, r: &Result<Replay, ReplayError>) -> bool {
                 r.tick_stack_min_bytes,
                 r.call_depth_bytes
             );
+            if r.insns_total > 0 {
+                hprintln!(
+                    "{}: instructions per tick: max {} (tick {}), mean {}",
+                    name,
+                    r.insns_max,
+                    r.insns_max_tick,
+                    r.insns_total / u64::from(r.ticks.max(1))
+                );
+            }
             r.mismatched_ticks == 0 && r.ticks > 0
         }
         Err(e) => {
@@ -98,6 +108,14 @@ fn run() -> bool {
         RCC_TRACE.len(),
         CPU_TRACE.len()
     );
+    let counter = cortex_m::Peripherals::take().and_then(|p| insns::Counter::start(p.SYST));
+    match &counter {
+        Some(c) => hprintln!(
+            "firmware-qemu: SysTick: {} instructions per count (meaningful under -icount shift=0)",
+            c.resolution()
+        ),
+        None => hprintln!("firmware-qemu: SysTick does not advance: no instruction counts"),
+    }
     let mut mark = stack::Watermark::start();
     // Opaque inputs: the optimiser may not specialise the replay to the traces' contents.
     let rcc = replay::replay(
@@ -105,12 +123,14 @@ fn run() -> bool {
         TraceNode::Rcc,
         |c| RccAgent::new(cell_config::agent_configs(c).0),
         &mut mark,
+        counter.as_ref(),
     );
     let cpu = replay::replay(
         black_box(&CPU_TRACE[..]),
         TraceNode::Cpu,
         |c| CpuAgent::new(cell_config::agent_configs(c).1),
         &mut mark,
+        counter.as_ref(),
     );
     let ok_rcc = report("rcc", &rcc);
     let ok_cpu = report("cpu", &cpu);
@@ -119,9 +139,10 @@ fn run() -> bool {
     let depth = |r: &Result<Replay, ReplayError>| r.as_ref().map_or(0, |r| r.tick_stack_bytes);
     let ticks = |r: &Result<Replay, ReplayError>| r.as_ref().map_or(0, |r| r.ticks);
     let diffs = |r: &Result<Replay, ReplayError>| r.as_ref().map_or(0, |r| r.mismatched_ticks);
+    let insns = |r: &Result<Replay, ReplayError>| r.as_ref().map_or(0, |r| r.insns_max);
     // One machine-readable line for the script.
     hprintln!(
-        "RESULT rcc_ticks={} cpu_ticks={} rcc_diff={} cpu_diff={} rcc_tick_stack={} cpu_tick_stack={} stack_overall={} fpu={} exhausted={}",
+        "RESULT rcc_ticks={} cpu_ticks={} rcc_diff={} cpu_diff={} rcc_tick_stack={} cpu_tick_stack={} stack_overall={} rcc_insns_max={} cpu_insns_max={} fpu={} exhausted={}",
         ticks(&rcc),
         ticks(&cpu),
         diffs(&rcc),
@@ -129,6 +150,8 @@ fn run() -> bool {
         depth(&rcc),
         depth(&cpu),
         overall,
+        insns(&rcc),
+        insns(&cpu),
         u8::from(fpu),
         u8::from(mark.exhausted())
     );

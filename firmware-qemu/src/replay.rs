@@ -1,6 +1,7 @@
 //! Replays one agent's trace through its real `Agent::tick` and compares every output with the
 //! host's, bit for bit; measures the stack the ticks use below the caller.
 
+use crate::insns::Counter;
 use crate::stack::{self, Watermark};
 use crate::trace::{CellConfig, TraceError, TraceNode, TraceReader};
 use agent_core::io::{Agent, TickInput, TickOutput};
@@ -81,6 +82,10 @@ pub struct Replay {
     pub tick_stack_min_bytes: usize,
     /// Stack in use at the `tick` call (this harness's frames above it) \[bytes\].
     pub call_depth_bytes: usize,
+    /// Instructions of the longest tick and of all ticks (0 without a counter).
+    pub insns_max: u64,
+    pub insns_max_tick: u32,
+    pub insns_total: u64,
 }
 
 /// Stack below the `tick` call that is painted before, and checked after, every tick: the
@@ -163,6 +168,7 @@ pub fn replay<A: Agent>(
     node: TraceNode,
     make: impl FnOnce(&CellConfig) -> A,
     mark: &mut Watermark,
+    counter: Option<&Counter>,
 ) -> Result<Replay, ReplayError> {
     let (header, mut reader) = TraceReader::new(trace)?;
     if header.node != node {
@@ -177,6 +183,9 @@ pub fn replay<A: Agent>(
         deepest_tick: 0,
         tick_stack_min_bytes: usize::MAX,
         call_depth_bytes: 0,
+        insns_max: 0,
+        insns_max_tick: 0,
+        insns_total: 0,
     };
     // Everything deeper than the per-tick window is caught by the stretch's paint.
     mark.repaint();
@@ -203,7 +212,16 @@ pub fn replay<A: Agent>(
         unsafe { stack::paint(bottom, top) };
         let sp_at_call = stack::sp();
         r.call_depth_bytes = stack::stack_top().saturating_sub(sp_at_call);
+        let t0 = counter.map(Counter::mark);
         let out = call_tick(&mut agent, &input);
+        if let (Some(c), Some(t0)) = (counter, t0) {
+            let n = c.instructions_since(t0);
+            r.insns_total += n;
+            if n > r.insns_max {
+                r.insns_max = n;
+                r.insns_max_tick = rec.tick;
+            }
+        }
         let low = stack::lowest_used(bottom, top);
         mark.note(low);
         if let Some(low) = low {
