@@ -20,15 +20,21 @@ fn main() {
         ("FWQEMU_CPU_TRACE", "cpu.trace"),
     ] {
         let path = dir.join(name);
+        println!("cargo:rerun-if-changed={}", path.display());
         let path = fs::canonicalize(&path).unwrap_or_else(|e| {
-            panic!(
-                "{}: {e}: generate the traces first (scripts/firmware-qemu.sh does: cargo run \
-                 --release -p host-plant --example agent_trace -- --out {})",
+            // Without traces the image still builds (clippy, a check), and its replay fails:
+            // an empty trace is a `Truncated` error, never a pass.
+            println!(
+                "cargo:warning={}: {e}: building with an empty trace; generate the traces \
+                 first (scripts/firmware-qemu.sh does: cargo run --release -p host-plant \
+                 --example agent_trace -- --out {})",
                 path.display(),
                 dir.display()
-            )
+            );
+            let empty = out.join(name);
+            fs::write(&empty, []).expect("write an empty trace");
+            empty
         });
-        println!("cargo:rerun-if-changed={}", path.display());
         println!("cargo:rustc-env={var}={}", path.display());
     }
 }
