@@ -32,7 +32,6 @@ fn run_on_threads(ticks: u32, hold: Duration, peer_wait: Option<Duration>) -> Ru
     // The boards are not Send (their registers are shared with the drives): build each host
     // on its own thread.
     let agent = |node: Node, port: ThreadPort| {
-        let (rcc_cfg, cpu_cfg) = (rcc_cfg.clone(), cpu_cfg.clone());
         thread::spawn(move || match node {
             Node::Cpu => serve_on(
                 AgentHost::new(node, firmware_cpu::CpuAgent::new(cpu_cfg), port, period),
