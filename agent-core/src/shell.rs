@@ -346,13 +346,25 @@ impl Shell {
         activation: f32,
     ) {
         let changed = self.sup.take_changed();
-        let every = |n: u16| n > 0 && self.ticks.is_multiple_of(u32::from(n));
-        if changed || every(self.cfg.status_every) {
+        // Each periodic stream of each agent has its own phase in its period (in tenths of it),
+        // so they do not pile up on one tick: with the cell's periods (telemetry 20, status and
+        // heartbeat 50) the telemetry falls on ticks ≡ 0 / 10 (mod 20), status and heartbeats on
+        // ≡ 5, 15, 25, 35 (mod 50) — never two of them on one tick, so the busiest tick carries
+        // the six control-loop and cooperation frames plus one, not plus six.
+        let (p_status, p_heartbeat, p_telemetry) = match self.node {
+            Node::Cpu => (3, 7, 5),
+            _ => (1, 5, 0),
+        };
+        let every = |n: u16, tenths: u32| {
+            let n = u32::from(n);
+            n > 0 && self.ticks % n == (n * tenths / 10) % n
+        };
+        if changed || every(self.cfg.status_every, p_status) {
             let h = self.tx.header(self.status_id(), self.tick);
             let m = Message::Status(self.node, self.status(h));
             self.tx.push(tx, &m);
         }
-        if every(self.cfg.heartbeat_every) {
+        if every(self.cfg.heartbeat_every, p_heartbeat) {
             let h = self.tx.header(self.heartbeat_id(), self.tick);
             let m = Message::Heartbeat(
                 self.node,
@@ -363,7 +375,7 @@ impl Shell {
             );
             self.tx.push(tx, &m);
         }
-        if every(self.cfg.telemetry_every) {
+        if every(self.cfg.telemetry_every, p_telemetry) {
             let finite = |v: &Vector3<f32>| -> [f32; 3] {
                 let mut a = [0.0; 3];
                 for (o, x) in a.iter_mut().zip(v.iter()) {
