@@ -74,6 +74,21 @@ fn bus_load_of_the_reference_run_is_at_most_half_the_bus() {
         "busiest tick {:.1} %",
         r.bus.peak_tick * 100.0
     );
+    // The periodic frames are staggered: past start-up (tick 0: parameters, commands and
+    // every status), no tick carries more than the six control/cooperation frames plus one
+    // periodic frame, plus a state-change status or two at phase transitions.
+    let mut per_tick = std::collections::BTreeMap::<u32, usize>::new();
+    for f in r.recorder.canonical_frames() {
+        *per_tick.entry(f.tick).or_default() += 1;
+    }
+    let crowded: Vec<(u32, usize)> = per_tick
+        .into_iter()
+        .filter(|&(t, n)| t > 0 && n > 7)
+        .collect();
+    assert!(
+        crowded.len() <= 5 && crowded.iter().all(|&(_, n)| n <= 9),
+        "ticks with more than 7 frames: {crowded:?}"
+    );
 }
 
 /// First tick at which `node`'s status frames report `Fault`, with the reason.
