@@ -12,7 +12,6 @@
 #![no_std]
 #![no_main]
 
-mod cell_config;
 mod insns;
 mod replay;
 mod stack;

@@ -60,35 +60,9 @@ pub enum TraceNode {
     Cpu,
 }
 
-/// The scenario's optional gain overrides, as the agents' configuration gets them (f32).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct GainOverrides {
-    pub rcc_kp: Option<f32>,
-    pub rcc_kd: Option<f32>,
-    pub rcc_ki: Option<f32>,
-    pub impedance_xy: Option<f32>,
-    pub impedance_damping_ratio: Option<f32>,
-    pub cpu_kp: Option<f32>,
-    pub cpu_kd: Option<f32>,
-    pub cpu_impedance: Option<f32>,
-}
-
-/// Everything of the scenario the cell builds the agents' configurations from (see
-/// `host-plant/src/cell/scenario_bridge.rs::agent_configs` and [`crate::cell_config`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CellConfig {
-    pub period_us: u32,
-    pub watchdog_ticks: u8,
-    pub activation: ActivationKind,
-    pub switch_distance_m: f32,
-    pub blend_width_m: f32,
-    pub insertion_force_n: f32,
-    pub insertion_depth_m: f32,
-    pub telemetry_every: u16,
-    pub status_every: u16,
-    pub heartbeat_every: u16,
-    pub gains: GainOverrides,
-}
+// The scenario's part of the header: what the agents' configurations are built from (the
+// shared builder, `cell_config::agent_configs`).
+pub use cell_config::{CellConfig, GainOverrides};
 
 /// A trace's header.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -19,8 +19,6 @@
 //! cargo run --release -p host-plant --example agent_trace -- --out target/firmware-qemu
 //! ```
 
-#[path = "../../firmware-qemu/src/cell_config.rs"]
-mod cell_config;
 #[path = "../../firmware-qemu/src/trace.rs"]
 mod trace;
 
@@ -33,11 +31,11 @@ use host_plant::Scenario;
 use host_plant::cell::inprocess::{self, CPU_NODE, PLANT_NODE, RCC_NODE};
 use host_plant::cell::lockstep::{self, AgentSide, RunOptions};
 use host_plant::cell::{CellError, Verdict, scenario_bridge as bridge};
-use protocol::{AgentState, FaultReason, Node, Phase, ScenarioParams};
+use protocol::{AgentState, FaultReason, Node, Phase};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Duration;
-use trace::{CellConfig, GainOverrides, Header, Record, TraceNode};
+use trace::{CellConfig, Header, Record, TraceNode};
 
 #[derive(Parser)]
 #[command(about = "Write the reference run's per-agent tick traces (rcc.trace, cpu.trace)")]
@@ -122,34 +120,6 @@ impl AgentSide for RecordingAgents {
     }
 }
 
-/// What the trace header carries of the scenario: the inputs of `bridge::agent_configs`.
-fn cell_config(sc: &Scenario, p: &ScenarioParams) -> CellConfig {
-    let g = &sc.control.gains;
-    let f = |v: Option<f64>| v.map(|x| x as f32);
-    CellConfig {
-        period_us: sc.run.period_us,
-        watchdog_ticks: p.watchdog_ticks,
-        activation: p.activation,
-        switch_distance_m: p.switch_distance_m,
-        blend_width_m: p.blend_width_m,
-        insertion_force_n: p.insertion_force_n,
-        insertion_depth_m: p.insertion_depth_m,
-        telemetry_every: bridge::TELEMETRY_EVERY,
-        status_every: bridge::STATUS_EVERY,
-        heartbeat_every: bridge::STATUS_EVERY,
-        gains: GainOverrides {
-            rcc_kp: f(g.rcc_kp_n_per_m),
-            rcc_kd: f(g.rcc_kd_n_s_per_m),
-            rcc_ki: f(g.rcc_ki_n_per_m_s),
-            impedance_xy: f(g.impedance_xy_n_per_m),
-            impedance_damping_ratio: f(g.impedance_damping_ratio),
-            cpu_kp: f(g.cpu_kp_n_m_per_rad),
-            cpu_kd: f(g.cpu_kd_n_m_s_per_rad),
-            cpu_impedance: f(g.cpu_impedance_n_m_per_rad),
-        },
-    }
-}
-
 /// The serialized trace of one agent.
 fn encode(node: TraceNode, config: CellConfig, records: &[Record]) -> Result<Vec<u8>, String> {
     let ticks = u32::try_from(records.len()).map_err(|_| "too many ticks".to_owned())?;
@@ -191,16 +161,10 @@ fn run(args: &Args) -> Result<(), String> {
     let sc = Scenario::reference();
     let e = |e: CellError| e.to_string();
     let params = bridge::scenario_params(&sc).map_err(e)?;
-    let (rcc_cfg, cpu_cfg) = bridge::agent_configs(&sc, &params);
-    let cell = cell_config(&sc, &params);
-    // The image rebuilds the configurations from the header: they must be the cell's.
-    if cell_config::agent_configs(&cell) != (rcc_cfg, cpu_cfg) {
-        return Err(
-            "firmware-qemu/src/cell_config.rs no longer builds the configurations \
-                    scenario_bridge::agent_configs does: update it"
-                .to_owned(),
-        );
-    }
+    // The header carries what the configurations are built from; the image rebuilds them with
+    // the same builder (cell_config::agent_configs) the cell uses.
+    let cell = bridge::cell_config(&sc, &params);
+    let (rcc_cfg, cpu_cfg) = cell_config::agent_configs(&cell);
 
     // `cell run`'s in-process run (inprocess::run), the agents wrapped.
     let faults = FaultInjection {
@@ -311,7 +275,7 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
     use protocol::{ActivationKind, Frame};
-    use trace::{TraceError, TraceReader};
+    use trace::{GainOverrides, TraceError, TraceReader};
 
     fn config() -> CellConfig {
         CellConfig {
@@ -484,35 +448,6 @@ mod tests {
             read_all(&c),
             Err(TraceError::TooManyFrames { at: enable + 1 })
         );
-    }
-
-    #[test]
-    fn the_image_builds_the_cells_configurations_with_every_override_set() {
-        let mut sc = Scenario::reference();
-        let g = &mut sc.control.gains;
-        g.rcc_kp_n_per_m = Some(4.0e4);
-        g.rcc_kd_n_s_per_m = Some(1.3e3);
-        g.rcc_ki_n_per_m_s = Some(2.0e5);
-        g.impedance_xy_n_per_m = Some(3.3e4);
-        g.impedance_damping_ratio = Some(0.8);
-        g.cpu_kp_n_m_per_rad = Some(900.0);
-        g.cpu_kd_n_m_s_per_rad = Some(12.5);
-        g.cpu_impedance_n_m_per_rad = Some(45.0);
-        sc.control.activation = host_plant::scenario::Activation::Cosine;
-        let params = bridge::scenario_params(&sc).unwrap();
-        let cell = cell_config(&sc, &params);
-        let (rcc, cpu) = bridge::agent_configs(&sc, &params);
-        assert_ne!(
-            rcc,
-            firmware_rcc::RccConfig::default(),
-            "the overrides took"
-        );
-        assert_ne!(
-            cpu,
-            firmware_cpu::CpuConfig::default(),
-            "the overrides took"
-        );
-        assert_eq!(cell_config::agent_configs(&cell), (rcc, cpu));
     }
 
     proptest! {

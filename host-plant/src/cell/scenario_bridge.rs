@@ -5,7 +5,7 @@ use super::error::CellError;
 use super::plant_model::{Contact, DriveCmd, PlantModel, PlantSample, SensorSample};
 use crate::scenario::{Activation, Scenario};
 use crate::{ContactState, DriveCommands, Plant};
-use agent_core::config::{ActivationParams, TaskGains, critical_damping};
+use cell_config::{CellConfig, GainOverrides};
 use firmware_cpu::CpuConfig;
 use firmware_rcc::RccConfig;
 use protocol::{ActivationKind, Header, ScenarioParams};
@@ -51,66 +51,43 @@ pub fn max_ticks(sc: &Scenario) -> Result<u32, CellError> {
     })
 }
 
-fn set_all(v: &mut [f32; 3], x: Option<f64>) {
-    if let Some(x) = x {
-        *v = [x as f32; 3];
-    }
-}
-
-/// The agents' configurations: firmware defaults, with the scenario's period, watchdog,
-/// activation and task, and its optional gain overrides (`control.gains`).
-pub fn agent_configs(sc: &Scenario, params: &ScenarioParams) -> (RccConfig, CpuConfig) {
-    let mut rcc = RccConfig::default();
-    let mut cpu = CpuConfig::default();
-    let activation = ActivationParams {
-        kind: params.activation,
-        switch_distance_m: params.switch_distance_m,
-        blend_width_m: params.blend_width_m,
-    };
-    for (task, sup) in [
-        (&mut rcc.task, &mut rcc.supervision),
-        (&mut cpu.task, &mut cpu.supervision),
-    ] {
-        task.activation = activation;
-        task.insertion_force_n = params.insertion_force_n;
-        task.insertion_depth_m = params.insertion_depth_m;
-        sup.watchdog_ticks = params.watchdog_ticks;
-        sup.period_us = sc.run.period_us;
+/// What the agents' configurations are built from: the scenario's period, watchdog,
+/// activation and task, the frame periods, and its optional gain overrides (`control.gains`).
+pub fn cell_config(sc: &Scenario, p: &ScenarioParams) -> CellConfig {
+    let g = &sc.control.gains;
+    let f = |v: Option<f64>| v.map(|x| x as f32);
+    CellConfig {
+        period_us: sc.run.period_us,
+        watchdog_ticks: p.watchdog_ticks,
+        activation: p.activation,
+        switch_distance_m: p.switch_distance_m,
+        blend_width_m: p.blend_width_m,
+        insertion_force_n: p.insertion_force_n,
+        insertion_depth_m: p.insertion_depth_m,
         // The control loop (sensor + actuator frames) and the cooperation frames run at 1 kHz
         // and take ~45 % of a 1/5 Mbit/s CAN FD bus; the rest is rationed so the bus stays under
         // half load: telemetry at 50 Hz (monitoring only: the figures come from the plant),
         // status and heartbeat at 20 Hz (status is also sent on every state change, and peer
         // liveness is watched on the 1 kHz cooperation frames).
-        sup.telemetry_every = TELEMETRY_EVERY;
-        sup.status_every = STATUS_EVERY;
-        sup.heartbeat_every = STATUS_EVERY;
+        telemetry_every: TELEMETRY_EVERY,
+        status_every: STATUS_EVERY,
+        heartbeat_every: STATUS_EVERY,
+        gains: GainOverrides {
+            rcc_kp: f(g.rcc_kp_n_per_m),
+            rcc_kd: f(g.rcc_kd_n_s_per_m),
+            rcc_ki: f(g.rcc_ki_n_per_m_s),
+            impedance_xy: f(g.impedance_xy_n_per_m),
+            impedance_damping_ratio: f(g.impedance_damping_ratio),
+            cpu_kp: f(g.cpu_kp_n_m_per_rad),
+            cpu_kd: f(g.cpu_kd_n_m_s_per_rad),
+            cpu_impedance: f(g.cpu_impedance_n_m_per_rad),
+        },
     }
-    let g = &sc.control.gains;
-    set_all(&mut rcc.gains.pid.kp, g.rcc_kp_n_per_m);
-    set_all(&mut rcc.gains.pid.kd, g.rcc_kd_n_s_per_m);
-    set_all(&mut rcc.gains.pid.ki, g.rcc_ki_n_per_m_s);
-    if let Some(k) = g.impedance_xy_n_per_m {
-        rcc.gains.impedance.kp[0] = k as f32;
-        rcc.gains.impedance.kp[1] = k as f32;
-    }
-    if let Some(zeta) = g.impedance_damping_ratio {
-        let m = firmware_rcc::config::task_mass(
-            &rcc.geometry,
-            &nalgebra::Vector3::from(firmware_rcc::config::WORKING_POSE),
-            rcc.reflected_mass_kg,
-            rcc.moving_mass_kg,
-        );
-        let imp: TaskGains = rcc.gains.impedance;
-        for ((kd, kp), m) in rcc.gains.impedance.kd.iter_mut().zip(imp.kp).zip(m) {
-            *kd = critical_damping(kp, m, zeta as f32);
-        }
-    }
-    set_all(&mut cpu.gains.pid.kp, g.cpu_kp_n_m_per_rad);
-    set_all(&mut cpu.gains.pid.kd, g.cpu_kd_n_m_s_per_rad);
-    if let Some(k) = g.cpu_impedance_n_m_per_rad {
-        cpu.gains.impedance.kp = [k as f32; 3];
-    }
-    (rcc, cpu)
+}
+
+/// The agents' configurations (the shared no_std builder, [`cell_config::agent_configs`]).
+pub fn agent_configs(sc: &Scenario, params: &ScenarioParams) -> (RccConfig, CpuConfig) {
+    cell_config::agent_configs(&cell_config(sc, params))
 }
 
 /// A plant for the scenario.
@@ -171,5 +148,49 @@ impl PlantModel for Plant {
 
     fn digest(&self) -> u64 {
         Plant::digest(self)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each `control.gains` key of a scenario file reaches the override of the same name (a
+    /// swapped pair in the mapping would put a stiffness into a damping).
+    #[test]
+    fn each_gain_key_maps_to_its_override() {
+        let keys = [
+            "rcc_kp_n_per_m",
+            "rcc_kd_n_s_per_m",
+            "rcc_ki_n_per_m_s",
+            "impedance_xy_n_per_m",
+            "impedance_damping_ratio",
+            "cpu_kp_n_m_per_rad",
+            "cpu_kd_n_m_s_per_rad",
+            "cpu_impedance_n_m_per_rad",
+        ];
+        let base = Scenario::reference().to_toml_string();
+        for (i, key) in keys.iter().enumerate() {
+            // a distinct value per key, valid for every one of them
+            let v = 0.5 + i as f64 * 0.125;
+            let text = base.replace("[control.gains]", &format!("[control.gains]\n{key} = {v}"));
+            let sc = Scenario::from_toml_str(&text).expect("valid scenario");
+            let c = cell_config(&sc, &scenario_params(&sc).unwrap());
+            let g = c.gains;
+            let all = [
+                g.rcc_kp,
+                g.rcc_kd,
+                g.rcc_ki,
+                g.impedance_xy,
+                g.impedance_damping_ratio,
+                g.cpu_kp,
+                g.cpu_kd,
+                g.cpu_impedance,
+            ];
+            for (j, got) in all.iter().enumerate() {
+                let want = (i == j).then_some(v as f32);
+                assert_eq!(*got, want, "{key}: override {j}");
+            }
+        }
     }
 }
