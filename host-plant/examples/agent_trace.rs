@@ -26,15 +26,14 @@ use agent_core::io::{Agent, TickInput, TickOutput};
 use clap::Parser;
 use firmware_cpu::CpuAgent;
 use firmware_rcc::RccAgent;
-use hal_sim::{AgentHost, FaultInjection, InProcessBus, InProcessPort};
+use hal_sim::FaultInjection;
 use host_plant::Scenario;
-use host_plant::cell::inprocess::{self, CPU_NODE, PLANT_NODE, RCC_NODE};
-use host_plant::cell::lockstep::{self, AgentSide, RunOptions};
+use host_plant::cell::inprocess::{self, InProcessAgents};
+use host_plant::cell::lockstep::{self, RunOptions};
 use host_plant::cell::{CellError, Verdict, scenario_bridge as bridge};
-use protocol::{AgentState, FaultReason, Node, Phase};
+use protocol::{AgentState, FaultReason, Phase};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::time::Duration;
 use trace::{CellConfig, Header, Record, TraceNode};
 
 #[derive(Parser)]
@@ -94,32 +93,6 @@ impl<A: Agent> Agent for Recording<A> {
     }
 }
 
-/// `cell::inprocess::InProcessAgents` with the agents wrapped in [`Recording`].
-struct RecordingAgents {
-    bus: InProcessBus,
-    rcc: AgentHost<Recording<RccAgent>, InProcessPort>,
-    cpu: AgentHost<Recording<CpuAgent>, InProcessPort>,
-}
-
-impl AgentSide for RecordingAgents {
-    fn run_agents(&mut self, tick: u32) -> Result<(), CellError> {
-        self.bus.deliver();
-        self.rcc.tick(tick)?;
-        self.cpu.tick(tick)?;
-        self.bus.deliver();
-        Ok(())
-    }
-    fn silence(&mut self, _: Node) -> bool {
-        false
-    }
-    fn exited(&mut self) -> Option<(Node, String)> {
-        None
-    }
-    fn deadline(&self) -> Option<Duration> {
-        None
-    }
-}
-
 /// The serialized trace of one agent.
 fn encode(node: TraceNode, config: CellConfig, records: &[Record]) -> Result<Vec<u8>, String> {
     let ticks = u32::try_from(records.len()).map_err(|_| "too many ticks".to_owned())?;
@@ -171,22 +144,12 @@ fn run(args: &Args) -> Result<(), String> {
         seed: sc.run.seed,
         ..FaultInjection::NONE
     };
-    let bus = InProcessBus::new(faults);
-    let mut port = bus.attach(PLANT_NODE);
-    let period = sc.run.period_us;
-    let rcc = AgentHost::new(
-        Node::Rcc,
+    let (mut agents, mut port) = InProcessAgents::with_agents(
         Recording::new(RccAgent::new(rcc_cfg)),
-        bus.attach(RCC_NODE),
-        period,
-    );
-    let cpu = AgentHost::new(
-        Node::Cpu,
         Recording::new(CpuAgent::new(cpu_cfg)),
-        bus.attach(CPU_NODE),
-        period,
+        sc.run.period_us,
+        faults,
     );
-    let mut agents = RecordingAgents { bus, rcc, cpu };
     let mut plant = bridge::plant(&sc).map_err(e)?;
     let opts = RunOptions::default();
     let max_ticks = bridge::max_ticks(&sc).map_err(e)?;

@@ -3,6 +3,7 @@
 
 use super::error::CellError;
 use super::lockstep::AgentSide;
+use agent_core::io::Agent;
 use firmware_cpu::{CpuAgent, CpuConfig};
 use firmware_rcc::{RccAgent, RccConfig};
 use hal_sim::{AgentHost, FaultInjection, InProcessBus, InProcessPort};
@@ -14,11 +15,12 @@ pub const PLANT_NODE: &str = "plant";
 pub const RCC_NODE: &str = "rcc";
 pub const CPU_NODE: &str = "cpu";
 
-/// The in-process cell: the bus and the two hosted agents.
-pub struct InProcessAgents {
+/// The in-process cell: the bus and the two hosted agents (the firmware's, or any [`Agent`]s in
+/// their place — e.g. wrappers that record what the agents see).
+pub struct InProcessAgents<R = RccAgent, C = CpuAgent> {
     pub bus: InProcessBus,
-    pub rcc: AgentHost<RccAgent, InProcessPort>,
-    pub cpu: AgentHost<CpuAgent, InProcessPort>,
+    pub rcc: AgentHost<R, InProcessPort>,
+    pub cpu: AgentHost<C, InProcessPort>,
 }
 
 impl InProcessAgents {
@@ -29,25 +31,27 @@ impl InProcessAgents {
         period_us: u32,
         faults: FaultInjection,
     ) -> (Self, InProcessPort) {
+        Self::with_agents(RccAgent::new(rcc), CpuAgent::new(cpu), period_us, faults)
+    }
+}
+
+impl<R: Agent, C: Agent> InProcessAgents<R, C> {
+    /// [`InProcessAgents::new`] with the given agents.
+    pub fn with_agents(
+        rcc: R,
+        cpu: C,
+        period_us: u32,
+        faults: FaultInjection,
+    ) -> (Self, InProcessPort) {
         let bus = InProcessBus::new(faults);
         let plant_port = bus.attach(PLANT_NODE);
-        let rcc = AgentHost::new(
-            Node::Rcc,
-            RccAgent::new(rcc),
-            bus.attach(RCC_NODE),
-            period_us,
-        );
-        let cpu = AgentHost::new(
-            Node::Cpu,
-            CpuAgent::new(cpu),
-            bus.attach(CPU_NODE),
-            period_us,
-        );
+        let rcc = AgentHost::new(Node::Rcc, rcc, bus.attach(RCC_NODE), period_us);
+        let cpu = AgentHost::new(Node::Cpu, cpu, bus.attach(CPU_NODE), period_us);
         (Self { bus, rcc, cpu }, plant_port)
     }
 }
 
-impl AgentSide for InProcessAgents {
+impl<R: Agent, C: Agent> AgentSide for InProcessAgents<R, C> {
     fn run_agents(&mut self, tick: u32) -> Result<(), CellError> {
         // Plant frames of tick k cross the bus, both agents tick, their frames cross the bus.
         self.bus.deliver();
