@@ -86,10 +86,12 @@ const TICKS: u32 = 6000;
 #[test]
 fn with_peer_frames_overtaken_the_threaded_run_has_the_in_process_digest() {
     let local = in_process(TICKS);
+    // A peer wait far above the cell's PEER_WAIT: a loaded CI machine must not turn a slow
+    // thread into a timed-out wait (the mechanism is under test here, not the constant).
     let threaded = run_on_threads(
         TICKS,
         Duration::from_micros(300),
-        Some(processes::PEER_WAIT),
+        Some(Duration::from_secs(5)),
     );
     eprintln!(
         "threaded: {} ticks, digest {:016x} (in process {:016x})",
