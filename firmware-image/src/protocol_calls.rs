@@ -45,6 +45,7 @@ fn messages() -> [Message; 10] {
                 header: h,
                 duty: black_box([0.0; 3]),
                 enable: black_box(false),
+                frames: black_box(0),
             },
         ),
         Message::HolePose(HolePose {

@@ -21,7 +21,7 @@
 //! | SupervisorCommand (0x010)      | 6     | 6      | header (0..5), command (5)                                                   |
 //! | ScenarioParams (0x020)         | 23    | 24     | header, switch_distance f32 (5), blend_width (9), insertion_force (13), insertion_depth (17), activation (21), watchdog_ticks u8 (22) |
 //! | SensorReadings (0x100, 0x101)  | 18    | 20     | header, counts i32×3 (5, 9, 13), drive_fault bool (17)                       |
-//! | ActuatorCommand (0x110, 0x111) | 18    | 20     | header, duty f32×3 (5, 9, 13), enable bool (17)                              |
+//! | ActuatorCommand (0x110, 0x111) | 19    | 20     | header, duty f32×3 (5, 9, 13), enable bool (17), frames u8 (18)              |
 //! | HolePose (0x200)               | 31    | 32     | header, mouth f32×3 (5..17), axis f32×3 (17..29), state (29), aligned (30)   |
 //! | PegState (0x210)               | 23    | 24     | header, tip f32×3 (5..17), distance_z f32 (17), state (21), phase (22)       |
 //! | AgentStatus (0x300, 0x301)     | 14    | 16     | header, state (5), phase (6), fault (7), missed u16 (8), stale u16 (10), rejected u16 (12) |
@@ -272,6 +272,12 @@ impl WireSize for ActuatorCommand {
         f32s("duty_2", "", "Actuator 3 current command, fraction of peak")
             .range(Range::PlusMinusOne),
         Signal::new("enable", K::Bool, "", "Drive enable"),
+        Signal::new(
+            "frames",
+            K::U8,
+            "",
+            "Frames the node sent in this tick before this one (closes the tick)",
+        ),
     ];
 }
 

@@ -138,12 +138,17 @@ pub struct SensorReadings {
 }
 
 /// 0x110 / 0x111: agent → plant, per-actuator current command as a signed fraction of the drive's
-/// peak current (PWM duty with the sign from the direction pin), and the drive enable.
+/// peak current (PWM duty with the sign from the direction pin), and the drive enable. The board
+/// sends it last in its tick, so it also closes the tick: `frames` counts the frames the board sent
+/// before it in the same tick (the agent's own), so a receiver that has seen that many frames of
+/// the tick from this node has all of them, whatever order the bus delivered them in.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, MaxSize)]
 pub struct ActuatorCommand {
     pub header: Header,
     pub duty: [f32; 3],
     pub enable: bool,
+    /// Frames this node sent in this tick before this one.
+    pub frames: u8,
 }
 
 /// 0x200: wrist → translator. Where the wrist's kinematics says the hole mouth is, in the world

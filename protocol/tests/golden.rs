@@ -106,12 +106,13 @@ fn hand_written_frames() {
             }
         )
     );
-    // Actuator command of the 3-RCC: tick 1, alive 2, duty (1.0, -0.5, 0.0), enabled; 18 bytes → 20.
+    // Actuator command of the 3-RCC: tick 1, alive 2, duty (1.0, -0.5, 0.0), enabled, 3 frames
+    // before it in its tick; 19 bytes → 20.
     let mut raw = vec![1, 0, 0, 0, 2];
     raw.extend_from_slice(&[0x00, 0x00, 0x80, 0x3F]); // 1.0f32
     raw.extend_from_slice(&[0x00, 0x00, 0x00, 0xBF]); // -0.5f32
     raw.extend_from_slice(&[0x00, 0x00, 0x00, 0x00]); // 0.0f32
-    raw.extend_from_slice(&[0x01, 0x00, 0x00]); // enable, padding
+    raw.extend_from_slice(&[0x01, 0x03, 0x00]); // enable, frames, padding
     let f = Frame::new(0x110, &raw).unwrap();
     assert_eq!(
         Message::decode(&f).unwrap(),
@@ -120,7 +121,8 @@ fn hand_written_frames() {
             ActuatorCommand {
                 header: Header { tick: 1, alive: 2 },
                 duty: [1.0, -0.5, 0.0],
-                enable: true
+                enable: true,
+                frames: 3
             }
         )
     );

@@ -307,6 +307,7 @@ fn encode_rejects_bad_messages() {
                 header: h,
                 duty,
                 enable: true,
+                frames: 2,
             },
         )
     };

@@ -76,10 +76,10 @@ proptest! {
     fn duty_out_of_range(node in agent(), d in prop_oneof![1.000_001f32..1.0e30, -1.0e30f32..-1.000_001], k in 0usize..3) {
         let mut duty = [0.5f32, -0.5, 0.0];
         duty[k] = d;
-        let m = Message::Actuator(node, ActuatorCommand { header: Header::default(), duty, enable: true });
+        let m = Message::Actuator(node, ActuatorCommand { header: Header::default(), duty, enable: true, frames: 0 });
         prop_assert_eq!(m.encode(), Err(EncodeError::OutOfRange));
         // Forge the frame from a valid one.
-        let ok = Message::Actuator(node, ActuatorCommand { header: Header::default(), duty: [0.5, -0.5, 0.0], enable: true });
+        let ok = Message::Actuator(node, ActuatorCommand { header: Header::default(), duty: [0.5, -0.5, 0.0], enable: true, frames: 0 });
         let f = ok.encode().unwrap();
         let mut raw = f.data().to_vec();
         raw[5 + 4 * k..9 + 4 * k].copy_from_slice(&d.to_le_bytes());
@@ -130,8 +130,8 @@ fn exact_sizes() {
         (MessageId::ScenarioParams, header + 4 * 4 + 1 + 1),
         (MessageId::SensorRcc, header + 3 * 4 + 1),
         (MessageId::SensorCpu, header + 3 * 4 + 1),
-        (MessageId::ActuatorRcc, header + 3 * 4 + 1),
-        (MessageId::ActuatorCpu, header + 3 * 4 + 1),
+        (MessageId::ActuatorRcc, header + 3 * 4 + 1 + 1),
+        (MessageId::ActuatorCpu, header + 3 * 4 + 1 + 1),
         (MessageId::HolePose, header + 6 * 4 + 1 + 1),
         (MessageId::PegState, header + 4 * 4 + 1 + 1),
         (MessageId::StatusRcc, header + 3 + 3 * 2),
@@ -321,6 +321,7 @@ fn invalid_node() {
                 header: h,
                 duty: [0.0; 3],
                 enable: false,
+                frames: 0,
             },
         ),
         Message::Status(

@@ -100,14 +100,21 @@ pub fn message() -> BoxedStrategy<Message> {
             )
         })
         .boxed();
-    let actuator = (agent(), header(), [duty(), duty(), duty()], any::<bool>())
-        .prop_map(|(n, header, duty, enable)| {
+    let actuator = (
+        agent(),
+        header(),
+        [duty(), duty(), duty()],
+        any::<bool>(),
+        any::<u8>(),
+    )
+        .prop_map(|(n, header, duty, enable, frames)| {
             Message::Actuator(
                 n,
                 ActuatorCommand {
                     header,
                     duty,
                     enable,
+                    frames,
                 },
             )
         })
@@ -248,6 +255,7 @@ pub fn samples() -> Vec<(&'static str, Message)> {
                     header: h(5),
                     duty: [0.5, -0.25, 1.0],
                     enable: true,
+                    frames: 4,
                 },
             ),
         ),
@@ -259,6 +267,7 @@ pub fn samples() -> Vec<(&'static str, Message)> {
                     header: h(6),
                     duty: [-1.0, 0.0, 0.125],
                     enable: false,
+                    frames: 0,
                 },
             ),
         ),
@@ -431,6 +440,7 @@ pub fn signal_values(m: &Message) -> Vec<(String, Value)> {
         Message::Actuator(_, a) => {
             xyz(o, "duty", n, a.duty);
             o.push(("enable".into(), boolean(a.enable)));
+            o.push(("frames".into(), num(a.frames)));
         }
         Message::HolePose(p) => {
             xyz(o, "mouth", ["x", "y", "z"], p.mouth);
@@ -520,7 +530,7 @@ pub fn expected_bytes(m: &Message) -> Vec<u8> {
             .i32(s.counts[1])
             .i32(s.counts[2])
             .u8(s.drive_fault as u8),
-        Message::Actuator(_, a) => b.f32s(a.duty).u8(a.enable as u8),
+        Message::Actuator(_, a) => b.f32s(a.duty).u8(a.enable as u8).u8(a.frames),
         Message::HolePose(p) => b
             .f32s(p.mouth)
             .f32s(p.axis)
