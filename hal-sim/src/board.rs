@@ -171,8 +171,9 @@ impl SimBoard {
         r.time_us = u64::from(s.header.tick) * u64::from(period_us);
     }
 
-    /// The actuator command the drive registers currently encode.
-    pub fn actuator_command(&self, header: Header) -> ActuatorCommand {
+    /// The actuator command the drive registers currently encode; `frames`: the frames sent
+    /// before it in this tick (the frame closes the tick).
+    pub fn actuator_command(&self, header: Header, frames: u8) -> ActuatorCommand {
         let r = self.regs.borrow();
         let duty = core::array::from_fn(|i| {
             let mag = f32::from(r.duty[i]) / f32::from(PWM_MAX_DUTY);
@@ -182,6 +183,7 @@ impl SimBoard {
             header,
             duty,
             enable: r.enable.iter().all(|&e| e),
+            frames,
         }
     }
 }
@@ -197,7 +199,7 @@ mod tests {
         drives[0].apply(0.5, true).unwrap();
         drives[1].apply(-0.25, true).unwrap();
         drives[2].apply(1.0, true).unwrap();
-        let c = board.actuator_command(Header::default());
+        let c = board.actuator_command(Header::default(), 0);
         assert!(c.enable);
         // Duty resolution is 1/8500.
         let want = [0.5, -0.25, 1.0];
@@ -213,7 +215,7 @@ mod tests {
         drives[0].apply(0.5, true).unwrap();
         drives[1].apply(0.5, false).unwrap();
         drives[2].apply(0.5, true).unwrap();
-        let c = board.actuator_command(Header::default());
+        let c = board.actuator_command(Header::default(), 0);
         assert!(!c.enable);
         assert_eq!(c.duty[1], 0.0, "a disabled drive gets zero duty");
     }

@@ -13,16 +13,18 @@
 //!
 //! Frames that arrive late are the other half: over SocketCAN on a multi-core host the plant's
 //! sensor frame of tick k (sent once it has both actuator frames of k − 1) can reach this board
-//! before the peer's cooperation frame of k − 1 (another sender, another CPU's receive queue).
-//! So a process runner calls [`AgentHost::wait_peer`] before [`AgentHost::tick`]: it waits
-//! (bounded) for the peer's end-of-tick marker of k − 1 — the peer's `Actuator` frame, which its
-//! host sends after the agent's own frames, read here below the acceptance filter as a bus
-//! monitor would — and, while the peer sends one cooperation frame per tick, for that frame too.
-//! A peer that missed a tick is not waited for again (it is silent: the watchdog's business).
+//! before the peer's frames of k − 1 (another sender, another CPU's receive queue; even one
+//! sender's frames can swap when it moves between CPUs). So a process runner calls
+//! [`AgentHost::wait_peer`] before [`AgentHost::tick`]: it waits (bounded) until the peer's tick
+//! k − 1 is complete — its `Actuator` frame, which its host sends last and which counts the frames
+//! sent before it, is in (read here below the acceptance filter, as a bus monitor would), and so
+//! are that many of the peer's frames of k − 1 ([`TickTally`]). A peer that missed a tick is not
+//! waited for again (it is silent: the watchdog's business).
 
 use crate::board::{SimBoard, SimDrive, SimEncoder};
 use crate::error::TransportError;
 use crate::port::BusPort;
+use crate::tally::TickTally;
 use agent_core::board::{BoardError, BoardIo, CanTransport, TickReport, run_tick};
 use agent_core::io::Agent;
 use core::convert::Infallible;
@@ -74,14 +76,6 @@ fn peer_of(node: Node) -> Node {
     match node {
         Node::Cpu => Node::Rcc,
         _ => Node::Cpu,
-    }
-}
-
-/// The peer's end-of-tick marker (its host's `Actuator` frame) and its per-tick cooperation frame.
-fn peer_ids(node: Node) -> (u16, u16) {
-    match peer_of(node) {
-        Node::Cpu => (MessageId::ActuatorCpu.raw(), MessageId::HolePose.raw()),
-        _ => (MessageId::ActuatorRcc.raw(), MessageId::PegState.raw()),
     }
 }
 
@@ -142,8 +136,8 @@ pub struct AgentHost<A, C> {
     rx_errors: u64,
     /// newest tick of the peer's `Actuator` frame seen (the peer's tick is complete)
     peer_done: Option<u32>,
-    /// newest tick of the peer's cooperation frame seen
-    peer_coop: Option<u32>,
+    /// the peer's frames per tick
+    peer_tally: TickTally,
     peer_wait_timeouts: u64,
     /// the first tick run
     first_tick: Option<u32>,
@@ -174,7 +168,7 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
             last_tick: None,
             rx_errors: 0,
             peer_done: None,
-            peer_coop: None,
+            peer_tally: TickTally::default(),
             peer_wait_timeouts: 0,
             first_tick: None,
         }
@@ -239,22 +233,24 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
         self.peer_wait_timeouts
     }
 
-    /// Whether the peer's frames of tick `k − 1` that this board expects have all arrived: its
-    /// end-of-tick marker if it completed `k − 2` (from the first tick on, both boards start at
-    /// the same sensor frame), and its cooperation frame if it sent one at `k − 2`.
+    /// Whether the peer's tick `k − 1` is complete here, if it is expected: from the first tick
+    /// on (both boards start at the same sensor frame) while the peer completed `k − 2`.
     fn peer_complete(&self, k: u32) -> bool {
-        let (Some(prev), Some(first_done)) = (k.checked_sub(1), self.first_tick) else {
+        let (Some(prev), Some(first)) = (k.checked_sub(1), self.first_tick) else {
             return true;
         };
-        if prev < first_done {
+        if prev < first {
             return true;
         }
         // the peer counts as having completed the tick before this board's first one
-        let done = self.peer_done.unwrap_or(first_done.wrapping_sub(1));
-        let expected = |newest: u32| newest.wrapping_add(1) >= prev && newest < prev;
-        let marker_missing = expected(done) || (self.peer_done.is_none() && prev == first_done);
-        let coop_missing = self.peer_coop.is_some_and(expected);
-        !(marker_missing || coop_missing)
+        let done = self.peer_done.unwrap_or(first.wrapping_sub(1));
+        let alive = (done.wrapping_add(1) >= prev && done < prev)
+            || (self.peer_done.is_none() && prev == first);
+        match self.peer_tally.complete(prev) {
+            Some(all_in) => all_in,
+            // not closed: missing if the peer is alive, else not waited for
+            None => !alive,
+        }
     }
 
     /// Waits up to `timeout` until the peer's frames of tick `k − 1` are in (see the module
@@ -314,17 +310,19 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
     }
 
     fn hold(&mut self, f: Frame) {
-        let tick = Message::decode(&f).ok().map(|m| m.header().tick);
+        let msg = Message::decode(&f).ok();
+        let tick = msg.as_ref().map(|m| m.header().tick);
         if tick == Some(ANNOUNCE_TICK) {
             return;
         }
-        if let Some(t) = tick {
-            let (marker, coop) = peer_ids(self.node);
-            let newest = |n: Option<u32>| Some(n.map_or(t, |l| l.max(t)));
-            if f.id() == marker {
-                self.peer_done = newest(self.peer_done);
-            } else if f.id() == coop {
-                self.peer_coop = newest(self.peer_coop);
+        if let (Some(m), Some(t)) = (&msg, tick)
+            && sender_of(f.id()) == Some(peer_of(self.node))
+        {
+            if let Message::Actuator(_, a) = m {
+                self.peer_tally.close(t, a.frames);
+                self.peer_done = Some(self.peer_done.map_or(t, |l| l.max(t)));
+            } else {
+                self.peer_tally.frame(t);
             }
         }
         if !accepts(self.node, f.id()) {
@@ -393,7 +391,8 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
             alive: self.actuator_alive,
         };
         self.actuator_alive = self.actuator_alive.wrapping_add(1);
-        let cmd = self.board.actuator_command(header);
+        // the frame closes the tick: it counts the agent's frames sent before it
+        let cmd = self.board.actuator_command(header, report.tx_frames);
         let frame = Message::Actuator(self.node, cmd)
             .encode()
             .map_err(HostError::Encode)?;
@@ -576,13 +575,15 @@ mod tests {
         }
     }
 
-    fn rcc_done(tick: u32) -> Frame {
+    /// The translator host's closing frame of `tick`, announcing `frames` before it.
+    fn rcc_done(tick: u32, frames: u8) -> Frame {
         Message::Actuator(
             Node::Rcc,
             protocol::ActuatorCommand {
                 header: Header { tick, alive: 0 },
                 duty: [0.0; 3],
                 enable: false,
+                frames,
             },
         )
         .encode()
@@ -621,7 +622,7 @@ mod tests {
         );
         assert_eq!(cpu.peer_wait_timeouts(), 1);
         port.arrive(peg_state(0));
-        port.arrive(rcc_done(0));
+        port.arrive(rcc_done(0, 1));
         assert!(cpu.wait_peer(1, SHORT));
         cpu.tick(1).unwrap();
         let peg = MessageId::PegState.raw();
@@ -633,30 +634,30 @@ mod tests {
     }
 
     #[test]
-    fn a_cooperation_frame_behind_its_marker_is_waited_for_while_the_peer_sends_them() {
+    fn frames_behind_their_closing_frame_are_waited_for() {
         let port = Scripted::default();
         let mut cpu = AgentHost::new(Node::Cpu, Probe::default(), port.clone(), 1000);
         port.arrive(sensor(Node::Cpu, 0, 1));
         cpu.tick(0).unwrap();
-        port.arrive(peg_state(0));
-        port.arrive(rcc_done(0));
+        // tick 0's closing frame announces two frames and overtakes both of them
+        port.arrive(rcc_done(0, 2));
         port.arrive(sensor(Node::Cpu, 1, 1));
+        assert!(!cpu.wait_peer(1, SHORT));
+        port.arrive(peg_state(0));
+        assert!(!cpu.wait_peer(1, SHORT), "one of two");
+        port.arrive(peg_state(0));
         assert!(cpu.wait_peer(1, SHORT));
         cpu.tick(1).unwrap();
-        // tick 1's marker is in, its PegState (sent before it) is not: wait for it
-        port.arrive(rcc_done(1));
+        // a tick in which the peer sent nothing but its closing frame is complete with it
+        port.arrive(rcc_done(1, 0));
         port.arrive(sensor(Node::Cpu, 2, 1));
-        assert!(!cpu.wait_peer(2, SHORT));
-        port.arrive(peg_state(1));
         assert!(cpu.wait_peer(2, SHORT));
+        // a frame of the wrong tick does not complete one
         cpu.tick(2).unwrap();
-        // the peer stops sending PegState (no measurement): its marker alone completes tick 2
-        port.arrive(rcc_done(2));
-        port.arrive(sensor(Node::Cpu, 3, 1));
-        cpu.tick(3).unwrap();
-        port.arrive(rcc_done(3));
-        assert!(cpu.wait_peer(4, SHORT));
-        assert_eq!(cpu.peer_wait_timeouts(), 1);
+        port.arrive(rcc_done(2, 1));
+        port.arrive(peg_state(3));
+        assert!(!cpu.wait_peer(3, SHORT));
+        assert_eq!(cpu.peer_wait_timeouts(), 3);
     }
 
     #[test]

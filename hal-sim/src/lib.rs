@@ -14,6 +14,7 @@ pub mod host;
 pub mod inproc;
 pub mod port;
 pub mod socketcan_port;
+pub mod tally;
 pub mod threadbus;
 
 pub use board::{SimBoard, SimEncoder, SimPin, SimPwm};
@@ -22,4 +23,5 @@ pub use host::{AgentHost, HostError};
 pub use inproc::{FaultInjection, InProcessBus, InProcessPort};
 pub use port::BusPort;
 pub use socketcan_port::{SocketCanPort, SocketCanStats, is_unavailable};
+pub use tally::TickTally;
 pub use threadbus::{ThreadBus, ThreadPort};

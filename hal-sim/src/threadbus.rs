@@ -38,6 +38,9 @@ struct Shared {
     nodes: Mutex<Vec<Node>>,
     arrived: Condvar,
     delay: Box<DelayRule>,
+    /// one sender's frames reach a receiver in send order (else a held frame of a sender is
+    /// overtaken by its later, unheld ones: a sender that moved between CPUs on vcan)
+    sender_order: bool,
 }
 
 /// The bus; attach one [`ThreadPort`] per node (ports are `Send`).
@@ -57,11 +60,24 @@ impl ThreadBus {
     pub fn with_delay(
         delay: impl Fn(&str, &str, &Frame) -> Duration + Send + Sync + 'static,
     ) -> Self {
+        Self::build(Box::new(delay), true)
+    }
+
+    /// As [`ThreadBus::with_delay`], but one sender's held frames are overtaken by its later
+    /// unheld ones too (per-sender order is not kept).
+    pub fn reordering(
+        delay: impl Fn(&str, &str, &Frame) -> Duration + Send + Sync + 'static,
+    ) -> Self {
+        Self::build(Box::new(delay), false)
+    }
+
+    fn build(delay: Box<DelayRule>, sender_order: bool) -> Self {
         Self {
             shared: Arc::new(Shared {
                 nodes: Mutex::new(Vec::new()),
                 arrived: Condvar::new(),
-                delay: Box::new(delay),
+                delay,
+                sender_order,
             }),
         }
     }
@@ -136,12 +152,19 @@ impl CanTransport for ThreadPort {
                     &mut node.paths[last]
                 }
             };
-            // never before this sender's previous frame: one sender's order is kept
-            let at = path
-                .queue
-                .back()
-                .map_or(now + hold, |&(prev, _)| prev.max(now + hold));
-            path.queue.push_back((at, *frame));
+            if self.shared.sender_order {
+                // never before this sender's previous frame: one sender's order is kept
+                let at = path
+                    .queue
+                    .back()
+                    .map_or(now + hold, |&(prev, _)| prev.max(now + hold));
+                path.queue.push_back((at, *frame));
+            } else {
+                // kept sorted by release time (ties in send order)
+                let at = now + hold;
+                let pos = path.queue.partition_point(|&(a, _)| a <= at);
+                path.queue.insert(pos, (at, *frame));
+            }
         }
         drop(nodes);
         self.shared.arrived.notify_all();
@@ -233,5 +256,24 @@ mod tests {
         std::thread::sleep(Duration::from_millis(20));
         tx.transmit(&f(0x123, 9)).unwrap();
         assert_eq!(t.join().unwrap(), Some(f(0x123, 9)));
+    }
+
+    #[test]
+    fn a_reordering_bus_lets_a_senders_later_frame_overtake_its_held_one() {
+        let bus = ThreadBus::reordering(|_, _, f| {
+            if f.id() == 0x300 {
+                Duration::from_millis(20)
+            } else {
+                Duration::ZERO
+            }
+        });
+        let mut tx = bus.attach("tx");
+        let mut rx = bus.attach("rx");
+        tx.transmit(&f(0x300, 1)).unwrap();
+        tx.transmit(&f(0x110, 2)).unwrap();
+        let got: Vec<Frame> = (0..2)
+            .map(|_| rx.receive_timeout(Duration::from_secs(5)).unwrap().unwrap())
+            .collect();
+        assert_eq!(got, vec![f(0x110, 2), f(0x300, 1)]);
     }
 }

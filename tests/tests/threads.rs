@@ -9,25 +9,29 @@ use hil_tests::{reference, run_in_process};
 use host_plant::cell::lockstep::{self, RunOptions, RunResult};
 use host_plant::cell::processes::{self, ExternalAgents, STARTUP_TIMEOUT, serve_on};
 use host_plant::cell::scenario_bridge as bridge;
-use protocol::Node;
+use protocol::{MessageId, Node};
 use std::thread;
 use std::time::Duration;
 
-/// Runs the reference scenario for `ticks` ticks with the agents on their own threads; frames
-/// between the two agents are held back by `hold`; the agents wait for their peer's frames of
-/// the previous tick for up to `peer_wait` (`None`: not at all).
-fn run_on_threads(ticks: u32, hold: Duration, peer_wait: Option<Duration>) -> RunResult {
-    let sc = reference();
-    let params = bridge::scenario_params(&sc).expect("params");
-    let (rcc_cfg, cpu_cfg) = bridge::agent_configs(&sc, &params);
-    let period = sc.run.period_us;
-    let bus = ThreadBus::with_delay(move |from, to, _| {
+/// A bus that holds every frame between the two agents back by `hold` (one sender's order kept).
+fn peer_paths_held(hold: Duration) -> ThreadBus {
+    ThreadBus::with_delay(move |from, to, _| {
         if from != "plant" && to != "plant" {
             hold
         } else {
             Duration::ZERO
         }
-    });
+    })
+}
+
+/// Runs the reference scenario for `ticks` ticks on `bus` (nodes "plant", "rcc", "cpu") with the
+/// agents on their own threads; the agents wait for their peer's frames of the previous tick
+/// for up to `peer_wait` (`None`: not at all).
+fn run_on_threads(ticks: u32, bus: ThreadBus, peer_wait: Option<Duration>) -> RunResult {
+    let sc = reference();
+    let params = bridge::scenario_params(&sc).expect("params");
+    let (rcc_cfg, cpu_cfg) = bridge::agent_configs(&sc, &params);
+    let period = sc.run.period_us;
     let mut plant_port = bus.attach("plant");
     // The boards are not Send (their registers are shared with the drives): build each host
     // on its own thread.
@@ -90,7 +94,7 @@ fn with_peer_frames_overtaken_the_threaded_run_has_the_in_process_digest() {
     // thread into a timed-out wait (the mechanism is under test here, not the constant).
     let threaded = run_on_threads(
         TICKS,
-        Duration::from_micros(300),
+        peer_paths_held(Duration::from_micros(300)),
         Some(Duration::from_secs(5)),
     );
     eprintln!(
@@ -112,7 +116,7 @@ fn without_the_peer_wait_overtaken_frames_change_the_run() {
     // an agent's peer watchdog trips on the stale frames and the run stops early.
     let ticks = 3000;
     let local = in_process(ticks);
-    let threaded = run_on_threads(ticks, Duration::from_millis(2), None);
+    let threaded = run_on_threads(ticks, peer_paths_held(Duration::from_millis(2)), None);
     eprintln!(
         "without the wait: {} ticks, verdict {} (in process: {} ticks, {})",
         threaded.ticks_run, threaded.verdict, local.ticks_run, local.verdict
@@ -121,4 +125,26 @@ fn without_the_peer_wait_overtaken_frames_change_the_run() {
         threaded.digest, local.digest,
         "late peer frames must show in the trajectory (else the test above proves nothing)"
     );
+}
+
+#[test]
+fn with_each_agents_tick_closed_before_its_frames_arrive_the_run_is_unchanged() {
+    // Worse than the above: every agent frame except the closing Actuator frame is held back on
+    // every path, so both the plant and the peer see an agent's tick closed before its status,
+    // cooperation and telemetry frames arrive (one sender's frames swapping, as on vcan when a
+    // sender moves between CPUs). The closing frame's count makes both wait for them.
+    let ticks = 4000;
+    let local = in_process(ticks);
+    let actuators = [MessageId::ActuatorRcc.raw(), MessageId::ActuatorCpu.raw()];
+    let bus = ThreadBus::reordering(move |from, _, f| {
+        if from != "plant" && !actuators.contains(&f.id()) {
+            Duration::from_micros(300)
+        } else {
+            Duration::ZERO
+        }
+    });
+    let threaded = run_on_threads(ticks, bus, Some(Duration::from_secs(5)));
+    assert_eq!(threaded.ticks_run, local.ticks_run);
+    assert_eq!(threaded.missed, [0, 0]);
+    assert_eq!(threaded.digest, local.digest);
 }

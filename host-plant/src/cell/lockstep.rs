@@ -12,7 +12,7 @@ use super::supervisor::Supervisor;
 use super::timeline::{CellPhase, Timeline};
 use super::verdict::Verdict;
 use agent_core::tx::TxCounters;
-use hal_sim::BusPort;
+use hal_sim::{BusPort, TickTally};
 use protocol::{AgentState, FaultReason, Message, MessageId, Node, ScenarioParams, SensorReadings};
 use std::time::{Duration, Instant};
 
@@ -143,6 +143,8 @@ pub fn run<P: PlantModel, B: BusPort, A: AgentSide>(
     let mut timeline = Timeline::default();
     let mut tx = TxCounters::default();
     let mut cmd = DriveCmd::default();
+    // each agent's frames per tick, to know when a tick's are all in
+    let mut tally = [TickTally::default(), TickTally::default()];
     let mut missed = [0u64; 2];
     let mut late = [0u64; 2];
     let mut run_of_misses = [0u32; 2];
@@ -209,16 +211,32 @@ pub fn run<P: PlantModel, B: BusPort, A: AgentSide>(
         // 2. The agents run tick k.
         agents.run_agents(k)?;
 
-        // 3. Collect both actuator commands of tick k.
+        // 3. Collect both actuator commands of tick k — and, as each closes its agent's tick
+        //    with the number of frames sent before it, those frames too (over a real bus they
+        //    may arrive after it: the supervisor must see the same status frames in the same
+        //    tick as in process).
         let mut got = [false; 2];
         let started = Instant::now();
         loop {
+            let all_in = got == [true, true]
+                && NODES
+                    .iter()
+                    .all(|n| tally[idx(*n)].complete(k) != Some(false));
             let frame = match agents.deadline() {
                 None => port.receive()?,
                 Some(d) => {
-                    if got == [true, true] {
-                        // Drain what is already there (status after the command is rare but legal).
+                    if all_in {
+                        // Drain what is already there.
                         port.receive()?
+                    } else if got == [true, true] {
+                        let left = d.saturating_sub(started.elapsed());
+                        if left.is_zero() {
+                            break;
+                        }
+                        match port.receive_timeout(left)? {
+                            Some(f) => Some(f),
+                            None => continue,
+                        }
                     } else {
                         let limit = if NODES
                             .iter()
@@ -240,7 +258,16 @@ pub fn run<P: PlantModel, B: BusPort, A: AgentSide>(
                 }
             };
             let Some(frame) = frame else { break };
-            if let Some(Message::Actuator(node, a)) = rec.frame(k, frame) {
+            let from = hal_sim::host::sender_of(frame.id());
+            let msg = rec.frame(k, frame);
+            if let (Some(m), Some(n @ (Node::Rcc | Node::Cpu))) = (&msg, from) {
+                let t = m.header().tick;
+                match m {
+                    Message::Actuator(_, a) => tally[idx(n)].close(t, a.frames),
+                    _ => tally[idx(n)].frame(t),
+                }
+            }
+            if let Some(Message::Actuator(node, a)) = msg {
                 let i = idx(node);
                 if a.header.tick == k && !got[i] {
                     got[i] = true;

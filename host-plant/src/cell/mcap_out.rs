@@ -470,6 +470,8 @@ fn write_message(buf: &mut Vec<u8>, m: &Message) -> Result<(), serde_json::Error
     struct Actuator {
         duty: [f32; 3],
         enable: bool,
+        /// frames the agent sent in the tick before this one (it closes the tick)
+        frames: u8,
     }
     #[derive(Serialize)]
     struct Hole {
@@ -555,6 +557,7 @@ fn write_message(buf: &mut Vec<u8>, m: &Message) -> Result<(), serde_json::Error
             Actuator {
                 duty: a.duty,
                 enable: a.enable,
+                frames: a.frames,
             },
         ),
         Message::HolePose(p) => put(
@@ -766,7 +769,11 @@ fn message_schema(id: MessageId) -> (&'static str, Value) {
         ),
         I::ActuatorRcc | I::ActuatorCpu => (
             "cell.ActuatorCommand",
-            vec![("duty", vec3(num())), ("enable", boolean())],
+            vec![
+                ("duty", vec3(num())),
+                ("enable", boolean()),
+                ("frames", int()),
+            ],
         ),
         I::HolePose => (
             "cell.HolePose",
