@@ -32,6 +32,22 @@ pub struct GainOverrides {
     pub cpu_impedance: Option<f32>,
 }
 
+impl GainOverrides {
+    /// The overrides in field order (the order the trace format stores them in).
+    pub fn in_order(&self) -> [Option<f32>; 8] {
+        [
+            self.rcc_kp,
+            self.rcc_kd,
+            self.rcc_ki,
+            self.impedance_xy,
+            self.impedance_damping_ratio,
+            self.cpu_kp,
+            self.cpu_kd,
+            self.cpu_impedance,
+        ]
+    }
+}
+
 /// Everything of a scenario the agents' configurations are built from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CellConfig {
@@ -196,5 +212,21 @@ mod tests {
         assert_eq!(cpu.gains.pid.ki, d_cpu.gains.pid.ki);
         assert_eq!(cpu.gains.impedance.kp, [45.0; 3]);
         assert_eq!(cpu.gains.impedance.kd, d_cpu.gains.impedance.kd);
+    }
+
+    #[test]
+    fn in_order_lists_the_fields_in_declaration_order() {
+        let g = GainOverrides {
+            rcc_kp: Some(1.0),
+            rcc_kd: Some(2.0),
+            rcc_ki: Some(3.0),
+            impedance_xy: Some(4.0),
+            impedance_damping_ratio: Some(5.0),
+            cpu_kp: Some(6.0),
+            cpu_kd: Some(7.0),
+            cpu_impedance: Some(8.0),
+        };
+        let want: [Option<f32>; 8] = core::array::from_fn(|i| Some(i as f32 + 1.0));
+        assert_eq!(g.in_order(), want);
     }
 }

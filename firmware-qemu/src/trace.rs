@@ -110,7 +110,7 @@ pub fn write_header(h: &Header, out: &mut impl FnMut(&[u8])) {
     for v in [c.telemetry_every, c.status_every, c.heartbeat_every] {
         out(&v.to_le_bytes());
     }
-    for g in gains_in_order(&c.gains) {
+    for g in c.gains.in_order() {
         out(&[u8::from(g.is_some())]);
         out(&g.unwrap_or(0.0).to_bits().to_le_bytes());
     }
@@ -140,19 +140,6 @@ fn write_frames(frames: &[Frame], out: &mut impl FnMut(&[u8])) {
         out(&[f.data().len() as u8]);
         out(f.data());
     }
-}
-
-fn gains_in_order(g: &GainOverrides) -> [Option<f32>; 8] {
-    [
-        g.rcc_kp,
-        g.rcc_kd,
-        g.rcc_ki,
-        g.impedance_xy,
-        g.impedance_damping_ratio,
-        g.cpu_kp,
-        g.cpu_kd,
-        g.cpu_impedance,
-    ]
 }
 
 // ---------------------------------------------------------------- reading

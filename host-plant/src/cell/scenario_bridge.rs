@@ -176,18 +176,7 @@ mod tests {
             let text = base.replace("[control.gains]", &format!("[control.gains]\n{key} = {v}"));
             let sc = Scenario::from_toml_str(&text).expect("valid scenario");
             let c = cell_config(&sc, &scenario_params(&sc).unwrap());
-            let g = c.gains;
-            let all = [
-                g.rcc_kp,
-                g.rcc_kd,
-                g.rcc_ki,
-                g.impedance_xy,
-                g.impedance_damping_ratio,
-                g.cpu_kp,
-                g.cpu_kd,
-                g.cpu_impedance,
-            ];
-            for (j, got) in all.iter().enumerate() {
+            for (j, got) in c.gains.in_order().iter().enumerate() {
                 let want = (i == j).then_some(v as f32);
                 assert_eq!(*got, want, "{key}: override {j}");
             }
