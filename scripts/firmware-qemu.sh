@@ -56,7 +56,7 @@ log "trace format tests"
 
 # 3. The image (release, fat LTO, one codegen unit: firmware-qemu/Cargo.toml).
 log "building the image"
-(cd "$root/firmware-qemu" && CARGO_TARGET_DIR="$image_target_dir" FWQEMU_TRACE_DIR="$traces" \
+(cd "$root/boards/firmware-qemu" && CARGO_TARGET_DIR="$image_target_dir" FWQEMU_TRACE_DIR="$traces" \
     cargo build -q --release --target "$target")
 elf="$image_target_dir/$target/release/firmware-qemu"
 t_built=$SECONDS

@@ -11,7 +11,7 @@
 #   bash scripts/panic-audit.sh
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-cd "$root/firmware-image"
+cd "$root/boards/firmware-image"
 
 target=thumbv7em-none-eabihf
 export CARGO_TARGET_DIR="${PANIC_AUDIT_TARGET_DIR:-$root/target/firmware-image}"

@@ -2,11 +2,11 @@
 //! unknown keys and out-of-range values are rejected with the key named.
 use host_plant::scenario::{Scenario, ScenarioError};
 
-const REFERENCE: &str = include_str!("../../scenarios/reference.toml");
+const REFERENCE: &str = include_str!("../../../scenarios/reference.toml");
 
 fn root(name: &str) -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("..")
+        .join("../..")
         .join("scenarios")
         .join(name)
 }

@@ -58,7 +58,7 @@ fn penetration_stays_within_a_tenth_of_the_clearance() {
     aligned.placement.cpu_base_tilt_deg = [0.0; 3]; // the chamfer takes the 0.1 mm lateral error
     let hardest = Scenario::load(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../scenarios/paper-hardest.toml"
+        "/../../scenarios/paper-hardest.toml"
     ))
     .unwrap();
     for (name, sc) in [

@@ -19,7 +19,7 @@
 //! cargo run --release -p host-plant --example agent_trace -- --out target/firmware-qemu
 //! ```
 
-#[path = "../../firmware-qemu/src/trace.rs"]
+#[path = "../../../boards/firmware-qemu/src/trace.rs"]
 mod trace;
 
 use agent_core::io::{Agent, TickInput, TickOutput};

@@ -1,6 +1,6 @@
 //! Puts memory.x where cortex-m-rt's link.x finds it, and points the image at the traces it
 //! replays: `$FWQEMU_TRACE_DIR/{rcc,cpu}.trace` (scripts/firmware-qemu.sh sets it; default
-//! `../target/firmware-qemu`, where the script writes them).
+//! `../../target/firmware-qemu`, where the script writes them).
 use std::{env, fs, path::PathBuf};
 
 fn main() {
@@ -14,7 +14,7 @@ fn main() {
     println!("cargo:rerun-if-env-changed=FWQEMU_TRACE_DIR");
     let dir = env::var_os("FWQEMU_TRACE_DIR")
         .map(PathBuf::from)
-        .unwrap_or_else(|| manifest.join("../target/firmware-qemu"));
+        .unwrap_or_else(|| manifest.join("../../target/firmware-qemu"));
     for (var, name) in [
         ("FWQEMU_RCC_TRACE", "rcc.trace"),
         ("FWQEMU_CPU_TRACE", "cpu.trace"),

@@ -119,7 +119,7 @@ fn dissipation_never_increases_energy_on_the_top_face() {
     // both machines fall under gravity, the peg lands flat on the hole part's top face.
     let face = Scenario::load(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../scenarios/hole-not-found.toml"
+        "/../../scenarios/hole-not-found.toml"
     ))
     .unwrap();
     assert_non_increasing(face, 600, "hole-not-found (top face)");
