@@ -2,17 +2,17 @@
 //! by the controllers) are written independently; on the nominal geometry they must agree to
 //! f32 precision over the working space.
 #![allow(clippy::needless_range_loop)] // parallel fixed arrays, indexed by leg
+use host_plant::PlantParams;
 use host_plant::cpu_dynamics::CpuModel;
-use host_plant::drive::DriveParams;
+use host_plant::drive::DriveAxis;
 use host_plant::plant::rotation_xyz;
 use host_plant::rcc_dynamics::RccModel;
-use host_plant::scenario::Scenario;
 use nalgebra::{Matrix3, Vector3};
 
 #[test]
 fn rcc_limb_lengths_agree_with_the_firmware() {
-    let sc = Scenario::reference();
-    let model = RccModel::new(&sc.rcc, DriveParams::reflected_mass(&sc.drive), 1.0);
+    let params = PlantParams::reference();
+    let model = RccModel::new(&params.rcc, DriveAxis::reflected_mass(&params.drive), 1.0);
     let g = firmware_rcc::kinematics::RccGeometry::REFERENCE;
     let mut worst = 0.0f64;
     for ix in -4..=4 {
@@ -39,8 +39,8 @@ fn rcc_limb_lengths_agree_with_the_firmware() {
 
 #[test]
 fn cpu_slides_agree_with_the_firmware() {
-    let sc = Scenario::reference();
-    let model = CpuModel::new(&sc.cpu, DriveParams::reflected_mass(&sc.drive), 1.0);
+    let params = PlantParams::reference();
+    let model = CpuModel::new(&params.cpu, DriveAxis::reflected_mass(&params.drive), 1.0);
     let g = firmware_cpu::kinematics::CpuGeometry::REFERENCE;
     let mut worst = 0.0f64;
     for a in -2..=2 {

@@ -4,7 +4,7 @@
 //! Also the free-flight step for comparison. Prints the real-time factor = simulated time /
 //! wall time (goal ≥ 50×).
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
-use host_plant::{DriveCommands, Plant, Scenario};
+use host_plant::{DriveCommands, Plant, PlantParams};
 use std::hint::black_box;
 
 #[path = "../tests/support/mod.rs"]
@@ -15,9 +15,9 @@ const TICKS: u32 = 100;
 /// The reference cell (hole not tilted, so the test controller can insert), run until the peg
 /// is 2 mm into the bore; returns the plant and the command that keeps it sliding in.
 fn in_the_bore() -> (Plant, DriveCommands) {
-    let mut sc = Scenario::reference();
-    sc.placement.cpu_base_tilt_deg = [0.0; 3];
-    let mut plant = Plant::new(&sc).expect("reference plant");
+    let mut params = PlantParams::reference();
+    params.placement.cpu_base_tilt_deg = [0.0; 3];
+    let mut plant = Plant::new(&params).expect("reference plant");
     let ctl = support::TestController {
         push_n: 40.0,
         approach_speed: 0.02,
@@ -82,7 +82,7 @@ fn bench(c: &mut Criterion) {
             BatchSize::SmallInput,
         )
     });
-    let free = Plant::new(&Scenario::reference()).expect("reference plant");
+    let free = Plant::new(&PlantParams::reference()).expect("reference plant");
     let hold = DriveCommands {
         rcc: [0.01; 3],
         rcc_enable: true,

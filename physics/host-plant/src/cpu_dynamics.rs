@@ -22,7 +22,7 @@
 //!   τ = r_c × m g + Σ_i (f_i + m_leg g·e_i) J_iᵀ + τ_contact.
 //!
 //! Potential V = −m g·r_c − Σ m_leg (g·e_i) a_i. The kinetic energy is ½ ωᵀ[…]ω.
-use crate::scenario::CpuConfig;
+use crate::params::CpuParams;
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 /// Per-leg quantities at an orientation.
@@ -66,8 +66,8 @@ const AXES: [Vector3<f64>; 3] = [
 ];
 
 impl CpuModel {
-    /// Model from the scenario; `m_reflected` is the actuator's reflected inertia on the slide axis.
-    pub fn new(c: &CpuConfig, m_reflected: f64, mass_scale: f64) -> CpuModel {
+    /// Model from the machine's parameters; `m_reflected` is the actuator's reflected inertia on the slide axis.
+    pub fn new(c: &CpuParams, m_reflected: f64, mass_scale: f64) -> CpuModel {
         let m = c.platform_mass_kg * mass_scale;
         let com = Vector3::from(c.platform_com_m);
         let ic = Matrix3::from_diagonal(&Vector3::from(c.platform_inertia_kg_m2)) * mass_scale;

@@ -1,5 +1,5 @@
 //! Running checksum of the plant state's bits (FNV-1a over the IEEE-754 words): two runs with the
-//! same scenario and the same commands give the same digest, bit for bit.
+//! same parameters and the same commands give the same digest, bit for bit.
 
 /// FNV-1a 64-bit accumulator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

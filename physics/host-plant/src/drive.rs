@@ -14,12 +14,13 @@
 //!   ±F_c), so a drive at rest holds a load below F_c exactly (elasto-plastic / Cundall–Strack).
 //! - End stops: stiff spring + damper beyond the stroke, one-sided (never pulls), finite always.
 //! - Encoder: counts = floor((q − q_zero)/(lead/counts_per_rev)), saturated to i32.
-use crate::scenario::{DriveConfig, EncoderConfig};
+use crate::params::{DriveParams, EncoderParams};
 use std::f64::consts::PI;
 
-/// Drive parameters on the actuator axis.
+/// One drive reduced to its actuator axis: the quantities the integrator uses, derived from the
+/// drive's [`DriveParams`], its stroke and the mass on its axis.
 #[derive(Debug, Clone, PartialEq)]
-pub struct DriveParams {
+pub struct DriveAxis {
     /// peak current (duty = 1)
     pub i_peak: f64,
     /// thrust per ampere: k_t · 2π η / lead
@@ -46,13 +47,13 @@ pub struct DriveParams {
     pub c_stop: f64,
 }
 
-impl DriveParams {
+impl DriveAxis {
     /// Parameters for an axis with stroke `stroke` and `m_axis` (total mass on the axis, for the
     /// damping of the stop and the friction spring); `friction_scale` = 1 + friction error.
-    pub fn new(c: &DriveConfig, stroke: [f64; 2], m_axis: f64, friction_scale: f64) -> DriveParams {
+    pub fn new(c: &DriveParams, stroke: [f64; 2], m_axis: f64, friction_scale: f64) -> DriveAxis {
         let g = 2.0 * PI / c.lead_m; // rad per metre
         let k_fric = c.friction_stiffness_n_per_m;
-        DriveParams {
+        DriveAxis {
             i_peak: c.peak_torque_n_m / c.torque_constant_n_m_per_a,
             thrust_per_amp: c.torque_constant_n_m_per_a * g * c.efficiency,
             m_reflected: Self::reflected_mass(c),
@@ -69,7 +70,7 @@ impl DriveParams {
     }
 
     /// (J_rotor + J_screw)(2π/lead)².
-    pub fn reflected_mass(c: &DriveConfig) -> f64 {
+    pub fn reflected_mass(c: &DriveParams) -> f64 {
         let g = 2.0 * PI / c.lead_m;
         (c.rotor_inertia_kg_m2 + c.screw_inertia_kg_m2) * g * g
     }
@@ -118,7 +119,7 @@ pub struct DriveState {
 
 impl DriveState {
     /// Apply a command for the coming tick.
-    pub fn command(&mut self, p: &DriveParams, duty: f64, enable: bool) {
+    pub fn command(&mut self, p: &DriveAxis, duty: f64, enable: bool) {
         if !enable {
             self.enabled = false;
             self.fault = false;
@@ -140,7 +141,7 @@ impl DriveState {
 
     /// Axis force over a sub-step at position q, velocity v (drive thrust + friction + end stop),
     /// advancing the current loop and the friction state.
-    pub fn force(&mut self, p: &DriveParams, cs: &CurrentStep, q: f64, v: f64, dt: f64) -> f64 {
+    pub fn force(&mut self, p: &DriveAxis, cs: &CurrentStep, q: f64, v: f64, dt: f64) -> f64 {
         let i_mean = self.i_cmd + (self.current - self.i_cmd) * cs.mean_decay;
         self.current = self.i_cmd + (self.current - self.i_cmd) * cs.decay;
         let mut i_eff = i_mean;
@@ -153,7 +154,7 @@ impl DriveState {
     }
 
     /// Friction force (advances the pre-sliding state).
-    pub fn friction(&mut self, p: &DriveParams, v: f64, dt: f64) -> f64 {
+    pub fn friction(&mut self, p: &DriveAxis, v: f64, dt: f64) -> f64 {
         let mut f = -p.viscous * v;
         if p.coulomb > 0.0 {
             self.xi += v * dt;
@@ -171,7 +172,7 @@ impl DriveState {
     }
 
     /// Energy stored in the friction spring.
-    pub fn spring_energy(&self, p: &DriveParams) -> f64 {
+    pub fn spring_energy(&self, p: &DriveAxis) -> f64 {
         if p.coulomb > 0.0 {
             0.5 * p.k_fric * self.xi * self.xi
         } else {
@@ -181,7 +182,7 @@ impl DriveState {
 }
 
 /// End-stop force (one-sided spring + damper beyond the stroke).
-pub fn end_stop(p: &DriveParams, q: f64, v: f64) -> f64 {
+pub fn end_stop(p: &DriveAxis, q: f64, v: f64) -> f64 {
     if q < p.stroke[0] {
         (p.k_stop * (p.stroke[0] - q) - p.c_stop * v).max(0.0)
     } else if q > p.stroke[1] {
@@ -192,7 +193,7 @@ pub fn end_stop(p: &DriveParams, q: f64, v: f64) -> f64 {
 }
 
 /// Elastic energy in an end stop.
-pub fn end_stop_energy(p: &DriveParams, q: f64) -> f64 {
+pub fn end_stop_energy(p: &DriveAxis, q: f64) -> f64 {
     let x = if q < p.stroke[0] {
         p.stroke[0] - q
     } else if q > p.stroke[1] {
@@ -213,8 +214,8 @@ pub struct Encoder {
 }
 
 impl Encoder {
-    /// Encoder with the scenario's resolution and zero.
-    pub fn new(e: &EncoderConfig, lead: f64, zero: f64) -> Encoder {
+    /// Encoder with the given resolution and zero.
+    pub fn new(e: &EncoderParams, lead: f64, zero: f64) -> Encoder {
         Encoder {
             zero,
             count: lead / f64::from(e.counts_per_rev),

@@ -1,8 +1,7 @@
 //! Energy bookkeeping of the plant (J): what is stored, and the work the drives put in.
-use serde::{Deserialize, Serialize};
 
 /// Energy breakdown.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Energy {
     /// kinetic energy of both machines (platforms, legs, reflected rotor and screw inertia)
     pub kinetic: f64,

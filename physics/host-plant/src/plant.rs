@@ -17,9 +17,9 @@
 //! sub-step is sized for ω_c·dt ≤ `integrator.omega_dt` = 0.14: 18 sub-steps of 56 µs per 1 ms
 //! tick (explicit stability needs ω_c·dt < 2; Verlet's frequency error is ≈ (ω_c·dt)²/24, 0.08 %
 //! here). The energy test drops the peg on the chamfer with everything dissipative on and no
-//! input: at ω_c·dt = 0.07 … 0.3 the largest per-tick energy rise is ≈ 1e-14 J (rounding; it
-//! was ~0.3 mJ at 0.2 before the ridge seeds of [`contact::detect`]), so 0.14 is chosen for
-//! accuracy, not stability. The same step is used within the margin of a stroke end stop. Free
+//! input: at ω_c·dt = 0.07 … 0.3 the largest per-tick energy rise is ≈ 1e-14 J (rounding; the
+//! ridge seeds of [`contact::detect`] find an edge crossing's deepest point before it builds up
+//! penetration), so 0.14 is chosen for accuracy, not stability. The same step is used within the margin of a stroke end stop. Free
 //! flight: 5 sub-steps of 200 µs.
 //!
 //! Nothing in [`Plant::step`] allocates: all per-step data are fixed-size arrays.
@@ -29,28 +29,28 @@ use crate::contact::{
 };
 use crate::cpu_dynamics::CpuModel;
 use crate::digest::Digest;
-use crate::drive::{CurrentStep, DriveParams, DriveState, Encoder, end_stop, end_stop_energy};
+use crate::drive::{CurrentStep, DriveAxis, DriveState, Encoder, end_stop, end_stop_energy};
 use crate::energy::Energy;
-use crate::rcc_dynamics::RccModel;
-use crate::scenario::{Scenario, ScenarioError};
+use crate::params::{ContactParams, IntegratorParams, ParamError, PartsParams, PlantParams};
+use crate::rcc_dynamics::{RccLeg, RccModel};
 use crate::world::{GRAVITY_W, World};
 use nalgebra::{Isometry3, Matrix3, Point3, UnitQuaternion, Vector3};
-use serde::{Deserialize, Serialize};
 
 /// The plant could not be built.
-#[derive(Debug, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PlantError {
-    /// the scenario is invalid
+    /// a parameter is out of range
     #[error(transparent)]
-    Scenario(#[from] ScenarioError),
+    Params(#[from] ParamError),
     /// the initial pose is outside the machines' strokes
     #[error("initial pose: {0}")]
     InitialPose(String),
 }
 
-/// What the plant's sensors show (one tick).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-pub struct Sensors {
+/// What the plant's sensors show in one tick: the encoders and the drives' fault outputs (the
+/// cell puts them on the bus as each agent's `SensorReadings` frame).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct PlantSensors {
     /// 3-RCC limb encoders
     pub rcc_counts: [i32; 3],
     /// 3-CPU slide encoders
@@ -61,8 +61,9 @@ pub struct Sensors {
     pub cpu_drive_fault: bool,
 }
 
-/// Commands to the six drives for one tick: duty ∈ [−1, 1] of the peak current, and enables.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+/// Commands to the six drives for one tick: duty ∈ [−1, 1] of the peak current, and enables (the
+/// cell takes them from each agent's `ActuatorCommand` frame).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct DriveCommands {
     /// 3-RCC duties
     pub rcc: [f64; 3],
@@ -75,7 +76,7 @@ pub struct DriveCommands {
 }
 
 /// Everything observable about the plant after a tick (world frame W unless noted).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Observation {
     /// simulated time
     pub time_us: u64,
@@ -132,8 +133,8 @@ pub struct Plant {
     world: World,
     rcc: RccModel,
     cpu: CpuModel,
-    rcc_drive: DriveParams,
-    cpu_drive: DriveParams,
+    rcc_drive: DriveAxis,
+    cpu_drive: DriveAxis,
     rcc_enc: Encoder,
     cpu_enc: Encoder,
     geom: ContactGeometry,
@@ -183,72 +184,111 @@ pub fn rotation_xyz(e: &[f64; 3]) -> UnitQuaternion<f64> {
         * UnitQuaternion::from_axis_angle(&Vector3::z_axis(), e[2])
 }
 
+/// Both machines' initial pose lies inside their strokes.
+fn check_initial_pose(
+    params: &PlantParams,
+    legs: &[RccLeg; 3],
+    cpu: &CpuModel,
+    q: &UnitQuaternion<f64>,
+) -> Result<(), PlantError> {
+    let (rs, cs) = (params.rcc.stroke_m, params.cpu.stroke_m);
+    for (i, l) in legs.iter().enumerate() {
+        if !(l.d >= rs[0] && l.d <= rs[1]) {
+            return Err(PlantError::InitialPose(format!(
+                "3-RCC limb {} length {:.4} m outside rcc.stroke_m",
+                i + 1,
+                l.d
+            )));
+        }
+    }
+    for (i, l) in cpu.legs(q).iter().enumerate() {
+        if !(l.a >= cs[0] && l.a <= cs[1]) {
+            return Err(PlantError::InitialPose(format!(
+                "3-CPU slide {} at {:.4} m outside cpu.stroke_m",
+                i + 1,
+                l.a
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The mass the contact stiffness acts on (see the module docs): the reduced mass of the two
+/// machines' lightest modes at the initial pose — the 3-RCC's lightest mass-matrix eigenvalue,
+/// and the wrist's lightest inertia over the square of the farthest contact point from P (the
+/// bore's bottom edge, `reach`).
+fn contact_mass(
+    rcc: &RccModel,
+    cpu: &CpuModel,
+    legs: &[RccLeg; 3],
+    q: &UnitQuaternion<f64>,
+    parts: &PartsParams,
+) -> f64 {
+    let m_rcc = rcc.mass_matrix(legs).symmetric_eigenvalues().min();
+    let cl = cpu.legs(q);
+    let i_min = cpu
+        .mass_matrix(&cl, &cpu.body_inertia(q))
+        .symmetric_eigenvalues()
+        .min();
+    let reach = parts.hole_mouth_offset_m.abs() + parts.hole_depth_m + parts.hole_diameter_m;
+    let m_cpu = i_min / (reach * reach);
+    m_rcc * m_cpu / (m_rcc + m_cpu)
+}
+
+/// Sub-steps per tick near contact: the integrator's explicit count, else enough for
+/// ω_c·dt ≤ `omega_dt` with ω_c = √(2 k_max / m_red) (two contacts in parallel, the stiffer of
+/// the normal and tangential springs); never fewer than in free flight.
+fn contact_substeps(
+    period_s: f64,
+    contact: &ContactParams,
+    m_red: f64,
+    it: &IntegratorParams,
+) -> u32 {
+    let n = if it.contact_substeps > 0 {
+        it.contact_substeps
+    } else {
+        let k = contact.stiffness_n_per_m;
+        let omega = (2.0 * k.max(contact.tangential_stiffness_n_per_m) / m_red).sqrt();
+        ((period_s * omega / it.omega_dt).ceil() as u32).clamp(1, 10_000)
+    };
+    n.max(it.free_substeps)
+}
+
 impl Plant {
-    /// Build the plant at the scenario's initial state (at rest, drives disabled).
-    pub fn new(sc: &Scenario) -> Result<Plant, PlantError> {
-        sc.validate()?;
-        let world = World::new(sc);
-        let m_refl = DriveParams::reflected_mass(&sc.drive);
-        let mass_scale = 1.0 + sc.placement.payload_mass_error_frac;
-        let fric_scale = 1.0 + sc.placement.drive_friction_error_frac;
-        let rcc = RccModel::new(&sc.rcc, m_refl, mass_scale);
-        let cpu = CpuModel::new(&sc.cpu, m_refl, mass_scale);
-        let rcc_drive = DriveParams::new(&sc.drive, sc.rcc.stroke_m, rcc.m_d, fric_scale);
-        let cpu_drive = DriveParams::new(&sc.drive, sc.cpu.stroke_m, cpu.m_a, fric_scale);
-        let rcc_enc = Encoder::new(&sc.encoder, sc.drive.lead_m, sc.encoder.rcc_zero_m);
-        let cpu_enc = Encoder::new(&sc.encoder, sc.drive.lead_m, sc.encoder.cpu_zero_m);
-        let p = Vector3::from(sc.initial.rcc_platform_m);
-        let e = sc.initial.cpu_euler_deg.map(f64::to_radians);
+    /// Build the plant at the parameters' initial state (at rest, drives disabled).
+    pub fn new(params: &PlantParams) -> Result<Plant, PlantError> {
+        params.validate()?;
+        let world = World::new(params);
+        let m_refl = DriveAxis::reflected_mass(&params.drive);
+        let mass_scale = 1.0 + params.placement.payload_mass_error_frac;
+        let fric_scale = 1.0 + params.placement.drive_friction_error_frac;
+        let rcc = RccModel::new(&params.rcc, m_refl, mass_scale);
+        let cpu = CpuModel::new(&params.cpu, m_refl, mass_scale);
+        let rcc_drive = DriveAxis::new(&params.drive, params.rcc.stroke_m, rcc.m_d, fric_scale);
+        let cpu_drive = DriveAxis::new(&params.drive, params.cpu.stroke_m, cpu.m_a, fric_scale);
+        let enc = &params.encoder;
+        let rcc_enc = Encoder::new(enc, params.drive.lead_m, enc.rcc_zero_m);
+        let cpu_enc = Encoder::new(enc, params.drive.lead_m, enc.cpu_zero_m);
+        let p = Vector3::from(params.initial.rcc_platform_m);
+        let e = params.initial.cpu_euler_deg.map(f64::to_radians);
         let q = rotation_xyz(&e);
         let legs = rcc.legs(&p);
-        for (i, l) in legs.iter().enumerate() {
-            if !(l.d >= sc.rcc.stroke_m[0] && l.d <= sc.rcc.stroke_m[1]) {
-                return Err(PlantError::InitialPose(format!(
-                    "3-RCC limb {} length {:.4} m outside rcc.stroke_m",
-                    i + 1,
-                    l.d
-                )));
-            }
-        }
-        for (i, l) in cpu.legs(&q).iter().enumerate() {
-            if !(l.a >= sc.cpu.stroke_m[0] && l.a <= sc.cpu.stroke_m[1]) {
-                return Err(PlantError::InitialPose(format!(
-                    "3-CPU slide {} at {:.4} m outside cpu.stroke_m",
-                    i + 1,
-                    l.a
-                )));
-            }
-        }
-        // lightest contact-mode masses (see the module docs)
-        let m_rcc = rcc.mass_matrix(&legs).symmetric_eigenvalues().min();
-        let cl = cpu.legs(&q);
-        let i_min = cpu
-            .mass_matrix(&cl, &cpu.body_inertia(&q))
-            .symmetric_eigenvalues()
-            .min();
-        let reach =
-            sc.parts.hole_mouth_offset_m.abs() + sc.parts.hole_depth_m + sc.parts.hole_diameter_m;
-        let m_cpu = i_min / (reach * reach);
-        let m_red = m_rcc * m_cpu / (m_rcc + m_cpu);
-        let k = sc.contact.stiffness_n_per_m;
+        check_initial_pose(params, &legs, &cpu, &q)?;
+        let m_red = contact_mass(&rcc, &cpu, &legs, &q, &params.parts);
+        let c = &params.contact;
         let law = ContactLaw::new(
-            k,
-            sc.contact.damping_ratio,
-            sc.contact.damping_ramp_m,
-            sc.contact.tangential_stiffness_n_per_m,
-            sc.friction.mu,
+            c.stiffness_n_per_m,
+            c.damping_ratio,
+            c.damping_ramp_m,
+            c.tangential_stiffness_n_per_m,
+            params.friction.mu,
             m_red,
         );
-        let period = f64::from(sc.run.period_us) * 1e-6;
-        let contact_substeps = if sc.integrator.contact_substeps > 0 {
-            sc.integrator.contact_substeps
-        } else {
-            let omega = (2.0 * k.max(sc.contact.tangential_stiffness_n_per_m) / m_red).sqrt();
-            ((period * omega / sc.integrator.omega_dt).ceil() as u32).clamp(1, 10_000)
-        };
-        let geom = ContactGeometry::new(Profile::peg(&sc.parts), Profile::hole(&sc.parts));
+        let period = f64::from(params.period_us) * 1e-6;
+        let contact_substeps = contact_substeps(period, c, m_red, &params.integrator);
+        let geom = ContactGeometry::new(Profile::peg(&params.parts), Profile::hole(&params.parts));
         let mut plant = Plant {
-            period_us: sc.run.period_us,
+            period_us: params.period_us,
             g_rcc: world.rcc_base.rotation.inverse() * GRAVITY_W,
             g_cpu: world.cpu_base.rotation.inverse() * GRAVITY_W,
             world,
@@ -260,10 +300,10 @@ impl Plant {
             cpu_enc,
             geom,
             law,
-            free_substeps: sc.integrator.free_substeps,
-            contact_substeps: contact_substeps.max(sc.integrator.free_substeps),
-            margin: sc.integrator.proximity_margin_m,
-            peg_radius: 0.5 * sc.parts.peg_diameter_m,
+            free_substeps: params.integrator.free_substeps,
+            contact_substeps,
+            margin: params.integrator.proximity_margin_m,
+            peg_radius: 0.5 * params.parts.peg_diameter_m,
             contact_enabled: true,
             p,
             v: Vector3::zeros(),
@@ -318,8 +358,8 @@ impl Plant {
     pub fn world(&self) -> &World {
         &self.world
     }
-    /// The 3-RCC drive parameters.
-    pub fn rcc_drive(&self) -> &DriveParams {
+    /// The 3-RCC drives on their axes.
+    pub fn rcc_drive(&self) -> &DriveAxis {
         &self.rcc_drive
     }
     /// The 3-RCC dynamic model.
@@ -366,10 +406,10 @@ impl Plant {
     }
 
     /// Encoder readings and drive faults.
-    pub fn sensors(&self) -> Sensors {
+    pub fn sensors(&self) -> PlantSensors {
         let rl = self.rcc.legs(&self.p);
         let cl = self.cpu.legs(&self.q);
-        Sensors {
+        PlantSensors {
             rcc_counts: core::array::from_fn(|i| self.rcc_enc.counts(rl[i].d)),
             cpu_counts: core::array::from_fn(|i| self.cpu_enc.counts(cl[i].a)),
             rcc_drive_fault: self.drives[..3].iter().any(|d| d.fault),
@@ -387,7 +427,7 @@ impl Plant {
         let travel = 2.0 * f64::from(self.period_us) * 1e-6;
         let rl = self.rcc.legs(&self.p);
         let cl = self.cpu.legs(&self.q);
-        let near = |d: &DriveParams, q: f64, v: f64| {
+        let near = |d: &DriveAxis, q: f64, v: f64| {
             let m = self.margin + travel * v.abs();
             q < d.stroke[0] + m || q > d.stroke[1] - m
         };
@@ -659,5 +699,78 @@ impl Plant {
             energy: self.energy(),
             substeps: self.substeps,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The reference cell's models at its initial pose, and its parameters.
+    fn reference() -> (
+        RccModel,
+        CpuModel,
+        [RccLeg; 3],
+        UnitQuaternion<f64>,
+        PlantParams,
+    ) {
+        let p = PlantParams::reference();
+        let m_refl = DriveAxis::reflected_mass(&p.drive);
+        let scale = 1.0 + p.placement.payload_mass_error_frac;
+        let rcc = RccModel::new(&p.rcc, m_refl, scale);
+        let cpu = CpuModel::new(&p.cpu, m_refl, scale);
+        let legs = rcc.legs(&Vector3::from(p.initial.rcc_platform_m));
+        let q = rotation_xyz(&p.initial.cpu_euler_deg.map(f64::to_radians));
+        (rcc, cpu, legs, q, p)
+    }
+
+    #[test]
+    fn contact_mass_is_below_both_machines_lightest_modes() {
+        let (rcc, cpu, legs, q, p) = reference();
+        let m = contact_mass(&rcc, &cpu, &legs, &q, &p.parts);
+        let m_rcc = rcc.mass_matrix(&legs).symmetric_eigenvalues().min();
+        assert!(m < m_rcc, "{m} vs the 3-RCC's {m_rcc}");
+        // the module docs' figure: the 3-RCC's lateral mode (≈ 32 kg) behind a much heavier wrist
+        assert!((30.0..34.0).contains(&m), "{m} kg");
+        assert!(
+            m > 0.9 * m_rcc,
+            "the wrist side is much heavier: {m} vs {m_rcc}"
+        );
+    }
+
+    #[test]
+    fn a_deeper_bore_makes_the_wrist_lighter_at_the_contact() {
+        let (rcc, cpu, legs, q, mut p) = reference();
+        let m = contact_mass(&rcc, &cpu, &legs, &q, &p.parts);
+        p.parts.hole_depth_m *= 4.0;
+        let deeper = contact_mass(&rcc, &cpu, &legs, &q, &p.parts);
+        assert!(deeper < m, "{deeper} vs {m}");
+    }
+
+    #[test]
+    fn automatic_contact_substeps_are_the_fewest_that_meet_omega_dt() {
+        let p = PlantParams::reference();
+        let (period, m_red) = (1e-3, 32.0);
+        let n = contact_substeps(period, &p.contact, m_red, &p.integrator);
+        let omega = (2.0 * p.contact.stiffness_n_per_m / m_red).sqrt();
+        let target = p.integrator.omega_dt;
+        assert!(omega * period / f64::from(n) <= target, "{n} sub-steps");
+        assert!(
+            omega * period / f64::from(n - 1) > target,
+            "{n} is not the fewest"
+        );
+        assert_eq!(n, 18, "the module docs' figure");
+    }
+
+    #[test]
+    fn explicit_contact_substeps_are_kept_but_never_below_free_flight() {
+        let mut p = PlantParams::reference();
+        p.integrator.contact_substeps = 40;
+        assert_eq!(contact_substeps(1e-3, &p.contact, 32.0, &p.integrator), 40);
+        p.integrator.contact_substeps = 2;
+        assert_eq!(
+            contact_substeps(1e-3, &p.contact, 32.0, &p.integrator),
+            p.integrator.free_substeps
+        );
     }
 }

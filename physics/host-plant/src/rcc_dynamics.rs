@@ -30,7 +30,7 @@
 //! with f_i the actuator force along the limb (drive thrust, friction, end stop) and g_b gravity in
 //! the base frame. Potential V = −m_p g_b·p − Σ_i (m_tube l_t + m_rod (d_i − l_r)) g_b·u_i.
 //! Joint limits of the R joints and passive slides are not modelled (the stroke end stops are).
-use crate::scenario::RccConfig;
+use crate::params::RccParams;
 use nalgebra::{Matrix3, Vector3};
 
 /// Per-leg kinematic quantities at a platform position.
@@ -73,9 +73,9 @@ pub struct RccModel {
 }
 
 impl RccModel {
-    /// Model from the scenario; `m_reflected` is the actuator's reflected inertia on the limb axis,
+    /// Model from the machine's parameters; `m_reflected` is the actuator's reflected inertia on the limb axis,
     /// `mass_scale` the payload mass error factor.
-    pub fn new(c: &RccConfig, m_reflected: f64, mass_scale: f64) -> RccModel {
+    pub fn new(c: &RccParams, m_reflected: f64, mass_scale: f64) -> RccModel {
         let th0 = c.theta0_deg.to_radians();
         let r = core::array::from_fn(|i| {
             let th = th0 + (i as f64) * 2.0 * std::f64::consts::PI / 3.0;

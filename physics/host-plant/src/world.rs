@@ -1,6 +1,6 @@
 //! The cell in the world frame W (docs/architecture.md "Cell layout"): where each machine's base
-//! frame and each part really are, i.e. the nominal placement composed with the scenario's
-//! calibration errors (which the controllers do not know).
+//! frame and each part really are, i.e. the nominal placement composed with the calibration errors
+//! of [`crate::params::PlacementParams`] (which the controllers do not know).
 //!
 //! Frames used by the plant:
 //! - 3-RCC base frame: nominal origin (0, 0, H), rotated 180° about x (base z points down);
@@ -12,7 +12,7 @@
 //! - 3-CPU fixed frame: nominal = W (origin at the centre of rotation P); true = offset + tilt.
 //! - Hole frame: origin at the hole mouth centre, z along the hole axis out of the hole; nominal at
 //!   (0, 0, h) in the wrist platform frame. The grasp error shifts the mouth and tilts the axis.
-use crate::scenario::Scenario;
+use crate::params::PlantParams;
 use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 /// Gravity in the world frame.
@@ -39,9 +39,9 @@ pub struct World {
 }
 
 impl World {
-    /// The true cell of a scenario.
-    pub fn new(sc: &Scenario) -> World {
-        let pl = &sc.placement;
+    /// The true cell of the parameters.
+    pub fn new(params: &PlantParams) -> World {
+        let pl = &params.placement;
         let flip = UnitQuaternion::from_rotation_matrix(&Rotation3::from_axis_angle(
             &Vector3::x_axis(),
             std::f64::consts::PI,
@@ -49,7 +49,7 @@ impl World {
         let rcc_rot = rotvec_deg(&pl.rcc_base_tilt_deg) * flip;
         let o = pl.rcc_base_offset_m;
         let rcc_base = Isometry3::from_parts(
-            Translation3::new(o[0], o[1], sc.rcc.base_height_m + o[2]),
+            Translation3::new(o[0], o[1], params.rcc.base_height_m + o[2]),
             rcc_rot,
         );
         let o = pl.cpu_base_offset_m;
@@ -60,12 +60,12 @@ impl World {
         let g = pl.peg_grasp_offset_m;
         // peg axis = −z of the platform (the peg hangs down): Rx(π), then the grasp tilt.
         let peg_in_platform = Isometry3::from_parts(
-            Translation3::new(g[0], g[1], sc.parts.peg_length_m + g[2]),
+            Translation3::new(g[0], g[1], params.parts.peg_length_m + g[2]),
             rotvec_deg(&pl.peg_grasp_tilt_deg) * flip,
         );
         let g = pl.hole_grasp_offset_m;
         let hole_in_platform = Isometry3::from_parts(
-            Translation3::new(g[0], g[1], sc.parts.hole_mouth_offset_m + g[2]),
+            Translation3::new(g[0], g[1], params.parts.hole_mouth_offset_m + g[2]),
             rotvec_deg(&pl.hole_grasp_tilt_deg),
         );
         World {

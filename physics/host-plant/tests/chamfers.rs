@@ -4,11 +4,11 @@
 //! closed-form contact normal.
 mod support;
 use host_plant::contact::{ContactGeometry, ContactSet, Profile, Surface};
-use host_plant::scenario::{Chamfer, ChamferKind, PartsConfig};
+use host_plant::params::{Chamfer, ChamferKind, PartsParams};
 use nalgebra::Vector3;
 use support::*;
 
-fn parts(peg: Chamfer, hole: Chamfer) -> PartsConfig {
+fn parts(peg: Chamfer, hole: Chamfer) -> PartsParams {
     let mut p = sharp_parts();
     p.peg_chamfer = peg;
     p.hole_chamfer = hole;
@@ -32,7 +32,7 @@ fn rounded(size: f64) -> Chamfer {
 }
 
 /// Tip height (hole frame) of the first contact when lowering an upright peg offset by `e` in +x.
-fn first_touch(p: &PartsConfig, e: f64) -> (f64, ContactSet) {
+fn first_touch(p: &PartsParams, e: f64) -> (f64, ContactSet) {
     let g = ContactGeometry::new(Profile::peg(p), Profile::hole(p));
     let mut set = ContactSet::default();
     let touching = |z: f64, set: &mut ContactSet| {

@@ -1,9 +1,9 @@
-//! Determinism: the same scenario and the same command sequence give a bit-identical state
+//! Determinism: the same parameters and the same command sequence give a bit-identical state
 //! digest; a different command gives a different one.
-use host_plant::{DriveCommands, Plant, Scenario};
+use host_plant::{DriveCommands, Plant, PlantParams};
 
-fn run(sc: &Scenario, bump: f64) -> (u64, u64) {
-    let mut plant = Plant::new(sc).unwrap();
+fn run(params: &PlantParams, bump: f64) -> (u64, u64) {
+    let mut plant = Plant::new(params).unwrap();
     let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
     for k in 0..1500u32 {
         // a deterministic pseudo-random command stream (xorshift), pushing the peg down
@@ -25,22 +25,22 @@ fn run(sc: &Scenario, bump: f64) -> (u64, u64) {
 
 #[test]
 fn same_inputs_same_digest() {
-    for sc in [Scenario::reference(), {
-        let mut s = Scenario::reference();
+    for params in [PlantParams::reference(), {
+        let mut s = PlantParams::reference();
         s.initial.rcc_platform_m = [0.0, 0.0, 0.298];
         s
     }] {
-        let a = run(&sc, 0.0);
-        let b = run(&sc, 0.0);
+        let a = run(&params, 0.0);
+        let b = run(&params, 0.0);
         assert_eq!(a, b);
-        let c = run(&sc, 1e-9);
+        let c = run(&params, 1e-9);
         assert_ne!(a.0, c.0, "a 1e-9 duty change must change the digest");
     }
 }
 
 #[test]
 fn clones_continue_identically() {
-    let mut a = Plant::new(&Scenario::reference()).unwrap();
+    let mut a = Plant::new(&PlantParams::reference()).unwrap();
     let cmd = DriveCommands {
         rcc: [0.03; 3],
         rcc_enable: true,

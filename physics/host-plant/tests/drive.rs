@@ -1,20 +1,20 @@
 //! Ball-screw drive model against closed forms: steady-state thrust k_t·i·2πη/lead, the current
 //! loop's first-order time constant, the reflected inertia, the speed limit, the stroke end stops,
 //! Coulomb stick, faults on bad commands, encoder quantisation.
-use host_plant::drive::{CurrentStep, DriveParams, DriveState, Encoder, end_stop};
-use host_plant::{DriveCommands, Plant, Scenario};
+use host_plant::drive::{CurrentStep, DriveAxis, DriveState, Encoder, end_stop};
+use host_plant::{DriveCommands, Plant, PlantParams};
 use std::f64::consts::PI;
 
-fn params() -> (DriveParams, Scenario) {
-    let sc = Scenario::reference();
-    let p = DriveParams::new(&sc.drive, sc.rcc.stroke_m, 60.0, 1.0);
-    (p, sc)
+fn reference_axis() -> (DriveAxis, PlantParams) {
+    let params = PlantParams::reference();
+    let p = DriveAxis::new(&params.drive, params.rcc.stroke_m, 60.0, 1.0);
+    (p, params)
 }
 
 #[test]
 fn steady_state_thrust_is_kt_i_2pi_eta_over_lead() {
-    let (p, sc) = params();
-    let d = &sc.drive;
+    let (p, params) = reference_axis();
+    let d = &params.drive;
     let mut s = DriveState::default();
     let cs = CurrentStep::new(p.tau, 1e-5);
     for duty in [1.0, 0.5, -0.25] {
@@ -42,7 +42,7 @@ fn steady_state_thrust_is_kt_i_2pi_eta_over_lead() {
 
 #[test]
 fn current_loop_is_first_order_with_its_time_constant() {
-    let (p, _) = params();
+    let (p, _) = reference_axis();
     let mut s = DriveState::default();
     let dt = 1e-6;
     let cs = CurrentStep::new(p.tau, dt);
@@ -68,7 +68,7 @@ fn current_loop_is_first_order_with_its_time_constant() {
 
 #[test]
 fn disable_zeroes_the_current_and_nan_latches_a_fault() {
-    let (p, _) = params();
+    let (p, _) = reference_axis();
     let mut s = DriveState::default();
     let cs = CurrentStep::new(p.tau, 1e-4);
     s.command(&p, 0.8, true);
@@ -96,7 +96,7 @@ fn disable_zeroes_the_current_and_nan_latches_a_fault() {
 
 #[test]
 fn plant_reports_a_drive_fault_and_stays_finite_on_nan_commands() {
-    let mut plant = Plant::new(&Scenario::reference()).unwrap();
+    let mut plant = Plant::new(&PlantParams::reference()).unwrap();
     let cmd = DriveCommands {
         rcc: [f64::NAN, 0.0, 0.0],
         rcc_enable: true,
@@ -121,7 +121,7 @@ fn plant_reports_a_drive_fault_and_stays_finite_on_nan_commands() {
 fn speed_limit_caps_the_axis_speed() {
     // full duty on a free axis of 60 kg: accelerates at ~36 m/s² until the velocity limiter
     // (4500 rpm · 5 mm = 0.375 m/s) stops the driving current.
-    let (p, _) = params();
+    let (p, _) = reference_axis();
     let mut s = DriveState::default();
     let dt = 1e-4;
     let cs = CurrentStep::new(p.tau, dt);
@@ -144,7 +144,7 @@ fn speed_limit_caps_the_axis_speed() {
 
 #[test]
 fn end_stops_are_stiff_one_sided_and_finite() {
-    let (p, _) = params();
+    let (p, _) = reference_axis();
     assert_eq!(end_stop(&p, 0.3, 1.0), 0.0);
     let x = 1e-4;
     assert!((end_stop(&p, p.stroke[1] + x, 0.0) + p.k_stop * x).abs() < 1e-9);
@@ -175,7 +175,7 @@ fn end_stops_are_stiff_one_sided_and_finite() {
 
 #[test]
 fn coulomb_friction_holds_below_and_slides_above_its_level() {
-    let (p, _) = params();
+    let (p, _) = reference_axis();
     let dt = 1e-4;
     for (load, slides) in [(0.8 * p.coulomb, false), (1.5 * p.coulomb, true)] {
         let mut s = DriveState::default();
@@ -199,9 +199,9 @@ fn coulomb_friction_holds_below_and_slides_above_its_level() {
 
 #[test]
 fn reflected_inertia_of_the_reference_drive() {
-    let sc = Scenario::reference();
-    let g = 2.0 * PI / sc.drive.lead_m;
-    let m = DriveParams::reflected_mass(&sc.drive);
+    let params = PlantParams::reference();
+    let g = 2.0 * PI / params.drive.lead_m;
+    let m = DriveAxis::reflected_mass(&params.drive);
     assert!((m - (2.09e-5 + 1.5e-5) * g * g).abs() < 1e-9);
     // spec §4: the rotor alone reflects ≈ 33 kg
     assert!((2.09e-5 * g * g - 33.0).abs() < 0.1);
@@ -209,8 +209,8 @@ fn reflected_inertia_of_the_reference_drive() {
 
 #[test]
 fn encoder_counts_are_floor_of_travel_over_count_size() {
-    let sc = Scenario::reference();
-    let e = Encoder::new(&sc.encoder, sc.drive.lead_m, 0.25);
+    let params = PlantParams::reference();
+    let e = Encoder::new(&params.encoder, params.drive.lead_m, 0.25);
     let count = 0.005 / 16384.0;
     assert_eq!(e.counts(0.25), 0);
     assert_eq!(e.counts(0.25 + 0.5 * count), 0);
@@ -220,7 +220,7 @@ fn encoder_counts_are_floor_of_travel_over_count_size() {
     assert_eq!(e.counts(f64::NAN), 0);
     assert_eq!(e.counts(1e9), i32::MAX);
     // the plant's 3-RCC limbs at p = (0, 0, 0.25): d = √(0.2² + 0.25²)
-    let plant = Plant::new(&sc).unwrap();
+    let plant = Plant::new(&params).unwrap();
     let d = (0.2f64 * 0.2 + 0.25 * 0.25).sqrt();
     let s = plant.sensors();
     assert_eq!(s.rcc_counts, [((d - 0.25) / count).floor() as i32; 3]);

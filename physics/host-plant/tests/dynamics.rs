@@ -5,10 +5,10 @@
 //! formula plus the legs' slide and turn rates from finite differences of the spec's inverse
 //! kinematics.
 use host_plant::cpu_dynamics::CpuModel;
-use host_plant::drive::DriveParams;
+use host_plant::drive::DriveAxis;
+use host_plant::params::PlantParams;
 use host_plant::plant::rotation_xyz;
 use host_plant::rcc_dynamics::RccModel;
-use host_plant::scenario::Scenario;
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 struct Ref {
@@ -24,8 +24,8 @@ struct Ref {
 }
 
 impl Ref {
-    fn new(sc: &Scenario) -> Ref {
-        let c = &sc.rcc;
+    fn new(params: &PlantParams) -> Ref {
+        let c = &params.rcc;
         let th0 = c.theta0_deg.to_radians();
         Ref {
             e: c.a_m - c.b_m,
@@ -35,7 +35,7 @@ impl Ref {
                 th0 + 4.0 * std::f64::consts::PI / 3.0,
             ],
             m_p: c.platform_mass_kg,
-            m_d: DriveParams::reflected_mass(&sc.drive) + c.limb_rod_mass_kg,
+            m_d: DriveAxis::reflected_mass(&params.drive) + c.limb_rod_mass_kg,
             m_rod: c.limb_rod_mass_kg,
             l_rod: c.limb_rod_com_from_end_m,
             tube_moment: c.limb_tube_mass_kg * c.limb_tube_com_m,
@@ -92,9 +92,9 @@ fn grad(f: impl Fn(&Vector3<f64>) -> f64, x: &Vector3<f64>, h: f64) -> Vector3<f
 
 #[test]
 fn rcc_model_satisfies_lagranges_equations() {
-    let sc = Scenario::reference();
-    let model = RccModel::new(&sc.rcc, DriveParams::reflected_mass(&sc.drive), 1.0);
-    let r = Ref::new(&sc);
+    let params = PlantParams::reference();
+    let model = RccModel::new(&params.rcc, DriveAxis::reflected_mass(&params.drive), 1.0);
+    let r = Ref::new(&params);
     let cases = [
         (Vector3::new(0.0, 0.0, 0.30), Vector3::new(0.05, -0.02, 0.1)),
         (
@@ -132,9 +132,9 @@ fn rcc_model_satisfies_lagranges_equations() {
 
 #[test]
 fn cpu_kinetic_energy_matches_rigid_body_plus_legs() {
-    let sc = Scenario::reference();
-    let c = &sc.cpu;
-    let m_refl = DriveParams::reflected_mass(&sc.drive);
+    let params = PlantParams::reference();
+    let c = &params.cpu;
+    let m_refl = DriveAxis::reflected_mass(&params.drive);
     let model = CpuModel::new(c, m_refl, 1.0);
     // independent: a_i = c + d e_iᵀ R b_i (spec §2), b = (−v, −w, −u); leg turn angle = azimuth
     // of B_i about e_i

@@ -2,16 +2,17 @@
 //! reflected drive inertias, the moving legs, elastic end stops) conserves the total energy;
 //! with them on and no input (drives disabled), the energy never increases — also through
 //! contact.
+mod support;
 use host_plant::plant::rotation_xyz;
-use host_plant::{DriveCommands, Plant, Scenario};
+use host_plant::{DriveCommands, Plant, PlantParams};
 use nalgebra::Vector3;
 
-fn conservative(mut sc: Scenario) -> Scenario {
-    sc.drive.coulomb_torque_n_m = 0.0;
-    sc.drive.viscous_n_m_s_per_rad = 0.0;
-    sc.drive.end_stop_damping_ratio = 0.0;
-    sc.contact.damping_ratio = 0.0;
-    sc
+fn conservative(mut params: PlantParams) -> PlantParams {
+    params.drive.coulomb_torque_n_m = 0.0;
+    params.drive.viscous_n_m_s_per_rad = 0.0;
+    params.drive.end_stop_damping_ratio = 0.0;
+    params.contact.damping_ratio = 0.0;
+    params
 }
 
 fn launch(plant: &mut Plant) {
@@ -28,8 +29,8 @@ fn free_motion_conserves_energy() {
     // Tolerance: 3e-4 of the largest kinetic energy reached, over 2 s (2000 ticks, the platform
     // falling onto its stroke end stops and bouncing, the wrist swinging as a pendulum).
     // Measured: 1.8e-4 (1.4e-3 J of 8.0 J) with the default step (ω·dt = 0.14 near the stops).
-    let sc = conservative(Scenario::reference());
-    let mut plant = Plant::new(&sc).unwrap();
+    let params = conservative(PlantParams::reference());
+    let mut plant = Plant::new(&params).unwrap();
     plant.set_contact_enabled(false);
     launch(&mut plant);
     let e0 = plant.energy().total;
@@ -61,9 +62,9 @@ fn free_motion_energy_error_shrinks_with_the_step() {
     // shrink it.
     let mut errs = Vec::new();
     for n in [5u32, 10, 20] {
-        let mut sc = conservative(Scenario::reference());
-        sc.integrator.free_substeps = n;
-        let mut plant = Plant::new(&sc).unwrap();
+        let mut params = conservative(PlantParams::reference());
+        params.integrator.free_substeps = n;
+        let mut plant = Plant::new(&params).unwrap();
         plant.set_contact_enabled(false);
         launch(&mut plant);
         let e0 = plant.energy().total;
@@ -81,9 +82,9 @@ fn free_motion_energy_error_shrinks_with_the_step() {
     );
 }
 
-fn assert_non_increasing(mut sc: Scenario, ticks: u32, label: &str) {
-    sc.initial.rcc_platform_m = [0.0, 0.0, 0.2995]; // tip 0.5 mm above the mouth plane
-    let mut plant = Plant::new(&sc).unwrap();
+fn assert_non_increasing(mut params: PlantParams, ticks: u32, label: &str) {
+    params.initial.rcc_platform_m = [0.0, 0.0, 0.2995]; // tip 0.5 mm above the mouth plane
+    let mut plant = Plant::new(&params).unwrap();
     let mut prev = plant.energy().total;
     let e0 = prev;
     let mut worst = 0.0f64;
@@ -117,12 +118,7 @@ fn assert_non_increasing(mut sc: Scenario, ticks: u32, label: &str) {
 fn dissipation_never_increases_energy_on_the_top_face() {
     // Drives disabled: zero current, no input. Drive friction, contact damping and friction on;
     // both machines fall under gravity, the peg lands flat on the hole part's top face.
-    let face = Scenario::load(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../scenarios/hole-not-found.toml"
-    ))
-    .unwrap();
-    assert_non_increasing(face, 600, "hole-not-found (top face)");
+    assert_non_increasing(support::hole_not_found(), 600, "hole-not-found (top face)");
 }
 
 #[test]
@@ -131,7 +127,7 @@ fn dissipation_never_increases_energy_on_the_chamfer() {
     // (default step). The rim dropping off the chamfer edge is the hard part: the deepest point
     // lies on the ridge between chamfer and bore (contact::detect). Measured: largest per-tick
     // increase 1.1e-14 J (rounding), also at the other step sizes of the next test.
-    assert_non_increasing(Scenario::reference(), 600, "reference (chamfer)");
+    assert_non_increasing(PlantParams::reference(), 600, "reference (chamfer)");
 }
 
 #[test]
@@ -140,10 +136,10 @@ fn dissipation_gains_are_bounded_on_the_chamfer() {
     // the energy falls overall, and the sum of all per-tick increases stays below 1 % of the
     // energy dissipated (measured: ≤ 4e-13 J against 0.19 J, rounding, at every step size).
     for omega_dt in [0.3, 0.2, 0.14, 0.1, 0.07] {
-        let mut sc = Scenario::reference();
-        sc.initial.rcc_platform_m = [0.0, 0.0, 0.2995];
-        sc.integrator.omega_dt = omega_dt;
-        let mut plant = Plant::new(&sc).unwrap();
+        let mut params = PlantParams::reference();
+        params.initial.rcc_platform_m = [0.0, 0.0, 0.2995];
+        params.integrator.omega_dt = omega_dt;
+        let mut plant = Plant::new(&params).unwrap();
         let e0 = plant.energy().total;
         let (mut prev, mut gains, mut worst) = (e0, 0.0f64, 0.0f64);
         for _ in 0..1000 {

@@ -2,12 +2,12 @@
 //! against a lateral load below μN (only the elastic pre-sliding of the tangential spring,
 //! F/k_t), and slides above it.
 mod support;
-use host_plant::scenario::Scenario;
+use host_plant::params::PlantParams;
 use support::*;
 
 fn lateral_travel(ratio: f64) -> f64 {
     let parts = sharp_parts();
-    let mu = Scenario::reference().friction.mu;
+    let mu = PlantParams::reference().friction.mu;
     let mut rig = Rig::new(&parts, mu, 10.0, 0.01);
     rig.x = 0.025; // 25 mm off the axis: the whole tip face lies on the top face
     rig.z = 0.0;
@@ -28,8 +28,10 @@ fn lateral_travel(ratio: f64) -> f64 {
 
 #[test]
 fn static_friction_holds_below_mu_n_and_slides_above() {
-    let kt = Scenario::reference().contact.tangential_stiffness_n_per_m;
-    let mu = Scenario::reference().friction.mu;
+    let kt = PlantParams::reference()
+        .contact
+        .tangential_stiffness_n_per_m;
+    let mu = PlantParams::reference().friction.mu;
     for ratio in [0.5, 0.9, 0.98] {
         let dx = lateral_travel(ratio);
         println!("lateral load {ratio:.2}·μN: moved {:.3} µm", dx * 1e6);

@@ -3,12 +3,12 @@
 //! Fig. 6, and with the wrist held rigid the peg stops where Whitney's two-point contact
 //! geometry says it must (h₂ for the 0.2° calibration tilt).
 mod support;
-use host_plant::{Plant, Scenario};
+use host_plant::{Plant, PlantParams};
 use std::collections::BTreeSet;
 use support::TestController;
 
-fn run(sc: &Scenario, k_rot: f64) -> (f64, BTreeSet<String>, f64) {
-    let mut plant = Plant::new(sc).unwrap();
+fn run(params: &PlantParams, k_rot: f64) -> (f64, BTreeSet<String>, f64) {
+    let mut plant = Plant::new(params).unwrap();
     let ctl = TestController {
         push_n: 40.0,
         approach_speed: 0.02,
@@ -36,7 +36,7 @@ fn run(sc: &Scenario, k_rot: f64) -> (f64, BTreeSet<String>, f64) {
 
 #[test]
 fn reference_cell_assembles_through_every_phase() {
-    let (depth, states, pen) = run(&Scenario::reference(), 20.0);
+    let (depth, states, pen) = run(&PlantParams::reference(), 20.0);
     println!(
         "reference: depth {:.2} mm, max penetration {:.2} µm, states {states:?}",
         depth * 1e3,
@@ -61,14 +61,14 @@ fn rigid_wrist_stops_at_the_two_point_depth() {
     // pass the two-point configuration: its wall-side tip corner stops h₂ below the bore's entry
     // edge (the chamfer's lower edge, 0.5 mm below the mouth). Each µm of contact penetration
     // lets it go 1 µm / sin θ ≈ 0.3 mm deeper, so this test uses a 1e9 N/m contact.
-    let mut sc = Scenario::reference();
-    sc.contact.stiffness_n_per_m = 1.0e9;
-    sc.contact.tangential_stiffness_n_per_m = 5.0e8;
-    let th = (sc.placement.cpu_base_tilt_deg[0]).to_radians();
-    let (dh, dp) = (sc.parts.hole_diameter_m, sc.parts.peg_diameter_m);
+    let mut params = PlantParams::reference();
+    params.contact.stiffness_n_per_m = 1.0e9;
+    params.contact.tangential_stiffness_n_per_m = 5.0e8;
+    let th = (params.placement.cpu_base_tilt_deg[0]).to_radians();
+    let (dh, dp) = (params.parts.hole_diameter_m, params.parts.peg_diameter_m);
     let h2 = (dh * th.cos() - dp) / th.sin();
-    let expect = h2 + sc.parts.hole_chamfer.size_m - 0.5 * dp * th.sin(); // tip centre depth
-    let (depth, states, pen) = run(&sc, 2.0e4);
+    let expect = h2 + params.parts.hole_chamfer.size_m - 0.5 * dp * th.sin(); // tip centre depth
+    let (depth, states, pen) = run(&params, 2.0e4);
     println!(
         "rigid wrist: tip stopped {:.3} mm below the mouth; Whitney h₂(0.2°) + chamfer − r·sin θ = {:.3} mm (penetration {:.3} µm)",
         depth * 1e3,

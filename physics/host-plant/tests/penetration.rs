@@ -5,7 +5,7 @@
 //! axial reflected inertia: its penetration is v·√(m/k) (10 mm/s → ≈ 10 µm), so the approach
 //! speed at the switch distance matters as much as the stiffness.
 mod support;
-use host_plant::{ContactState, Plant, Scenario};
+use host_plant::{ContactState, Plant, PlantParams};
 use std::collections::BTreeSet;
 use support::TestController;
 
@@ -16,8 +16,8 @@ struct Run {
     states: BTreeSet<String>,
 }
 
-fn insert(sc: &Scenario, ticks: u32) -> Run {
-    let mut plant = Plant::new(sc).unwrap();
+fn insert(params: &PlantParams, ticks: u32) -> Run {
+    let mut plant = Plant::new(params).unwrap();
     // approach at 20 mm/s, then from 3 mm above the mouth descend at ≈ 2 mm/s with the push
     // limited to 40 N
     let ctl = TestController {
@@ -54,19 +54,15 @@ fn insert(sc: &Scenario, ticks: u32) -> Run {
 
 #[test]
 fn penetration_stays_within_a_tenth_of_the_clearance() {
-    let mut aligned = Scenario::reference();
+    let mut aligned = PlantParams::reference();
     aligned.placement.cpu_base_tilt_deg = [0.0; 3]; // the chamfer takes the 0.1 mm lateral error
-    let hardest = Scenario::load(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../scenarios/paper-hardest.toml"
-    ))
-    .unwrap();
-    for (name, sc) in [
+    let hardest = support::paper_hardest();
+    for (name, params) in [
         ("reference, hole not tilted", aligned),
         ("paper-hardest", hardest),
     ] {
-        let clearance = sc.parts.hole_diameter_m - sc.parts.peg_diameter_m;
-        let r = insert(&sc, 16000);
+        let clearance = params.parts.hole_diameter_m - params.parts.peg_diameter_m;
+        let r = insert(&params, 16000);
         println!(
             "{name}: depth {:.2} mm, max penetration {:.3} µm (bound {:.1} µm), peak contact force {:.1} N, states {:?}",
             r.depth * 1e3,
@@ -86,9 +82,9 @@ fn penetration_stays_within_a_tenth_of_the_clearance() {
 
 #[test]
 fn reference_insertion_shows_the_contact_phases() {
-    let mut sc = Scenario::reference();
-    sc.placement.cpu_base_tilt_deg = [0.0; 3];
-    let r = insert(&sc, 16000);
+    let mut params = PlantParams::reference();
+    params.placement.cpu_base_tilt_deg = [0.0; 3];
+    let r = insert(&params, 16000);
     for s in [ContactState::Free, ContactState::ChamferCrossing] {
         assert!(
             r.states.contains(&format!("{s:?}")),
@@ -109,8 +105,8 @@ fn static_penetration_is_force_over_stiffness() {
     // penetration at equilibrium is F/k: the peg's tip face flat on the bore bottom (one
     // distributed contact) with a known force, through the contact law alone
     use host_plant::contact::{ContactSet, FrictionState};
-    let sc = Scenario::reference();
-    let plant = Plant::new(&sc).unwrap();
+    let params = PlantParams::reference();
+    let plant = Plant::new(&params).unwrap();
     let law = *plant.contact_law();
     let g = plant.contact_geometry();
     let mut set = ContactSet::default();
@@ -118,7 +114,7 @@ fn static_penetration_is_force_over_stiffness() {
     for f in [5.0, 20.0, 100.0] {
         let target = f / law.k;
         let pose = support::peg_pose(
-            nalgebra::Vector3::new(0.0, 0.0, -sc.parts.hole_depth_m - target),
+            nalgebra::Vector3::new(0.0, 0.0, -params.parts.hole_depth_m - target),
             0.0,
         );
         g.detect(&pose, &mut set);

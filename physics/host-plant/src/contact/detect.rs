@@ -917,13 +917,13 @@ fn dedup(out: &mut ContactSet) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scenario::{Chamfer, ChamferKind, Scenario};
+    use crate::params::{Chamfer, ChamferKind, PlantParams};
     use nalgebra::{Translation3, UnitQuaternion};
     use proptest::prelude::*;
 
     /// The reference parts with both chamfers of one kind (all three kinds are exercised).
     fn geometry(kind: u8) -> ContactGeometry {
-        let mut parts = Scenario::reference().parts;
+        let mut parts = PlantParams::reference().parts;
         let ch = match kind {
             0 => Chamfer {
                 kind: ChamferKind::None,

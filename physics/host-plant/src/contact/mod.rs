@@ -9,12 +9,11 @@ pub use detect::{ContactGeometry, ContactSet, GeomContact, MAX_CONTACTS, MAX_DEP
 pub use law::{ContactForces, ContactLaw, FrictionState};
 pub use profile::{Profile, Surface};
 
-use serde::{Deserialize, Serialize};
-
 /// Contact state of the peg in the hole (paper Fig. 6).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum ContactState {
     /// no contact
+    #[default]
     Free,
     /// touching a chamfer (or crossing the mouth edge with an inclined normal)
     ChamferCrossing,
@@ -26,6 +25,30 @@ pub enum ContactState {
     LineContact,
     /// tip face on the bottom
     Seated,
+}
+
+impl ContactState {
+    /// Every state, in the order of an insertion.
+    pub const ALL: [ContactState; 6] = [
+        ContactState::Free,
+        ContactState::ChamferCrossing,
+        ContactState::OnePoint,
+        ContactState::TwoPoint,
+        ContactState::LineContact,
+        ContactState::Seated,
+    ];
+
+    /// One word for files and logs.
+    pub fn label(&self) -> &'static str {
+        match self {
+            ContactState::Free => "free",
+            ContactState::ChamferCrossing => "chamfer-crossing",
+            ContactState::OnePoint => "one-point",
+            ContactState::TwoPoint => "two-point",
+            ContactState::LineContact => "line-contact",
+            ContactState::Seated => "seated",
+        }
+    }
 }
 
 /// Classify a contact set (hole frame).

@@ -6,7 +6,7 @@
 //!
 //! Peg frame: origin at the tip-face centre, z along the axis into the peg (ζ ≥ 0 is the peg).
 //! Hole frame: origin at the mouth centre, z out of the hole (the bore is z ∈ [−depth, 0]).
-use crate::scenario::{ChamferKind, PartsConfig};
+use crate::params::{ChamferKind, PartsParams};
 
 /// Which surface a primitive is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -343,7 +343,7 @@ fn unit(x: f64, y: f64) -> [f64; 2] {
 
 impl Profile {
     /// The peg: tip face, chamfer, side (peg frame).
-    pub fn peg(p: &PartsConfig) -> Profile {
+    pub fn peg(p: &PartsParams) -> Profile {
         let rp = 0.5 * p.peg_diameter_m;
         let top = p.peg_length_m;
         let (w, h) = p.peg_chamfer.width_height();
@@ -413,7 +413,7 @@ impl Profile {
     }
 
     /// The hole: top face, chamfer, wall, bottom (hole frame).
-    pub fn hole(p: &PartsConfig) -> Profile {
+    pub fn hole(p: &PartsParams) -> Profile {
         let rh = 0.5 * p.hole_diameter_m;
         let depth = p.hole_depth_m;
         let (w, h) = p.hole_chamfer.width_height();

@@ -2,18 +2,37 @@
 //! plant's contact model (the RCC platform cannot rotate, Whitney's peg can).
 #![allow(dead_code)]
 use host_plant::contact::{ContactGeometry, ContactLaw, ContactSet, FrictionState, Profile};
-use host_plant::scenario::{Chamfer, PartsConfig, Scenario};
+use host_plant::params::{Chamfer, PartsParams, PlantParams};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
+/// The plant of `scenarios/paper-hardest.toml` (the cell crate's scenario tests check the file
+/// gives exactly this): the reference cell without the hole chamfer, 5 µm lateral and 0.05° tilt
+/// calibration error.
+pub fn paper_hardest() -> PlantParams {
+    let mut p = PlantParams::reference();
+    p.placement.rcc_base_offset_m = [5.0e-6, 0.0, 0.0];
+    p.placement.cpu_base_tilt_deg = [0.05, 0.0, 0.0];
+    p.parts.hole_chamfer = Chamfer::NONE;
+    p
+}
+
+/// The plant of `scenarios/hole-not-found.toml` (checked as [`paper_hardest`]): no hole chamfer
+/// and a 0.2 mm lateral error, more than the 12 µm radial clearance.
+pub fn hole_not_found() -> PlantParams {
+    let mut p = paper_hardest();
+    p.placement.rcc_base_offset_m = [2.0e-4, 0.0, 0.0];
+    p
+}
+
 /// Ø20 H7/g6 at mean tolerance, 30 mm deep, no chamfers.
-pub fn sharp_parts() -> PartsConfig {
-    let mut p = Scenario::reference().parts;
+pub fn sharp_parts() -> PartsParams {
+    let mut p = PlantParams::reference().parts;
     p.peg_chamfer = Chamfer::NONE;
     p.hole_chamfer = Chamfer::NONE;
     p
 }
 
-pub fn geometry(p: &PartsConfig) -> ContactGeometry {
+pub fn geometry(p: &PartsParams) -> ContactGeometry {
     ContactGeometry::new(Profile::peg(p), Profile::hole(p))
 }
 
@@ -46,14 +65,14 @@ pub struct Rig {
 }
 
 impl Rig {
-    pub fn new(parts: &PartsConfig, mu: f64, m: f64, i: f64) -> Rig {
-        let sc = Scenario::reference();
-        let k = sc.contact.stiffness_n_per_m;
+    pub fn new(parts: &PartsParams, mu: f64, m: f64, i: f64) -> Rig {
+        let params = PlantParams::reference();
+        let k = params.contact.stiffness_n_per_m;
         let law = ContactLaw::new(
             k,
             0.7,
-            sc.contact.damping_ramp_m,
-            sc.contact.tangential_stiffness_n_per_m,
+            params.contact.damping_ramp_m,
+            params.contact.tangential_stiffness_n_per_m,
             mu,
             m,
         );
