@@ -1,8 +1,8 @@
 //! Both agents in this process, each on its simulated board, on the in-process bus. No wall
 //! clock anywhere: a run is a pure function of the scenario and the seed.
 
-use super::error::CellError;
-use super::lockstep::AgentSide;
+use crate::error::CellError;
+use crate::lockstep::AgentSide;
 use agent_core::io::Agent;
 use firmware_cpu::{CpuAgent, CpuConfig};
 use firmware_rcc::{RccAgent, RccConfig};
@@ -82,16 +82,16 @@ impl<R: Agent, C: Agent> AgentSide for InProcessAgents<R, C> {
 /// Runs a scenario in this process over the in-process bus (with `faults` on the bus).
 pub fn run(
     sc: &crate::scenario::Scenario,
-    opts: &super::lockstep::RunOptions,
+    opts: &crate::lockstep::RunOptions,
     faults: FaultInjection,
-    on_event: &mut dyn FnMut(super::lockstep::Event),
-) -> Result<super::lockstep::RunResult, CellError> {
-    use super::scenario_bridge as b;
+    on_event: &mut dyn FnMut(crate::lockstep::Event),
+) -> Result<crate::lockstep::RunResult, CellError> {
+    use crate::scenario_bridge as b;
     let params = b::scenario_params(sc)?;
     let (rcc, cpu) = b::agent_configs(sc, &params);
     let mut plant = b::plant(sc)?;
     let (mut agents, mut port) = InProcessAgents::new(rcc, cpu, sc.run.period_us, faults);
-    super::lockstep::run(
+    crate::lockstep::run(
         &mut plant,
         &mut port,
         &mut agents,

@@ -5,14 +5,15 @@
 //! as a real drive would; after `watchdog_ticks` misses in a row the drive's own command
 //! watchdog disables it and the plant reports the agent silent.
 
-use super::error::CellError;
-use super::plant_model::{DriveCmd, PlantModel, PlantSample};
-use super::recorder::{BusLoad, Recorder};
-use super::supervisor::Supervisor;
-use super::timeline::{CellPhase, Timeline};
-use super::verdict::Verdict;
+use crate::error::CellError;
+use crate::plant_model::{PlantModel, PlantSample};
+use crate::recorder::{BusLoad, Recorder};
+use crate::supervisor::CellSupervisor;
+use crate::timeline::{CellPhase, Timeline};
+use crate::verdict::Verdict;
 use agent_core::tx::TxCounters;
 use hal_sim::{BusPort, TickTally};
+use host_plant::DriveCommands;
 use protocol::{AgentState, FaultReason, Message, MessageId, Node, ScenarioParams, SensorReadings};
 use std::time::{Duration, Instant};
 
@@ -138,11 +139,11 @@ pub fn run<P: PlantModel, B: BusPort, A: AgentSide>(
     let period_us = plant.period_us();
     let max_ticks = opts.max_ticks.unwrap_or(max_ticks);
     let watchdog = u32::from(params.watchdog_ticks.max(1));
-    let mut sup = Supervisor::new(params);
+    let mut sup = CellSupervisor::new(params);
     let mut rec = Recorder::default();
     let mut timeline = Timeline::default();
     let mut tx = TxCounters::default();
-    let mut cmd = DriveCmd::default();
+    let mut cmd = DriveCommands::default();
     // each agent's frames per tick, to know when a tick's are all in
     let mut tally = [TickTally::default(), TickTally::default()];
     let mut missed = [0u64; 2];
@@ -417,9 +418,9 @@ pub fn run<P: PlantModel, B: BusPort, A: AgentSide>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::cell::plant_model::{Contact, SensorSample};
     use agent_core::io::{Agent, TickInput, TickOutput};
     use hal_sim::{AgentHost, FaultInjection, InProcessBus, InProcessPort};
+    use host_plant::{ContactState, PlantSensors};
     use protocol::{ActivationKind, AgentStatus, Command, Header, Phase};
 
     /// A toy plant: each actuator integrates its duty into counts (1000 counts per unit duty per
@@ -434,15 +435,15 @@ mod tests {
         fn period_us(&self) -> u32 {
             1000
         }
-        fn sensors(&self) -> SensorSample {
+        fn sensors(&self) -> PlantSensors {
             let c = |i: usize| self.counts[i] as i32;
-            SensorSample {
+            PlantSensors {
                 rcc_counts: [c(0), c(1), c(2)],
                 cpu_counts: [c(3), c(4), c(5)],
-                ..SensorSample::default()
+                ..PlantSensors::default()
             }
         }
-        fn step(&mut self, cmd: &DriveCmd) {
+        fn step(&mut self, cmd: &DriveCommands) {
             for i in 0..3 {
                 if cmd.rcc_enable {
                     self.counts[i] += (cmd.rcc[i] * 1000.0).round() as i64;
@@ -458,9 +459,9 @@ mod tests {
                 time_us: u64::from(self.tick) * 1000,
                 depth_m: self.counts[0] as f64 * 1e-6,
                 contact: if self.counts[0] > 50_000 {
-                    Contact::OnePoint
+                    ContactState::OnePoint
                 } else {
-                    Contact::Free
+                    ContactState::Free
                 },
                 ..PlantSample::default()
             }

@@ -1,49 +1,7 @@
 //! What the lockstep runner needs from the plant, as a small trait, so the runner is tested on
-//! its own (with a toy plant) and the real plant is one adapter ([`crate::cell::plant_model`]'s
-//! `impl PlantModel for Plant`).
+//! its own (with a toy plant) and the real plant is one adapter (`impl PlantModel for Plant`).
 
-/// Contact state in the paper's terms (Fig. 6).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
-pub enum Contact {
-    #[default]
-    Free,
-    ChamferCrossing,
-    OnePoint,
-    TwoPoint,
-    LineContact,
-    Seated,
-}
-
-impl Contact {
-    pub fn label(&self) -> &'static str {
-        match self {
-            Contact::Free => "free",
-            Contact::ChamferCrossing => "chamfer-crossing",
-            Contact::OnePoint => "one-point",
-            Contact::TwoPoint => "two-point",
-            Contact::LineContact => "line-contact",
-            Contact::Seated => "seated",
-        }
-    }
-}
-
-/// Encoder counts and drive faults the plant reports for one tick.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct SensorSample {
-    pub rcc_counts: [i32; 3],
-    pub cpu_counts: [i32; 3],
-    pub rcc_drive_fault: bool,
-    pub cpu_drive_fault: bool,
-}
-
-/// Drive commands for one tick (fractions of peak current).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct DriveCmd {
-    pub rcc: [f64; 3],
-    pub rcc_enable: bool,
-    pub cpu: [f64; 3],
-    pub cpu_enable: bool,
-}
+use host_plant::{ContactState, DriveCommands, Plant, PlantSensors};
 
 /// What the recorder keeps of the plant's state after a tick.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -56,7 +14,7 @@ pub struct PlantSample {
     pub tilt_rad: f64,
     /// Insertion depth (≥ 0) \[m\].
     pub depth_m: f64,
-    pub contact: Contact,
+    pub contact: ContactState,
     pub penetration_m: f64,
     /// Contact wrench on the peg in the task frame: force \[N\], torque \[N·m\].
     pub wrench_task: [f64; 6],
@@ -97,9 +55,44 @@ impl PlantSample {
 /// The plant as the runner drives it: exactly one control tick per `step`.
 pub trait PlantModel {
     fn period_us(&self) -> u32;
-    fn sensors(&self) -> SensorSample;
-    fn step(&mut self, cmd: &DriveCmd);
+    fn sensors(&self) -> PlantSensors;
+    fn step(&mut self, cmd: &DriveCommands);
     fn sample(&self) -> PlantSample;
     /// Running checksum of the plant's state bits.
     fn digest(&self) -> u64;
+}
+
+impl PlantModel for Plant {
+    fn period_us(&self) -> u32 {
+        Plant::period_us(self)
+    }
+
+    fn sensors(&self) -> PlantSensors {
+        Plant::sensors(self)
+    }
+
+    fn step(&mut self, cmd: &DriveCommands) {
+        Plant::step(self, cmd);
+    }
+
+    fn sample(&self) -> PlantSample {
+        let o = self.observe();
+        let f = o.actuator_forces;
+        PlantSample {
+            time_us: o.time_us,
+            tip_task: o.tip_in_task,
+            tilt_rad: o.tilt_rad,
+            depth_m: o.insertion_depth_m,
+            contact: o.contact_state,
+            penetration_m: o.penetration_m,
+            wrench_task: o.contact_wrench_task,
+            rcc_forces: [f[0], f[1], f[2]],
+            cpu_forces: [f[3], f[4], f[5]],
+            peg_height_m: o.peg_tip[2] - o.hole_mouth[2],
+        }
+    }
+
+    fn digest(&self) -> u64 {
+        Plant::digest(self)
+    }
 }

@@ -7,9 +7,9 @@
 //! (its watchdog puts it in safe stop) and exits after [`AGENT_EXIT_AFTER`], so nothing is left
 //! behind even if the parent is killed.
 
-use super::error::CellError;
-use super::lockstep::AgentSide;
-use super::verdict::node_name;
+use crate::error::CellError;
+use crate::lockstep::AgentSide;
+use crate::verdict::node_name;
 use agent_core::io::Agent;
 use hal_sim::host::ANNOUNCE_TICK;
 use hal_sim::{AgentHost, BusPort, SocketCanPort};
@@ -273,7 +273,7 @@ pub fn agent_main(
     iface: &str,
     sc: &crate::scenario::Scenario,
 ) -> Result<(), CellError> {
-    use super::scenario_bridge as b;
+    use crate::scenario_bridge as b;
     let params = b::scenario_params(sc)?;
     let (rcc, cpu) = b::agent_configs(sc, &params);
     let port = SocketCanPort::open(iface)?;
@@ -301,15 +301,15 @@ pub fn run_plant<A: AgentSide>(
     iface: &str,
     agents: &mut A,
     wait_ready: &mut dyn FnMut(&mut A, &mut SocketCanPort) -> Result<(), CellError>,
-    opts: &super::lockstep::RunOptions,
-    on_event: &mut dyn FnMut(super::lockstep::Event),
-) -> Result<super::lockstep::RunResult, CellError> {
-    use super::scenario_bridge as b;
+    opts: &crate::lockstep::RunOptions,
+    on_event: &mut dyn FnMut(crate::lockstep::Event),
+) -> Result<crate::lockstep::RunResult, CellError> {
+    use crate::scenario_bridge as b;
     let params = b::scenario_params(sc)?;
     let mut plant = b::plant(sc)?;
     let mut port = SocketCanPort::open(iface)?;
     wait_ready(agents, &mut port)?;
-    super::lockstep::run(
+    crate::lockstep::run(
         &mut plant,
         &mut port,
         agents,

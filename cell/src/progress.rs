@@ -1,8 +1,8 @@
 //! Progress while a run goes: a bar with the current phase on a terminal, plain lines otherwise
 //! (CI logs). Phase entries are always printed as lines, so the timeline stays in the log.
 
-use super::lockstep::Event;
-use super::verdict::node_name;
+use crate::lockstep::Event;
+use crate::verdict::node_name;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 

@@ -2,10 +2,11 @@
 //! state and the commands per tick, the agents' views and telemetry. From this come the digest,
 //! the bus load, the CSV, the plots and the candump log.
 
-use super::digest::Fnv64;
-use super::plant_model::{DriveCmd, PlantSample};
-use super::timeline::AgentView;
+use crate::digest::Fnv64;
+use crate::plant_model::PlantSample;
+use crate::timeline::AgentView;
 use hal_sim::buslen::{BitRates, fd_frame_time_exact_ns, fd_frame_time_ns};
+use host_plant::DriveCommands;
 use protocol::{Frame, Message, Node};
 
 /// One frame of the bus log.
@@ -33,7 +34,7 @@ pub struct TickRecord {
     /// Plant state after integrating this tick.
     pub plant: PlantSample,
     /// Commands applied during this tick.
-    pub cmd: DriveCmd,
+    pub cmd: DriveCommands,
     /// Whether each agent's command for this tick arrived in time (rcc, cpu).
     pub arrived: [bool; 2],
     pub rcc: AgentView,
@@ -132,7 +133,7 @@ impl Recorder {
         tick: u32,
         plant: PlantSample,
         digest: u64,
-        cmd: DriveCmd,
+        cmd: DriveCommands,
         arrived: [bool; 2],
     ) {
         self.plant_digests.push(digest);
@@ -156,7 +157,7 @@ impl Recorder {
         v
     }
 
-    /// The trajectory digest (see [`super::digest`]).
+    /// The trajectory digest (see [`crate::digest`]).
     pub fn digest(&self) -> u64 {
         let mut h = Fnv64::default();
         for d in &self.plant_digests {

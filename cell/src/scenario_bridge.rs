@@ -1,14 +1,13 @@
-//! From the scenario file to what crosses the bus and what the agents are built with, and the
-//! plant as the lockstep runner drives it.
+//! From the scenario file to the plant, to what crosses the bus and to what the agents are built
+//! with: the edge between the file format and the rest of the cell.
 
-use super::error::CellError;
-use super::plant_model::{Contact, DriveCmd, PlantModel, PlantSample, SensorSample};
-use crate::scenario::{Activation, Scenario};
-use crate::{ContactState, DriveCommands, Plant};
+use crate::error::CellError;
+use crate::scenario::Scenario;
 use cell_config::{CellConfig, GainOverrides};
 use firmware_cpu::CpuConfig;
 use firmware_rcc::RccConfig;
-use protocol::{ActivationKind, Header, ScenarioParams};
+use host_plant::{Plant, PlantParams};
+use protocol::{Header, ScenarioParams};
 
 /// Telemetry every this many ticks in the HIL.
 pub const TELEMETRY_EVERY: u16 = 20;
@@ -35,11 +34,7 @@ pub fn scenario_params(sc: &Scenario) -> Result<ScenarioParams, CellError> {
         blend_width_m: c.blend_width_m as f32,
         insertion_force_n: c.insertion_force_n as f32,
         insertion_depth_m: c.insertion_depth_m as f32,
-        activation: match c.activation {
-            Activation::Step => ActivationKind::Step,
-            Activation::Smoothstep => ActivationKind::Smoothstep,
-            Activation::Cosine => ActivationKind::Cosine,
-        },
+        activation: c.activation,
         watchdog_ticks,
     })
 }
@@ -90,65 +85,26 @@ pub fn agent_configs(sc: &Scenario, params: &ScenarioParams) -> (RccConfig, CpuC
     cell_config::agent_configs(&cell_config(sc, params))
 }
 
-/// A plant for the scenario.
-pub fn plant(sc: &Scenario) -> Result<Plant, CellError> {
-    Plant::new(sc).map_err(|e| CellError::Plant(e.to_string()))
+/// The plant's parameters: the scenario's plant sections and its period.
+pub fn plant_params(sc: &Scenario) -> PlantParams {
+    PlantParams {
+        period_us: sc.run.period_us,
+        rcc: sc.rcc.clone(),
+        cpu: sc.cpu.clone(),
+        placement: sc.placement.clone(),
+        parts: sc.parts.clone(),
+        contact: sc.contact.clone(),
+        friction: sc.friction.clone(),
+        drive: sc.drive.clone(),
+        encoder: sc.encoder.clone(),
+        initial: sc.initial.clone(),
+        integrator: sc.integrator.clone(),
+    }
 }
 
-impl PlantModel for Plant {
-    fn period_us(&self) -> u32 {
-        Plant::period_us(self)
-    }
-
-    fn sensors(&self) -> SensorSample {
-        let s = Plant::sensors(self);
-        SensorSample {
-            rcc_counts: s.rcc_counts,
-            cpu_counts: s.cpu_counts,
-            rcc_drive_fault: s.rcc_drive_fault,
-            cpu_drive_fault: s.cpu_drive_fault,
-        }
-    }
-
-    fn step(&mut self, cmd: &DriveCmd) {
-        Plant::step(
-            self,
-            &DriveCommands {
-                rcc: cmd.rcc,
-                rcc_enable: cmd.rcc_enable,
-                cpu: cmd.cpu,
-                cpu_enable: cmd.cpu_enable,
-            },
-        );
-    }
-
-    fn sample(&self) -> PlantSample {
-        let o = self.observe();
-        let f = o.actuator_forces;
-        PlantSample {
-            time_us: o.time_us,
-            tip_task: o.tip_in_task,
-            tilt_rad: o.tilt_rad,
-            depth_m: o.insertion_depth_m,
-            contact: match o.contact_state {
-                ContactState::Free => Contact::Free,
-                ContactState::ChamferCrossing => Contact::ChamferCrossing,
-                ContactState::OnePoint => Contact::OnePoint,
-                ContactState::TwoPoint => Contact::TwoPoint,
-                ContactState::LineContact => Contact::LineContact,
-                ContactState::Seated => Contact::Seated,
-            },
-            penetration_m: o.penetration_m,
-            wrench_task: o.contact_wrench_task,
-            rcc_forces: [f[0], f[1], f[2]],
-            cpu_forces: [f[3], f[4], f[5]],
-            peg_height_m: o.peg_tip[2] - o.hole_mouth[2],
-        }
-    }
-
-    fn digest(&self) -> u64 {
-        Plant::digest(self)
-    }
+/// A plant for the scenario.
+pub fn plant(sc: &Scenario) -> Result<Plant, CellError> {
+    Plant::new(&plant_params(sc)).map_err(|e| CellError::Plant(e.to_string()))
 }
 
 #[cfg(test)]

@@ -3,27 +3,28 @@
 //! acted on (frames can be lost). Bounded: if the agents never get ready it gives up with the
 //! agent that did not.
 
-use super::timeline::AgentView;
+use crate::timeline::AgentView;
 use agent_core::tx::TxCounters;
 use protocol::{AgentState, Command, Message, MessageId, Node, ScenarioParams, SupervisorCommand};
 
 /// Ticks between re-sends of a command that was not acted on.
 const RESEND_EVERY: u32 = 50;
 /// Ticks allowed for arming and for starting before the supervisor gives up.
-const STAGE_TIMEOUT: u32 = 1000;
+const STEP_TIMEOUT: u32 = 1000;
 
+/// Where the sequence is, and since which tick.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Stage {
+enum Sequence {
     Arming { since: u32 },
     Starting { since: u32 },
     Running { since: u32 },
 }
 
-/// The supervisor's sequence.
+/// The cell supervisor: the command sequence scenario parameters → arm → start.
 #[derive(Debug, Clone)]
-pub struct Supervisor {
+pub struct CellSupervisor {
     params: ScenarioParams,
-    stage: Stage,
+    sequence: Sequence,
     tx: TxCounters,
     /// Set when the sequence gave up: the agent that did not get ready.
     pub stuck: Option<Node>,
@@ -40,11 +41,11 @@ fn started(s: AgentState) -> bool {
     )
 }
 
-impl Supervisor {
+impl CellSupervisor {
     pub fn new(params: ScenarioParams) -> Self {
         Self {
             params,
-            stage: Stage::Arming { since: 0 },
+            sequence: Sequence::Arming { since: 0 },
             tx: TxCounters::default(),
             stuck: None,
         }
@@ -52,9 +53,9 @@ impl Supervisor {
 
     /// Tick at which `Start` was first sent.
     pub fn start_tick(&self) -> Option<u32> {
-        match self.stage {
-            Stage::Running { since } | Stage::Starting { since } => Some(since),
-            Stage::Arming { .. } => None,
+        match self.sequence {
+            Sequence::Running { since } | Sequence::Starting { since } => Some(since),
+            Sequence::Arming { .. } => None,
         }
     }
 
@@ -74,16 +75,16 @@ impl Supervisor {
     /// The supervisor's messages for tick `tick`, given what it knows of the agents.
     pub fn messages(&mut self, tick: u32, rcc: &AgentView, cpu: &AgentView) -> Vec<Message> {
         let mut out = Vec::new();
-        match self.stage {
-            Stage::Arming { since } => {
+        match self.sequence {
+            Sequence::Arming { since } => {
                 if ready_or_beyond(rcc.state) && ready_or_beyond(cpu.state) {
-                    self.stage = Stage::Starting { since: tick };
+                    self.sequence = Sequence::Starting { since: tick };
                     out.push(self.cmd(tick, Command::Start));
                 } else if tick == since || (tick - since).is_multiple_of(RESEND_EVERY) {
                     out.push(self.params_msg(tick));
                     out.push(self.cmd(tick, Command::Arm));
                 }
-                if tick.saturating_sub(since) > STAGE_TIMEOUT && self.stuck.is_none() {
+                if tick.saturating_sub(since) > STEP_TIMEOUT && self.stuck.is_none() {
                     self.stuck = Some(if ready_or_beyond(rcc.state) {
                         Node::Cpu
                     } else {
@@ -91,13 +92,13 @@ impl Supervisor {
                     });
                 }
             }
-            Stage::Starting { since } => {
+            Sequence::Starting { since } => {
                 if started(rcc.state) && started(cpu.state) {
-                    self.stage = Stage::Running { since };
+                    self.sequence = Sequence::Running { since };
                 } else if (tick - since).is_multiple_of(RESEND_EVERY) && tick != since {
                     out.push(self.cmd(tick, Command::Start));
                 }
-                if tick.saturating_sub(since) > STAGE_TIMEOUT && self.stuck.is_none() {
+                if tick.saturating_sub(since) > STEP_TIMEOUT && self.stuck.is_none() {
                     self.stuck = Some(if started(rcc.state) {
                         Node::Cpu
                     } else {
@@ -105,7 +106,7 @@ impl Supervisor {
                     });
                 }
             }
-            Stage::Running { .. } => {}
+            Sequence::Running { .. } => {}
         }
         out
     }
@@ -152,7 +153,7 @@ mod tests {
 
     #[test]
     fn sequence_is_params_and_arm_then_start_once_both_are_ready() {
-        let mut s = Supervisor::new(params());
+        let mut s = CellSupervisor::new(params());
         let idle = v(AgentState::Idle);
         assert_eq!(kinds(&s.messages(0, &idle, &idle)), ["params", "arm"]);
         assert!(s.messages(1, &idle, &idle).is_empty());
@@ -167,23 +168,23 @@ mod tests {
 
     #[test]
     fn unanswered_commands_are_resent_and_a_stuck_agent_is_named() {
-        let mut s = Supervisor::new(params());
+        let mut s = CellSupervisor::new(params());
         let idle = v(AgentState::Idle);
         let ready = v(AgentState::Ready);
         let mut arms = 0;
-        for k in 0..=STAGE_TIMEOUT + 1 {
+        for k in 0..=STEP_TIMEOUT + 1 {
             arms += kinds(&s.messages(k, &ready, &idle))
                 .iter()
                 .filter(|&&m| m == "arm")
                 .count();
         }
-        assert_eq!(arms as u32, STAGE_TIMEOUT / RESEND_EVERY + 1);
+        assert_eq!(arms as u32, STEP_TIMEOUT / RESEND_EVERY + 1);
         assert_eq!(s.stuck, Some(Node::Cpu));
     }
 
     #[test]
     fn alive_counters_advance_per_message_id() {
-        let mut s = Supervisor::new(params());
+        let mut s = CellSupervisor::new(params());
         let idle = v(AgentState::Idle);
         let a = s.messages(0, &idle, &idle);
         let b = s.messages(RESEND_EVERY, &idle, &idle);

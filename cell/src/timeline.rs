@@ -2,7 +2,7 @@
 //! merged into the paper's phases (gross motion, switch, approach, chamfer crossing, one-point,
 //! two-point, line contact, inserted).
 
-use super::plant_model::Contact;
+use host_plant::ContactState;
 use protocol::{AgentState, FaultReason, Phase};
 
 /// What the cell knows of one agent (from its frames).
@@ -68,7 +68,7 @@ impl Timeline {
         tick: u32,
         rcc: &AgentView,
         cpu: &AgentView,
-        contact: Contact,
+        contact: ContactState,
     ) -> Option<CellPhase> {
         let phase = classify(self.current, rcc, cpu, contact);
         if Some(phase) == self.current {
@@ -109,7 +109,7 @@ fn classify(
     current: Option<CellPhase>,
     rcc: &AgentView,
     cpu: &AgentView,
-    contact: Contact,
+    contact: ContactState,
 ) -> CellPhase {
     use AgentState as S;
     if rcc.state == S::Fault || cpu.state == S::Fault {
@@ -122,15 +122,15 @@ fn classify(
         S::Idle | S::Ready => CellPhase::Setup,
         S::GrossMotion => CellPhase::GrossMotion,
         S::FineMotion | S::Inserted | S::Fault => match contact {
-            Contact::Free => match current {
+            ContactState::Free => match current {
                 Some(CellPhase::GrossMotion | CellPhase::Setup) | None => CellPhase::Switch,
                 _ => CellPhase::Approach,
             },
-            Contact::ChamferCrossing => CellPhase::ChamferCrossing,
-            Contact::OnePoint => CellPhase::OnePoint,
-            Contact::TwoPoint => CellPhase::TwoPoint,
-            Contact::LineContact => CellPhase::LineContact,
-            Contact::Seated => CellPhase::Seated,
+            ContactState::ChamferCrossing => CellPhase::ChamferCrossing,
+            ContactState::OnePoint => CellPhase::OnePoint,
+            ContactState::TwoPoint => CellPhase::TwoPoint,
+            ContactState::LineContact => CellPhase::LineContact,
+            ContactState::Seated => CellPhase::Seated,
         },
     }
 }
@@ -151,16 +151,16 @@ mod tests {
         use AgentState as S;
         let mut t = Timeline::default();
         let steps = [
-            (S::Idle, S::Idle, Contact::Free),
-            (S::GrossMotion, S::GrossMotion, Contact::Free),
-            (S::FineMotion, S::FineMotion, Contact::Free),
-            (S::FineMotion, S::FineMotion, Contact::Free),
-            (S::FineMotion, S::FineMotion, Contact::ChamferCrossing),
-            (S::FineMotion, S::FineMotion, Contact::OnePoint),
-            (S::FineMotion, S::FineMotion, Contact::TwoPoint),
-            (S::FineMotion, S::FineMotion, Contact::OnePoint),
-            (S::FineMotion, S::FineMotion, Contact::LineContact),
-            (S::Inserted, S::Inserted, Contact::LineContact),
+            (S::Idle, S::Idle, ContactState::Free),
+            (S::GrossMotion, S::GrossMotion, ContactState::Free),
+            (S::FineMotion, S::FineMotion, ContactState::Free),
+            (S::FineMotion, S::FineMotion, ContactState::Free),
+            (S::FineMotion, S::FineMotion, ContactState::ChamferCrossing),
+            (S::FineMotion, S::FineMotion, ContactState::OnePoint),
+            (S::FineMotion, S::FineMotion, ContactState::TwoPoint),
+            (S::FineMotion, S::FineMotion, ContactState::OnePoint),
+            (S::FineMotion, S::FineMotion, ContactState::LineContact),
+            (S::Inserted, S::Inserted, ContactState::LineContact),
         ];
         for (k, (r, c, contact)) in steps.into_iter().enumerate() {
             t.update(k as u32, &v(r), &v(c), contact);
@@ -193,7 +193,7 @@ mod tests {
             0,
             &v(AgentState::FineMotion),
             &v(AgentState::Fault),
-            Contact::OnePoint,
+            ContactState::OnePoint,
         );
         assert_eq!(t.current(), Some(CellPhase::SafeStop));
     }

@@ -4,9 +4,10 @@
 //! carry the recorder's values, and byte-identical files for the same scenario.
 
 use hal_sim::FaultInjection;
-use host_plant::Scenario;
-use host_plant::cell::lockstep::{RunOptions, RunResult};
-use host_plant::cell::{candump, inprocess, mcap_out, outputs};
+use pkm_cell::Scenario;
+use pkm_cell::inprocess;
+use pkm_cell::lockstep::{RunOptions, RunResult};
+use pkm_cell::outputs::{self, candump, mcap_out};
 use serde_json::Value;
 use std::collections::BTreeMap;
 use std::io::Cursor;

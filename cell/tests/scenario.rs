@@ -1,20 +1,41 @@
-//! Scenario files: the bundled files load, `Scenario::reference()` equals `scenarios/reference.toml`,
+//! Scenario files: the bundled files load and give the plants the physics tests use,
 //! unknown keys and out-of-range values are rejected with the key named.
-use host_plant::scenario::{Scenario, ScenarioError};
+use host_plant::PlantParams;
+use host_plant::params::{Chamfer, ChamferKind};
+use pkm_cell::scenario::{Scenario, ScenarioError};
+use pkm_cell::scenario_bridge::plant_params;
 
-const REFERENCE: &str = include_str!("../../../scenarios/reference.toml");
+const REFERENCE: &str = include_str!("../../scenarios/reference.toml");
 
 fn root(name: &str) -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
+        .join("..")
         .join("scenarios")
         .join(name)
 }
 
 #[test]
-fn reference_equals_reference_toml() {
-    let file = Scenario::from_toml_str(REFERENCE).expect("reference.toml loads");
-    assert_eq!(file, Scenario::reference());
+fn the_reference_scenarios_plant_is_the_physics_reference_cell() {
+    let sc = Scenario::reference();
+    assert_eq!(sc.name, "reference");
+    assert_eq!(plant_params(&sc), PlantParams::reference());
+}
+
+/// The physics tests build these two cells from `PlantParams::reference()`
+/// (`physics/host-plant/tests/support`); the files must give the same plants.
+#[test]
+fn paper_hardest_and_hole_not_found_are_the_reference_with_three_changes() {
+    let mut hardest = PlantParams::reference();
+    hardest.placement.rcc_base_offset_m = [5.0e-6, 0.0, 0.0];
+    hardest.placement.cpu_base_tilt_deg = [0.05, 0.0, 0.0];
+    hardest.parts.hole_chamfer = Chamfer::NONE;
+    let sc = Scenario::load(root("paper-hardest.toml")).unwrap();
+    assert_eq!(plant_params(&sc), hardest);
+
+    let mut not_found = hardest;
+    not_found.placement.rcc_base_offset_m = [2.0e-4, 0.0, 0.0];
+    let sc = Scenario::load(root("hole-not-found.toml")).unwrap();
+    assert_eq!(plant_params(&sc), not_found);
 }
 
 #[test]
@@ -46,14 +67,8 @@ fn paper_hardest_is_within_the_paper_little_misalignments() {
         tilt < c / sc.friction.mu,
         "tilt must be below the wedging threshold c/μ"
     );
-    assert_eq!(
-        sc.parts.hole_chamfer.kind,
-        host_plant::scenario::ChamferKind::None
-    );
-    assert_eq!(
-        sc.parts.peg_chamfer.kind,
-        host_plant::scenario::ChamferKind::None
-    );
+    assert_eq!(sc.parts.hole_chamfer.kind, ChamferKind::None);
+    assert_eq!(sc.parts.peg_chamfer.kind, ChamferKind::None);
 }
 
 #[test]

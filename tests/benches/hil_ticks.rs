@@ -4,9 +4,9 @@
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use hal_sim::FaultInjection;
-use host_plant::Scenario;
-use host_plant::cell::inprocess;
-use host_plant::cell::lockstep::RunOptions;
+use pkm_cell::Scenario;
+use pkm_cell::inprocess;
+use pkm_cell::lockstep::RunOptions;
 
 fn bench(c: &mut Criterion) {
     let sc = Scenario::reference();

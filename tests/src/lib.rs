@@ -1,9 +1,9 @@
 //! Shared helpers for the HIL tests.
 
 use hal_sim::FaultInjection;
-use host_plant::Scenario;
-use host_plant::cell::inprocess;
-use host_plant::cell::lockstep::{RunOptions, RunResult};
+use pkm_cell::Scenario;
+use pkm_cell::inprocess;
+use pkm_cell::lockstep::{RunOptions, RunResult};
 
 /// The CAN interface the vcan tests use (`HIL_CAN_IFACE`, default `vcan0`).
 pub fn vcan_iface() -> String {

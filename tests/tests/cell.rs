@@ -3,11 +3,11 @@
 
 use hal_sim::FaultInjection;
 use hil_tests::{reference, run_in_process};
-use host_plant::Scenario;
-use host_plant::cell::lockstep::{RunOptions, RunResult, SilenceTrigger};
-use host_plant::cell::processes::{self, ExternalAgents};
-use host_plant::cell::timeline::CellPhase;
-use host_plant::cell::{CellError, Verdict, scenario_bridge};
+use pkm_cell::Scenario;
+use pkm_cell::lockstep::{RunOptions, RunResult, SilenceTrigger};
+use pkm_cell::processes::{self, ExternalAgents};
+use pkm_cell::timeline::CellPhase;
+use pkm_cell::{CellError, Verdict, scenario_bridge};
 use protocol::{AgentState, FaultReason, Message, MessageId, Node};
 use std::sync::OnceLock;
 

@@ -6,9 +6,9 @@
 
 use hal_sim::{AgentHost, FaultInjection, ThreadBus, ThreadPort};
 use hil_tests::{reference, run_in_process};
-use host_plant::cell::lockstep::{self, RunOptions, RunResult};
-use host_plant::cell::processes::{self, ExternalAgents, STARTUP_TIMEOUT, serve_on};
-use host_plant::cell::scenario_bridge as bridge;
+use pkm_cell::lockstep::{self, RunOptions, RunResult};
+use pkm_cell::processes::{self, ExternalAgents, STARTUP_TIMEOUT, serve_on};
+use pkm_cell::scenario_bridge as bridge;
 use protocol::{MessageId, Node};
 use std::thread;
 use std::time::Duration;

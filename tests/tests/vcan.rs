@@ -6,11 +6,11 @@
 use agent_core::board::CanTransport;
 use hal_sim::{BusPort, FaultInjection, SocketCanPort};
 use hil_tests::{TEST_MAX_TICKS, reference, run_in_process, vcan_or_skip};
-use host_plant::cell::Verdict;
-use host_plant::cell::lockstep::{RunOptions, RunResult};
-use host_plant::cell::processes::{self, RemoteAgents};
-use host_plant::cell::timeline::CellPhase;
-use host_plant::cell::verdict::node_name;
+use pkm_cell::Verdict;
+use pkm_cell::lockstep::{RunOptions, RunResult};
+use pkm_cell::processes::{self, RemoteAgents};
+use pkm_cell::timeline::CellPhase;
+use pkm_cell::verdict::node_name;
 use protocol::{AgentState, FaultReason, Frame, Node};
 use std::process::Command;
 use std::sync::Mutex;

@@ -1,7 +1,7 @@
 //! The agent trace format: what one agent was given and what it answered, tick by tick, in a
-//! cell run. Written on the host by `host-plant/examples/agent_trace.rs`, replayed on the
-//! emulated Cortex-M4F by this crate's image. `no_std`, no alloc, and the reader never panics:
-//! every read is bounds-checked and a malformed trace is a [`TraceError`].
+//! cell run. Written on the host by `cell trace` (the cell crate's `agent_trace`), replayed on
+//! the emulated Cortex-M4F by `boards/firmware-qemu`. `no_std`, no alloc, and the reader never
+//! panics: every read is bounds-checked and a malformed trace is a [`TraceError`].
 //!
 //! Layout (all integers little-endian, floats as their IEEE-754 bit patterns):
 //!
@@ -24,6 +24,8 @@
 //! ```
 //!
 //! Nothing may follow the last record.
+#![no_std]
+#![forbid(unsafe_code)]
 
 use agent_core::board::RX_CAPACITY;
 use agent_core::io::MAX_TX_FRAMES;

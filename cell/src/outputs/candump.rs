@@ -6,7 +6,7 @@
 //! tick's start in canonical order (identifier order, as arbitration would serialise frames that
 //! are all pending), each taking its worst-case bus time.
 
-use super::recorder::LoggedFrame;
+use crate::recorder::LoggedFrame;
 use hal_sim::buslen::{BitRates, fd_frame_time_ns};
 use std::fmt::Write as _;
 

@@ -1,6 +1,6 @@
 //! The trajectory as CSV, one row per tick (SI units; angles in rad).
 
-use super::recorder::TickRecord;
+use crate::recorder::TickRecord;
 use std::fmt::Write as _;
 
 /// Column names, in order.
@@ -65,16 +65,17 @@ pub fn trajectory(ticks: &[TickRecord], period_us: u32) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::cell::plant_model::{DriveCmd, PlantSample};
-    use crate::cell::recorder::TelemetryView;
-    use crate::cell::timeline::AgentView;
+    use crate::plant_model::PlantSample;
+    use crate::recorder::TelemetryView;
+    use crate::timeline::AgentView;
+    use host_plant::DriveCommands;
 
     #[test]
     fn every_row_has_as_many_fields_as_the_header() {
         let rec = TickRecord {
             tick: 4,
             plant: PlantSample::default(),
-            cmd: DriveCmd::default(),
+            cmd: DriveCommands::default(),
             arrived: [true, false],
             rcc: AgentView::default(),
             cpu: AgentView::default(),

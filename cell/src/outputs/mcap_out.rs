@@ -15,11 +15,11 @@
 //! Times are simulated (tick × period), never the wall clock, and the writer runs single-threaded
 //! with fixed options, so the same scenario gives a byte-identical file.
 
-use super::lockstep::RunResult;
-use super::plant_model::DriveCmd;
-use super::recorder::{LoggedFrame, TickRecord};
-use super::timeline::{CellPhase, Timeline};
+use crate::lockstep::RunResult;
+use crate::recorder::{LoggedFrame, TickRecord};
+use crate::timeline::{CellPhase, Timeline};
 use hal_sim::buslen::{BitRates, fd_frame_time_ns};
+use host_plant::{ContactState, DriveCommands};
 use mcap::records::{MessageHeader, Metadata};
 use protocol::{
     ActivationKind, AgentState, Command, FaultReason, Message, MessageId, Node, Phase,
@@ -337,7 +337,7 @@ impl PlantStateMsg {
     fn new(t: &TickRecord, period_ns: u64) -> Self {
         let p = &t.plant;
         let w = p.wrench_task;
-        let DriveCmd {
+        let DriveCommands {
             rcc,
             rcc_enable,
             cpu,
@@ -659,17 +659,7 @@ fn plant_state_schema() -> Value {
             ],
         )
     };
-    let contacts: Vec<&str> = [
-        super::plant_model::Contact::Free,
-        super::plant_model::Contact::ChamferCrossing,
-        super::plant_model::Contact::OnePoint,
-        super::plant_model::Contact::TwoPoint,
-        super::plant_model::Contact::LineContact,
-        super::plant_model::Contact::Seated,
-    ]
-    .iter()
-    .map(|c| c.label())
-    .collect();
+    let contacts: Vec<&str> = ContactState::ALL.iter().map(|c| c.label()).collect();
     let mut s = object(
         "cell.PlantState",
         &[
@@ -850,9 +840,9 @@ mod tests {
 
     #[test]
     fn a_diverged_tick_and_an_undecodable_frame_are_written_not_refused() {
-        use crate::cell::plant_model::PlantSample;
-        use crate::cell::recorder::TelemetryView;
-        use crate::cell::timeline::AgentView;
+        use crate::plant_model::PlantSample;
+        use crate::recorder::TelemetryView;
+        use crate::timeline::AgentView;
         let rec = TickRecord {
             tick: 3,
             plant: PlantSample {
@@ -860,7 +850,7 @@ mod tests {
                 tilt_rad: f64::INFINITY,
                 ..PlantSample::default()
             },
-            cmd: DriveCmd::default(),
+            cmd: DriveCommands::default(),
             arrived: [true, true],
             rcc: AgentView::default(),
             cpu: AgentView::default(),

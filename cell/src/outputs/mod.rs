@@ -1,9 +1,14 @@
 //! The files a run leaves: the paper's figures, the candump log, the trajectory CSV, the whole
 //! run as MCAP (Foxglove) and a JSON summary; and the summary printed at the end.
 
-use super::lockstep::RunResult;
-use super::verdict::node_name;
-use super::{candump, csv, mcap_out, plots};
+pub mod candump;
+pub mod csv;
+pub mod fonts;
+pub mod mcap_out;
+pub mod plots;
+
+use crate::lockstep::RunResult;
+use crate::verdict::node_name;
 use std::fmt::Write as _;
 use std::path::Path;
 

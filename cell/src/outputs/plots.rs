@@ -1,7 +1,7 @@
 //! Figures reproducing the paper's Figs. 11–14 (mutual position errors in the task frame, peg
 //! height, contact forces in the task frame, actuator efforts), as PNG and SVG.
 
-use super::recorder::TickRecord;
+use crate::recorder::TickRecord;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -108,7 +108,7 @@ fn draw_all<DB: DrawingBackend>(
 
 /// Writes `<base>.png` and `<base>.svg`.
 pub fn figure(base: &Path, panels: &[Panel]) -> Result<(), String> {
-    crate::fonts::register();
+    crate::outputs::fonts::register();
     let h = 420 * panels.len().max(1) as u32;
     let png = base.with_extension("png");
     let svg = base.with_extension("svg");

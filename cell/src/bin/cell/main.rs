@@ -5,6 +5,7 @@ use std::process::ExitCode;
 mod kin;
 mod map;
 mod run;
+mod trace;
 
 #[derive(Parser)]
 #[command(
@@ -31,6 +32,8 @@ enum Cmd {
     Plant(run::PlantArgs),
     /// Run one agent on its simulated board on a CAN interface (what `run --can` spawns).
     Agent(run::AgentArgs),
+    /// Record each agent's inputs and outputs of an in-process run (the firmware replay's traces).
+    Trace(trace::TraceArgs),
 }
 
 fn main() -> ExitCode {
@@ -41,5 +44,6 @@ fn main() -> ExitCode {
         Cmd::Run(a) => run::run(a),
         Cmd::Plant(a) => run::plant(a),
         Cmd::Agent(a) => run::agent(a),
+        Cmd::Trace(a) => trace::run(a),
     }
 }

@@ -366,7 +366,7 @@ fn finite(v: f64) -> serde_json::Value {
 }
 
 pub fn run(cmd: MapCmd) -> ExitCode {
-    host_plant::fonts::register();
+    pkm_cell::outputs::fonts::register();
     let (dir, stem, (field, stats)) = match cmd {
         MapCmd::Rcc { common, pz, geo } => (
             common.out,

@@ -13,11 +13,10 @@
 
 use clap::{Args, ValueEnum};
 use hal_sim::FaultInjection;
-use host_plant::Scenario;
-use host_plant::cell::lockstep::{Event, RunOptions, RunResult};
-use host_plant::cell::processes::{self, ExternalAgents, RemoteAgents};
-use host_plant::cell::progress::Progress;
-use host_plant::cell::{CellError, inprocess, outputs, scenario_bridge};
+use pkm_cell::lockstep::{Event, RunOptions, RunResult};
+use pkm_cell::processes::{self, ExternalAgents, RemoteAgents};
+use pkm_cell::progress::Progress;
+use pkm_cell::{CellError, Scenario, inprocess, outputs, scenario_bridge};
 use protocol::Node;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -104,7 +103,8 @@ pub struct AgentArgs {
     pub scenario: Option<PathBuf>,
 }
 
-fn load(path: Option<&Path>) -> Result<Scenario, CellError> {
+/// The scenario at `path`, or the reference one.
+pub fn load(path: Option<&Path>) -> Result<Scenario, CellError> {
     match path {
         None => Ok(Scenario::reference()),
         Some(p) => {
@@ -113,7 +113,8 @@ fn load(path: Option<&Path>) -> Result<Scenario, CellError> {
     }
 }
 
-fn fail(e: CellError) -> ExitCode {
+/// Reports an error before a verdict: exit code 1.
+pub fn fail(e: CellError) -> ExitCode {
     eprintln!("error: {e}");
     ExitCode::from(1)
 }
