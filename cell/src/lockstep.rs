@@ -14,7 +14,9 @@ use crate::verdict::Verdict;
 use agent_core::tx::TxCounters;
 use hal_sim::{BusPort, TickTally};
 use host_plant::DriveCommands;
-use protocol::{AgentState, FaultReason, Message, MessageId, Node, ScenarioParams, SensorReadings};
+use protocol::{
+    AgentState, FaultReason, Frame, Message, MessageId, Node, ScenarioParams, SensorReadings,
+};
 use std::time::{Duration, Instant};
 
 /// Where the agents run, as the loop sees it.
@@ -126,7 +128,6 @@ const NODES: [Node; 2] = [Node::Rcc, Node::Cpu];
 const MISSING_WAIT: Duration = Duration::from_millis(2);
 
 /// Runs the cell until a verdict (plus `linger_ticks`) or the tick budget.
-#[allow(clippy::too_many_arguments)]
 pub fn run<P: PlantModel, B: BusPort, A: AgentSide>(
     plant: &mut P,
     port: &mut B,
@@ -136,43 +137,153 @@ pub fn run<P: PlantModel, B: BusPort, A: AgentSide>(
     opts: &RunOptions,
     on_event: &mut dyn FnMut(Event),
 ) -> Result<RunResult, CellError> {
-    let period_us = plant.period_us();
     let max_ticks = opts.max_ticks.unwrap_or(max_ticks);
-    let watchdog = u32::from(params.watchdog_ticks.max(1));
-    let mut sup = CellSupervisor::new(params);
-    let mut rec = Recorder::default();
-    let mut timeline = Timeline::default();
-    let mut tx = TxCounters::default();
-    let mut cmd = DriveCommands::default();
-    // each agent's frames per tick, to know when a tick's are all in
-    let mut tally = [TickTally::default(), TickTally::default()];
-    let mut missed = [0u64; 2];
-    let mut late = [0u64; 2];
-    let mut run_of_misses = [0u32; 2];
-    let mut silent: Option<(Node, u32)> = None;
-    let mut silenced_at = None;
-    let mut exited: Option<(Node, String)> = None;
-    let mut outcome_at: Option<u32> = None;
-    let mut first_fault: Option<(Node, FaultReason)> = None;
-    let mut inserted_tick = None;
-    let mut peak_force: f64 = 0.0;
-    let mut non_finite = false;
-    let wall_start = Instant::now();
-    let mut ticks_run = 0;
-
+    let mut run = Lockstep::new(plant, port, agents, params, max_ticks, opts, on_event);
     for k in 0..max_ticks {
-        ticks_run = k + 1;
-        // 1. Publish: the supervisor's commands, then the sensor frames. An agent process runs
-        //    tick k as soon as its sensor frame of k is in, so that frame goes last: every other
-        //    plant frame of k is then already on its way (one sender's frames stay in order).
-        //    In process the order is immaterial (the board hands frames over by identifier).
-        let s = plant.sensors();
-        let mut msgs = sup.messages(k, &rec.rcc, &rec.cpu);
+        run.ticks_run = k + 1;
+        run.publish(k)?;
+        run.inject_silence(k);
+        // Step 2: the agents run tick k.
+        run.agents.run_agents(k)?;
+        let arrived = run.collect(k)?;
+        run.account_misses(k, arrived);
+        if !run.integrate(k, arrived) || run.decided(k) {
+            break;
+        }
+        run.pace(k);
+    }
+    Ok(run.finish())
+}
+
+/// What decides the verdict, as the run goes.
+#[derive(Debug, Default)]
+struct Outcome {
+    /// The plant's state stopped being finite.
+    non_finite: bool,
+    /// The agent the plant stopped hearing, and when.
+    silent: Option<(Node, u32)>,
+    /// An agent process that exited, and how.
+    exited: Option<(Node, String)>,
+    /// The first agent to report a fault, and why.
+    first_fault: Option<(Node, FaultReason)>,
+    /// Both agents report the insertion complete.
+    inserted_tick: Option<u32>,
+    /// The tick the outcome was known.
+    at: Option<u32>,
+}
+
+impl Outcome {
+    /// The verdict, most severe cause first; `stuck`: the agent the supervisor gave up on.
+    fn verdict(&self, stuck: Option<Node>) -> Verdict {
+        if self.non_finite {
+            Verdict::Fault {
+                node: Node::Plant,
+                reason: FaultReason::NonFinite,
+            }
+        } else if let Some((node, _)) = self.silent {
+            Verdict::AgentSilent { node }
+        } else if let Some((node, _)) = &self.exited {
+            Verdict::AgentSilent { node: *node }
+        } else if let Some((node, reason)) = self.first_fault {
+            if reason == FaultReason::HoleNotFound {
+                Verdict::HoleNotFound
+            } else {
+                Verdict::Fault { node, reason }
+            }
+        } else if self.inserted_tick.is_some() {
+            Verdict::Inserted
+        } else if let Some(node) = stuck {
+            Verdict::Fault {
+                node,
+                reason: FaultReason::Timeout,
+            }
+        } else {
+            Verdict::Timeout
+        }
+    }
+}
+
+/// One run of the loop: the plant, the bus and the agents, and what the run has seen so far.
+/// Each tick k: [`publish`](Self::publish) → the agents run → [`collect`](Self::collect) →
+/// [`account_misses`](Self::account_misses) → [`integrate`](Self::integrate) →
+/// [`decided`](Self::decided).
+struct Lockstep<'r, P, B, A> {
+    plant: &'r mut P,
+    port: &'r mut B,
+    agents: &'r mut A,
+    opts: &'r RunOptions,
+    on_event: &'r mut dyn FnMut(Event),
+    period_us: u32,
+    max_ticks: u32,
+    /// Misses in a row after which a drive's command watchdog de-energises it.
+    watchdog: u32,
+    sup: CellSupervisor,
+    rec: Recorder,
+    timeline: Timeline,
+    tx: TxCounters,
+    /// The drive commands in force (a missed one keeps the last).
+    cmd: DriveCommands,
+    /// Each agent's frames per tick, to know when a tick's are all in (rcc, cpu).
+    tally: [TickTally; 2],
+    /// Commands that missed their tick, that came after it, and the current run of misses.
+    missed: [u64; 2],
+    late: [u64; 2],
+    run_of_misses: [u32; 2],
+    silenced_at: Option<u32>,
+    outcome: Outcome,
+    peak_force: f64,
+    wall_start: Instant,
+    ticks_run: u32,
+}
+
+impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
+    fn new(
+        plant: &'r mut P,
+        port: &'r mut B,
+        agents: &'r mut A,
+        params: ScenarioParams,
+        max_ticks: u32,
+        opts: &'r RunOptions,
+        on_event: &'r mut dyn FnMut(Event),
+    ) -> Self {
+        Self {
+            period_us: plant.period_us(),
+            plant,
+            port,
+            agents,
+            opts,
+            on_event,
+            max_ticks,
+            watchdog: u32::from(params.watchdog_ticks.max(1)),
+            sup: CellSupervisor::new(params),
+            rec: Recorder::default(),
+            timeline: Timeline::default(),
+            tx: TxCounters::default(),
+            cmd: DriveCommands::default(),
+            tally: [TickTally::default(), TickTally::default()],
+            missed: [0; 2],
+            late: [0; 2],
+            run_of_misses: [0; 2],
+            silenced_at: None,
+            outcome: Outcome::default(),
+            peak_force: 0.0,
+            wall_start: Instant::now(),
+            ticks_run: 0,
+        }
+    }
+
+    /// Step 1: the supervisor's commands, then the sensor frames. An agent process runs tick k as
+    /// soon as its sensor frame of k is in, so that frame goes last: every other plant frame of
+    /// k is then already on its way (one sender's frames stay in order). In process the order is
+    /// immaterial (the board hands frames over by identifier).
+    fn publish(&mut self, k: u32) -> Result<(), CellError> {
+        let s = self.plant.sensors();
+        let mut msgs = self.sup.messages(k, &self.rec.rcc, &self.rec.cpu);
         msgs.extend([
             Message::Sensor(
                 Node::Rcc,
                 SensorReadings {
-                    header: tx.header(MessageId::SensorRcc, k),
+                    header: self.tx.header(MessageId::SensorRcc, k),
                     counts: s.rcc_counts,
                     drive_fault: s.rcc_drive_fault,
                 },
@@ -180,7 +291,7 @@ pub fn run<P: PlantModel, B: BusPort, A: AgentSide>(
             Message::Sensor(
                 Node::Cpu,
                 SensorReadings {
-                    header: tx.header(MessageId::SensorCpu, k),
+                    header: self.tx.header(MessageId::SensorCpu, k),
                     counts: s.cpu_counts,
                     drive_fault: s.cpu_drive_fault,
                 },
@@ -190,229 +301,239 @@ pub fn run<P: PlantModel, B: BusPort, A: AgentSide>(
             let f = m
                 .encode()
                 .map_err(|e| CellError::Plant(format!("cannot encode {m:?}: {e:?}")))?;
-            port.transmit(&f)?;
-            rec.frame(k, f);
+            self.port.transmit(&f)?;
+            self.rec.frame(k, f);
         }
+        Ok(())
+    }
 
-        // Fault injection.
-        if silenced_at.is_none()
-            && let Some((node, trig)) = opts.silence
-        {
-            let fire = match trig {
-                SilenceTrigger::AtTick(t) => k >= t,
-                SilenceTrigger::AtDepth(d) => {
-                    rec.ticks.last().is_some_and(|t| t.plant.depth_m >= d)
-                }
-            };
-            if fire && agents.silence(node) {
-                silenced_at = Some(k);
+    /// Fault injection: silences the agent of `opts.silence` once its trigger fires.
+    fn inject_silence(&mut self, k: u32) {
+        if self.silenced_at.is_some() {
+            return;
+        }
+        let Some((node, trig)) = self.opts.silence else {
+            return;
+        };
+        let fire = match trig {
+            SilenceTrigger::AtTick(t) => k >= t,
+            SilenceTrigger::AtDepth(d) => {
+                self.rec.ticks.last().is_some_and(|t| t.plant.depth_m >= d)
             }
+        };
+        if fire && self.agents.silence(node) {
+            self.silenced_at = Some(k);
         }
+    }
 
-        // 2. The agents run tick k.
-        agents.run_agents(k)?;
-
-        // 3. Collect both actuator commands of tick k — and, as each closes its agent's tick
-        //    with the number of frames sent before it, those frames too (over a real bus they
-        //    may arrive after it: the supervisor must see the same status frames in the same
-        //    tick as in process).
+    /// Step 3: both actuator commands of tick k — and, as each closes its agent's tick with the
+    /// number of frames sent before it, those frames too (over a real bus they may arrive after
+    /// it: the supervisor must see the same status frames in the same tick as in process).
+    /// Returns which commands arrived (rcc, cpu).
+    fn collect(&mut self, k: u32) -> Result<[bool; 2], CellError> {
         let mut got = [false; 2];
         let started = Instant::now();
-        loop {
-            let all_in = got == [true, true]
-                && NODES
-                    .iter()
-                    .all(|n| tally[idx(*n)].complete(k) != Some(false));
-            let frame = match agents.deadline() {
-                None => port.receive()?,
-                Some(d) => {
-                    if all_in {
-                        // Drain what is already there.
-                        port.receive()?
-                    } else if got == [true, true] {
-                        let left = d.saturating_sub(started.elapsed());
-                        if left.is_zero() {
-                            break;
-                        }
-                        match port.receive_timeout(left)? {
-                            Some(f) => Some(f),
-                            None => continue,
-                        }
-                    } else {
-                        let limit = if NODES
-                            .iter()
-                            .any(|n| !got[idx(*n)] && run_of_misses[idx(*n)] == 0)
-                        {
-                            d
-                        } else {
-                            MISSING_WAIT
-                        };
-                        let left = limit.saturating_sub(started.elapsed());
-                        if left.is_zero() {
-                            break;
-                        }
-                        match port.receive_timeout(left)? {
-                            Some(f) => Some(f),
-                            None => continue,
-                        }
-                    }
-                }
-            };
-            let Some(frame) = frame else { break };
-            let from = hal_sim::host::sender_of(frame.id());
-            let msg = rec.frame(k, frame);
-            if let (Some(m), Some(n @ (Node::Rcc | Node::Cpu))) = (&msg, from) {
-                let t = m.header().tick;
-                match m {
-                    Message::Actuator(_, a) => tally[idx(n)].close(t, a.frames),
-                    _ => tally[idx(n)].frame(t),
-                }
-            }
-            if let Some(Message::Actuator(node, a)) = msg {
-                let i = idx(node);
-                if a.header.tick == k && !got[i] {
-                    got[i] = true;
-                    let duty = a.duty.map(f64::from);
-                    match node {
-                        Node::Cpu => {
-                            cmd.cpu = duty;
-                            cmd.cpu_enable = a.enable;
-                        }
-                        _ => {
-                            cmd.rcc = duty;
-                            cmd.rcc_enable = a.enable;
-                        }
-                    }
-                } else {
-                    late[i] += 1;
-                }
-            }
+        while let Some(frame) = self.next_frame(k, got, started)? {
+            self.take(k, frame, &mut got);
         }
-        for node in NODES {
-            let i = idx(node);
-            if got[i] {
-                run_of_misses[i] = 0;
-                continue;
-            }
-            missed[i] += 1;
-            run_of_misses[i] += 1;
-            if run_of_misses[i] >= watchdog {
-                // The drive's own command watchdog de-energises it.
-                match node {
-                    Node::Cpu => cmd.cpu_enable = false,
-                    _ => cmd.rcc_enable = false,
-                }
-                if silent.is_none() {
-                    silent = Some((node, k));
-                    on_event(Event::Silent { tick: k, node });
-                }
-            }
-        }
-        if exited.is_none() {
-            exited = agents.exited();
-        }
+        Ok(got)
+    }
 
-        // 4. Integrate one tick.
-        plant.step(&cmd);
-        let sample = plant.sample();
-        rec.tick(k, sample, plant.digest(), cmd, got);
-        if !sample.is_finite() {
-            non_finite = true;
-            outcome_at.get_or_insert(k);
-            break;
-        }
-        if sample.contact_force_n() > peak_force {
-            peak_force = sample.contact_force_n();
-        }
-        if let Some(phase) = timeline.update(k, &rec.rcc, &rec.cpu, sample.contact) {
-            on_event(Event::Phase { tick: k, phase });
-        }
-        if k.is_multiple_of(50) {
-            on_event(Event::Tick { tick: k, max_ticks });
-        }
-
-        // 5. Outcome.
-        for (node, v) in [(Node::Rcc, rec.rcc), (Node::Cpu, rec.cpu)] {
-            if v.state == AgentState::Fault && first_fault.is_none() {
-                first_fault = Some((node, v.fault));
-            }
-        }
-        if inserted_tick.is_none()
-            && rec.rcc.state == AgentState::Inserted
-            && rec.cpu.state == AgentState::Inserted
-        {
-            inserted_tick = Some(k);
-        }
-        if outcome_at.is_none()
-            && (inserted_tick.is_some()
-                || first_fault.is_some()
-                || silent.is_some()
-                || exited.is_some()
-                || sup.stuck.is_some())
-        {
-            outcome_at = Some(k);
-        }
-        // Give a silence time to be detected by the plant before calling it.
-        let linger = if first_fault.is_some_and(|f| f.1 == FaultReason::PeerSilent) {
-            opts.linger_ticks.max(2 * watchdog)
-        } else {
-            opts.linger_ticks
+    /// The next frame on the bus, or `None` once there is nothing (more) to wait for: in process
+    /// when the bus is empty; over a real bus when tick k is complete and drained, or the wait
+    /// for what is missing is over (the deadline, or [`MISSING_WAIT`] if every missing command's
+    /// agent already missed the last tick).
+    fn next_frame(
+        &mut self,
+        k: u32,
+        got: [bool; 2],
+        started: Instant,
+    ) -> Result<Option<Frame>, CellError> {
+        let Some(deadline) = self.agents.deadline() else {
+            return Ok(self.port.receive()?);
         };
-        if outcome_at.is_some_and(|t| k >= t + linger) {
-            break;
+        let both = got == [true, true];
+        if both && self.tally.iter().all(|t| t.complete(k) != Some(false)) {
+            return Ok(self.port.receive()?);
         }
-        if opts.paced {
-            let due = Duration::from_micros(u64::from(k + 1) * u64::from(period_us));
-            if let Some(wait) = due.checked_sub(wall_start.elapsed()) {
-                std::thread::sleep(wait);
+        let first_miss = NODES
+            .iter()
+            .any(|n| !got[idx(*n)] && self.run_of_misses[idx(*n)] == 0);
+        let limit = if both || first_miss {
+            deadline
+        } else {
+            MISSING_WAIT
+        };
+        loop {
+            let left = limit.saturating_sub(started.elapsed());
+            if left.is_zero() {
+                return Ok(None);
+            }
+            if let Some(f) = self.port.receive_timeout(left)? {
+                return Ok(Some(f));
             }
         }
     }
 
-    let verdict = if non_finite {
-        Verdict::Fault {
-            node: Node::Plant,
-            reason: FaultReason::NonFinite,
+    /// Records a frame seen while collecting tick k, counts it for its sender's tick, and takes
+    /// an actuator command of tick k (a second one, or one of another tick, is late).
+    fn take(&mut self, k: u32, frame: Frame, got: &mut [bool; 2]) {
+        let from = hal_sim::host::sender_of(frame.id());
+        let msg = self.rec.frame(k, frame);
+        if let (Some(m), Some(n @ (Node::Rcc | Node::Cpu))) = (&msg, from) {
+            let t = m.header().tick;
+            match m {
+                Message::Actuator(_, a) => self.tally[idx(n)].close(t, a.frames),
+                _ => self.tally[idx(n)].frame(t),
+            }
         }
-    } else if let Some((node, _)) = silent {
-        Verdict::AgentSilent { node }
-    } else if let Some((node, _)) = &exited {
-        Verdict::AgentSilent { node: *node }
-    } else if let Some((node, reason)) = first_fault {
-        if reason == FaultReason::HoleNotFound {
-            Verdict::HoleNotFound
+        let Some(Message::Actuator(node, a)) = msg else {
+            return;
+        };
+        let i = idx(node);
+        if a.header.tick != k || got[i] {
+            self.late[i] += 1;
+            return;
+        }
+        got[i] = true;
+        let duty = a.duty.map(f64::from);
+        match node {
+            Node::Cpu => {
+                self.cmd.cpu = duty;
+                self.cmd.cpu_enable = a.enable;
+            }
+            _ => {
+                self.cmd.rcc = duty;
+                self.cmd.rcc_enable = a.enable;
+            }
+        }
+    }
+
+    /// Counts the commands that missed tick k; after `watchdog` misses in a row the drive's own
+    /// command watchdog de-energises it and the plant reports the agent silent. Notes an agent
+    /// process that exited.
+    fn account_misses(&mut self, k: u32, got: [bool; 2]) {
+        for node in NODES {
+            let i = idx(node);
+            if got[i] {
+                self.run_of_misses[i] = 0;
+                continue;
+            }
+            self.missed[i] += 1;
+            self.run_of_misses[i] += 1;
+            if self.run_of_misses[i] >= self.watchdog {
+                match node {
+                    Node::Cpu => self.cmd.cpu_enable = false,
+                    _ => self.cmd.rcc_enable = false,
+                }
+                if self.outcome.silent.is_none() {
+                    self.outcome.silent = Some((node, k));
+                    (self.on_event)(Event::Silent { tick: k, node });
+                }
+            }
+        }
+        if self.outcome.exited.is_none() {
+            self.outcome.exited = self.agents.exited();
+        }
+    }
+
+    /// Step 4: integrates one tick with the commands in force and records it. False if the plant's
+    /// state is no longer finite (the run ends).
+    fn integrate(&mut self, k: u32, got: [bool; 2]) -> bool {
+        self.plant.step(&self.cmd);
+        let sample = self.plant.sample();
+        self.rec.tick(k, sample, self.plant.digest(), self.cmd, got);
+        if !sample.is_finite() {
+            self.outcome.non_finite = true;
+            self.outcome.at.get_or_insert(k);
+            return false;
+        }
+        if sample.contact_force_n() > self.peak_force {
+            self.peak_force = sample.contact_force_n();
+        }
+        let (rcc, cpu) = (&self.rec.rcc, &self.rec.cpu);
+        if let Some(phase) = self.timeline.update(k, rcc, cpu, sample.contact) {
+            (self.on_event)(Event::Phase { tick: k, phase });
+        }
+        if k.is_multiple_of(50) {
+            (self.on_event)(Event::Tick {
+                tick: k,
+                max_ticks: self.max_ticks,
+            });
+        }
+        true
+    }
+
+    /// Step 5: notes the outcome once it is known; true once the run has lingered after it long
+    /// enough (a peer-silence fault lingers at least two watchdog periods, for the plant to
+    /// detect the silence before the verdict is called).
+    fn decided(&mut self, k: u32) -> bool {
+        let o = &mut self.outcome;
+        for (node, v) in [(Node::Rcc, self.rec.rcc), (Node::Cpu, self.rec.cpu)] {
+            if v.state == AgentState::Fault && o.first_fault.is_none() {
+                o.first_fault = Some((node, v.fault));
+            }
+        }
+        if o.inserted_tick.is_none()
+            && self.rec.rcc.state == AgentState::Inserted
+            && self.rec.cpu.state == AgentState::Inserted
+        {
+            o.inserted_tick = Some(k);
+        }
+        if o.at.is_none()
+            && (o.inserted_tick.is_some()
+                || o.first_fault.is_some()
+                || o.silent.is_some()
+                || o.exited.is_some()
+                || self.sup.stuck.is_some())
+        {
+            o.at = Some(k);
+        }
+        let linger = if o
+            .first_fault
+            .is_some_and(|f| f.1 == FaultReason::PeerSilent)
+        {
+            self.opts.linger_ticks.max(2 * self.watchdog)
         } else {
-            Verdict::Fault { node, reason }
+            self.opts.linger_ticks
+        };
+        o.at.is_some_and(|t| k >= t + linger)
+    }
+
+    /// With `opts.paced`, sleeps until tick k + 1 is due on the wall clock.
+    fn pace(&self, k: u32) {
+        if !self.opts.paced {
+            return;
         }
-    } else if inserted_tick.is_some() {
-        Verdict::Inserted
-    } else if let Some(node) = sup.stuck {
-        Verdict::Fault {
-            node,
-            reason: FaultReason::Timeout,
+        let due = Duration::from_micros(u64::from(k + 1) * u64::from(self.period_us));
+        if let Some(wait) = due.checked_sub(self.wall_start.elapsed()) {
+            std::thread::sleep(wait);
         }
-    } else {
-        Verdict::Timeout
-    };
-    let digest = rec.digest();
-    let bus = rec.bus_load(period_us);
-    Ok(RunResult {
-        verdict,
-        timeline,
-        period_us,
-        ticks_run,
-        start_tick: sup.start_tick(),
-        inserted_tick,
-        missed,
-        late,
-        silent,
-        silenced_at,
-        exited,
-        peak_force_n: peak_force,
-        digest,
-        bus,
-        recorder: rec,
-    })
+    }
+
+    /// The verdict and everything recorded.
+    fn finish(self) -> RunResult {
+        let verdict = self.outcome.verdict(self.sup.stuck);
+        let digest = self.rec.digest();
+        let bus = self.rec.bus_load(self.period_us);
+        RunResult {
+            verdict,
+            timeline: self.timeline,
+            period_us: self.period_us,
+            ticks_run: self.ticks_run,
+            start_tick: self.sup.start_tick(),
+            inserted_tick: self.outcome.inserted_tick,
+            missed: self.missed,
+            late: self.late,
+            silent: self.outcome.silent,
+            silenced_at: self.silenced_at,
+            exited: self.outcome.exited,
+            peak_force_n: self.peak_force,
+            digest,
+            bus,
+            recorder: self.rec,
+        }
+    }
 }
 
 #[cfg(test)]
