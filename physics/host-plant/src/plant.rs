@@ -9,17 +9,18 @@
 //!
 //! Contact step size. The contact stiffness k acts on the reduced mass of the two machines at the
 //! contact. On the 3-RCC side the reflected drive inertia, (J_r + J_s)(2π/lead)² ≈ 57 kg per
-//! actuator, dominates: M(p) ≈ m_p I + m_d J_tᵀJ_t, lightest eigenvalue ≈ 32 kg (lateral) at the
-//! reference pose, ≈ 120 kg axially. The wrist's effective mass at a point r from P is
-//! λ_min(M_cpu)/r² (≥ 500 kg at the far end of the bore). The plant computes both at start-up
-//! (reduced mass m_red ≈ 32 kg for the reference cell), and with two contacts in parallel
-//! ω_c = √(2k/m_red) ≈ 2.5e3 rad/s (≈ 0.4 kHz — not the 1.6 kHz of a lone 1 kg peg). The contact
-//! sub-step is sized for ω_c·dt ≤ `integrator.omega_dt` = 0.14: 18 sub-steps of 56 µs per 1 ms
-//! tick (explicit stability needs ω_c·dt < 2; Verlet's frequency error is ≈ (ω_c·dt)²/24, 0.08 %
-//! here). The energy test drops the peg on the chamfer with everything dissipative on and no
-//! input: at ω_c·dt = 0.07 … 0.3 the largest per-tick energy rise is ≈ 1e-14 J (rounding; the
-//! ridge seeds of [`contact::detect`] find an edge crossing's deepest point before it builds up
-//! penetration), so 0.14 is chosen for accuracy, not stability. The same step is used within the margin of a stroke end stop. Free
+//! actuator, dominates: M(p) ≈ m_p I + m_d J_tᵀJ_t, lightest eigenvalue ≈ 37 kg (lateral) at
+//! the reference cell's initial pose, ≈ 120 kg axially. The wrist's effective mass at a point r
+//! from P is λ_min(M_cpu)/r² (≥ 500 kg at the far end of the bore). The plant computes both at
+//! start-up (`contact_mass`: m_red ≈ 32 kg for the reference cell), and with two contacts in
+//! parallel ω_c = √(2k/m_red) ≈ 2.5e3 rad/s (≈ 0.4 kHz — not the 1.6 kHz of a lone 1 kg peg).
+//! The contact sub-step (`contact_substeps`) is sized for ω_c·dt ≤ `integrator.omega_dt` =
+//! 0.14: 18 sub-steps of 56 µs per 1 ms tick (explicit stability needs ω_c·dt < 2; Verlet's
+//! frequency error is ≈ (ω_c·dt)²/24, 0.08 % here). The energy test drops the peg on the
+//! chamfer with everything dissipative on and no input: at ω_c·dt = 0.07 … 0.3 the largest
+//! per-tick energy rise is ≈ 1e-14 J (rounding; the ridge seeds of [`contact::detect`] find an
+//! edge crossing's deepest point before it builds up penetration), so 0.14 is chosen for
+//! accuracy, not stability. The same step is used within the margin of a stroke end stop. Free
 //! flight: 5 sub-steps of 200 µs.
 //!
 //! Nothing in [`Plant::step`] allocates: all per-step data are fixed-size arrays.
@@ -730,12 +731,9 @@ mod tests {
         let m = contact_mass(&rcc, &cpu, &legs, &q, &p.parts);
         let m_rcc = rcc.mass_matrix(&legs).symmetric_eigenvalues().min();
         assert!(m < m_rcc, "{m} vs the 3-RCC's {m_rcc}");
-        // the module docs' figure: the 3-RCC's lateral mode (≈ 32 kg) behind a much heavier wrist
-        assert!((30.0..34.0).contains(&m), "{m} kg");
-        assert!(
-            m > 0.9 * m_rcc,
-            "the wrist side is much heavier: {m} vs {m_rcc}"
-        );
+        // the module docs' figures for the reference cell
+        assert!((36.0..38.0).contains(&m_rcc), "{m_rcc} kg");
+        assert!((31.0..33.0).contains(&m), "{m} kg");
     }
 
     #[test]

@@ -20,9 +20,9 @@
 //!   between two faces, often far from either face's seed. Extra seeds: where the two faces' first
 //!   harmonics are equal, and the other part's contact points of the last evaluation (an edge–edge
 //!   crossing is seen by both). The kink is solved for (regula falsi on D_a − D_b) and its normal
-//!   is the Lagrange blend of the two faces' normals, the exact gradient of ½kδ²: without this the
-//!   deepest point was found late, with µm of penetration already built up, and each such tick
-//!   put energy in.
+//!   is the Lagrange blend of the two faces' normals, the exact gradient of ½kδ²: without it the
+//!   deepest point is found late, with µm of penetration already built up, and each such tick
+//!   puts energy in.
 //! - Planes ⟂ the axis (top face, bottom, peg tip face) are flat against a near-coaxial circle, so
 //!   the deepest point's location is ill-conditioned (it jumps around the circle).
 //!   δ(ψ) = δ₀ + A cos ψ + B sin ψ is exact there; it is integrated in closed form over the arc
@@ -765,99 +765,109 @@ impl ContactGeometry {
             }
         }
         out.len = 0;
-        let nh = self.hole.prims.len();
-        // peg probes against the hole
-        for (pi, probe) in self.peg.probes.iter().enumerate() {
-            let ci = Circle::new(probe, peg_in_hole);
-            if out_of_reach(probe, &ci, &self.hole) {
-                continue;
-            }
-            let mut cand = [None; MAX_CAND];
-            let n = probe_candidates(
-                probe,
-                &ci,
-                &self.hole,
-                |qi| warm[(pi * nh + qi) % MAX_CONTACTS],
-                &of_hole[..nh_pts],
-                &mut cand,
-            );
-            for c in &cand[..n] {
-                if let Some((raw, qa)) = *c {
-                    let prim = &self.hole.prims[qa];
-                    let dir_probe = hole_in_peg.rotation * (-raw.normal);
-                    let centre_probe = hole_in_peg * Point3::from(raw.point);
-                    if !sector_ok(probe, &dir_probe, &centre_probe.coords) {
-                        continue;
-                    }
-                    push(
-                        out,
-                        GeomContact {
-                            slot: (pi * nh + qa) as u8,
-                            peg_probe: true,
-                            probe: pi as u8,
-                            surface: prim.surface,
-                            chamfer_probe: probe.chamfer,
-                            depth: raw.depth,
-                            point: raw.point,
-                            normal: raw.normal,
-                            elastic: raw.elastic,
-                            energy: raw.energy,
-                            damp_weight: raw.damp_weight,
-                            distributed: raw.distributed,
-                            psi: raw.psi,
-                        },
-                    );
-                }
-            }
-        }
-        let base = self.peg.probes.len() * nh;
-        let np = self.peg.prims.len();
-        // hole probes against the peg (computed in the peg frame)
-        for (hi, probe) in self.hole.probes.iter().enumerate() {
-            let ci = Circle::new(probe, &hole_in_peg);
-            if out_of_reach(probe, &ci, &self.peg) {
-                continue;
-            }
-            let mut cand = [None; MAX_CAND];
-            let n = probe_candidates(
-                probe,
-                &ci,
-                &self.peg,
-                |qi| warm[(base + hi * np + qi) % MAX_CONTACTS],
-                &of_peg[..np_pts],
-                &mut cand,
-            );
-            for c in &cand[..n] {
-                if let Some((raw, qa)) = *c {
-                    let prim = &self.peg.prims[qa];
-                    let dir_probe = peg_in_hole.rotation * (-raw.normal);
-                    let point = (peg_in_hole * Point3::from(raw.point)).coords;
-                    if !sector_ok(probe, &dir_probe, &point) {
-                        continue;
-                    }
-                    push(
-                        out,
-                        GeomContact {
-                            slot: (base + hi * np + qa) as u8,
-                            peg_probe: false,
-                            probe: hi as u8,
-                            surface: prim.surface,
-                            chamfer_probe: probe.chamfer,
-                            depth: raw.depth,
-                            point,
-                            // the peg's outward normal points at the hole: the force on the peg is opposite
-                            normal: peg_in_hole.rotation * (-raw.normal),
-                            elastic: raw.elastic,
-                            energy: raw.energy,
-                            damp_weight: raw.damp_weight,
-                            distributed: raw.distributed,
-                            psi: raw.psi,
-                        },
-                    );
-                }
-            }
-        }
+        let (peg, hole) = (&self.peg, &self.hole);
+        // peg probes against the hole (computed in the hole frame), then hole probes against
+        // the peg (computed in the peg frame); slots count on from the peg's
+        probe_side(
+            ProbeSide {
+                peg_probe: true,
+                probes: peg,
+                other: hole,
+                probe_to_other: peg_in_hole,
+                other_to_probe: &hole_in_peg,
+                slot_base: 0,
+                cross: &of_hole[..nh_pts],
+            },
+            &warm,
+            out,
+        );
+        probe_side(
+            ProbeSide {
+                peg_probe: false,
+                probes: hole,
+                other: peg,
+                probe_to_other: &hole_in_peg,
+                other_to_probe: peg_in_hole,
+                slot_base: peg.probes.len() * hole.prims.len(),
+                cross: &of_peg[..np_pts],
+            },
+            &warm,
+            out,
+        );
         dedup(out);
+    }
+}
+
+/// One part's probe circles against the other part, and where their contacts go.
+struct ProbeSide<'a> {
+    /// the probes are the peg's (else the hole's)
+    peg_probe: bool,
+    /// the part whose probes are tested
+    probes: &'a Profile,
+    /// the part they are tested against
+    other: &'a Profile,
+    /// probe part's frame → other part's frame
+    probe_to_other: &'a Isometry3<f64>,
+    /// other part's frame → probe part's frame
+    other_to_probe: &'a Isometry3<f64>,
+    /// first slot of this side's probe × primitive pairs
+    slot_base: usize,
+    /// the last evaluation's contact points of the other part's probes (this side's frame of
+    /// computation, the other part's)
+    cross: &'a [Vector3<f64>],
+}
+
+/// Every contact of one side's probes ([`ProbeSide`]), pushed to `out` in the hole frame with
+/// the normal of the force on the peg. The search runs in the other part's frame: for the peg's
+/// probes that is the hole frame already; the hole's probes' contacts are turned back into it,
+/// and their normal (the peg's outward one, towards the hole) is reversed.
+fn probe_side(side: ProbeSide<'_>, warm: &[Option<f64>; MAX_CONTACTS], out: &mut ContactSet) {
+    let n_other = side.other.prims.len();
+    for (pi, probe) in side.probes.probes.iter().enumerate() {
+        let ci = Circle::new(probe, side.probe_to_other);
+        if out_of_reach(probe, &ci, side.other) {
+            continue;
+        }
+        let first_slot = side.slot_base + pi * n_other;
+        let mut cand = [None; MAX_CAND];
+        let n = probe_candidates(
+            probe,
+            &ci,
+            side.other,
+            |qi| warm[(first_slot + qi) % MAX_CONTACTS],
+            side.cross,
+            &mut cand,
+        );
+        for (raw, qa) in cand[..n].iter().flatten() {
+            let dir_probe = side.other_to_probe.rotation * (-raw.normal);
+            let point_probe = (side.other_to_probe * Point3::from(raw.point)).coords;
+            if !sector_ok(probe, &dir_probe, &point_probe) {
+                continue;
+            }
+            let (point, normal) = if side.peg_probe {
+                (raw.point, raw.normal)
+            } else {
+                (point_probe, dir_probe)
+            };
+            push(
+                out,
+                GeomContact {
+                    slot: (first_slot + qa) as u8,
+                    peg_probe: side.peg_probe,
+                    probe: pi as u8,
+                    surface: side.other.prims[*qa].surface,
+                    chamfer_probe: probe.chamfer,
+                    depth: raw.depth,
+                    point,
+                    normal,
+                    elastic: raw.elastic,
+                    energy: raw.energy,
+                    damp_weight: raw.damp_weight,
+                    distributed: raw.distributed,
+                    psi: raw.psi,
+                },
+            );
+        }
     }
 }
 
