@@ -5,18 +5,17 @@
 #   - bit identity: every tick's output on the M4F (the three duties bit for bit, the enable,
 #     every transmitted frame byte for byte) equals the host run's for the same input;
 #   - the stack: the deepest use below the `tick` call, measured by painting the free stack, is
-#     within STACK_BUDGET (default 8 KiB, half the 16 KiB reservation firmware-image/memory.x
+#     within STACK_BUDGET (default 8 KiB, half the 16 KiB reservation boards/firmware-image/memory.x
 #     enforces at link time), and the whole image's high-water mark within the reservation.
 # It also reports instructions per tick (QEMU's -icount shift=0: exact instruction counts, to
 # SysTick's 40-instruction resolution; QEMU models no pipeline or wait states, so not cycles).
-# Steps: qemu-system-arm (apt) and the rustup target if missing; the traces
-# (host-plant/examples/agent_trace.rs, under target/firmware-qemu/); the image (firmware-qemu/);
-# the run under `timeout`. Exits non-zero on any output difference, an incomplete replay, a
-# fault, or a stack over budget.
+# Steps: qemu-system-arm (apt) and the rustup target if missing; the traces (`cell trace`, under
+# target/firmware-qemu/); the image (boards/firmware-qemu/); the run under `timeout`. Exits
+# non-zero on any output difference, an incomplete replay, a fault, or a stack over budget.
 #
 #   bash scripts/firmware-qemu.sh
 #
-# Environment: FWQEMU_HOST_TARGET_DIR (cargo target dir of the trace generator; default the
+# Environment: FWQEMU_HOST_TARGET_DIR (cargo target dir of the `cell` command; default the
 # workspace's), FWQEMU_IMAGE_TARGET_DIR (default target/firmware-qemu-image), STACK_BUDGET
 # (bytes, default 8192), FWQEMU_TIMEOUT (seconds, default 300).
 set -euo pipefail
@@ -46,15 +45,16 @@ if command -v rustup >/dev/null && ! rustup target list --installed | grep -qx "
     rustup target add "$target" >&2
 fi
 
-# 2. The traces of the reference run (and the trace format's tests).
+# 2. The traces of the reference run (cell trace fails unless the run is inserted), and the
+#    trace format's tests (also in the plain cargo test --workspace).
 log "recording the reference run's agent traces"
 (cd "$root" && CARGO_TARGET_DIR="$host_target_dir" \
-    cargo run -q --release -p host-plant --example agent_trace -- --out "$traces")
+    cargo run -q --release -p pkm-cell -- trace --out "$traces")
 log "trace format tests"
 (cd "$root" && CARGO_TARGET_DIR="$host_target_dir" \
-    cargo test -q --release -p host-plant --example agent_trace >&2)
+    cargo test -q --release -p agent-trace >&2)
 
-# 3. The image (release, fat LTO, one codegen unit: firmware-qemu/Cargo.toml).
+# 3. The image (release, fat LTO, one codegen unit: boards/firmware-qemu/Cargo.toml).
 log "building the image"
 (cd "$root/boards/firmware-qemu" && CARGO_TARGET_DIR="$image_target_dir" FWQEMU_TRACE_DIR="$traces" \
     cargo build -q --release --target "$target")
@@ -81,7 +81,7 @@ result="$(grep '^RESULT ' "$out" | tail -n1 || true)"
 field() { echo "$result" | tr ' ' '\n' | sed -n "s/^$1=//p"; }
 
 # The traces' own tick counts (header bytes 79..83, the last field of the 83-byte header:
-# firmware-qemu/src/trace.rs; agent_trace's test the_header_has_its_documented_length).
+# boards/agent-trace/src/lib.rs; its test the_header_has_its_documented_length).
 trace_ticks() { od -An -t u4 -j 79 -N 4 "$1" | tr -d ' '; }
 want_rcc="$(trace_ticks "$traces/rcc.trace")"
 want_cpu="$(trace_ticks "$traces/cpu.trace")"

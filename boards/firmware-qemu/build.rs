@@ -26,8 +26,8 @@ fn main() {
             // an empty trace is a `Truncated` error, never a pass.
             println!(
                 "cargo:warning={}: {e}: building with an empty trace; generate the traces \
-                 first (scripts/firmware-qemu.sh does: cargo run --release -p host-plant \
-                 --example agent_trace -- --out {})",
+                 first (scripts/firmware-qemu.sh does: cargo run --release -p pkm-cell \
+                 -- trace --out {})",
                 path.display(),
                 dir.display()
             );

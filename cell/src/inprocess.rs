@@ -2,7 +2,9 @@
 //! clock anywhere: a run is a pure function of the scenario and the seed.
 
 use crate::error::CellError;
-use crate::lockstep::AgentSide;
+use crate::lockstep::{self, AgentSide, Event, RunOptions, RunResult};
+use crate::scenario::Scenario;
+use crate::scenario_bridge as bridge;
 use agent_core::io::Agent;
 use firmware_cpu::{CpuAgent, CpuConfig};
 use firmware_rcc::{RccAgent, RccConfig};
@@ -81,22 +83,21 @@ impl<R: Agent, C: Agent> AgentSide for InProcessAgents<R, C> {
 
 /// Runs a scenario in this process over the in-process bus (with `faults` on the bus).
 pub fn run(
-    sc: &crate::scenario::Scenario,
-    opts: &crate::lockstep::RunOptions,
+    sc: &Scenario,
+    opts: &RunOptions,
     faults: FaultInjection,
-    on_event: &mut dyn FnMut(crate::lockstep::Event),
-) -> Result<crate::lockstep::RunResult, CellError> {
-    use crate::scenario_bridge as b;
-    let params = b::scenario_params(sc)?;
-    let (rcc, cpu) = b::agent_configs(sc, &params);
-    let mut plant = b::plant(sc)?;
+    on_event: &mut dyn FnMut(Event),
+) -> Result<RunResult, CellError> {
+    let params = bridge::scenario_params(sc)?;
+    let (rcc, cpu) = bridge::agent_configs(sc, &params);
+    let mut plant = bridge::plant(sc)?;
     let (mut agents, mut port) = InProcessAgents::new(rcc, cpu, sc.run.period_us, faults);
-    crate::lockstep::run(
+    lockstep::run(
         &mut plant,
         &mut port,
         &mut agents,
         params,
-        b::max_ticks(sc)?,
+        bridge::max_ticks(sc)?,
         opts,
         on_event,
     )

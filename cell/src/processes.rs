@@ -8,7 +8,9 @@
 //! behind even if the parent is killed.
 
 use crate::error::CellError;
-use crate::lockstep::AgentSide;
+use crate::lockstep::{self, AgentSide, Event, RunOptions, RunResult};
+use crate::scenario::Scenario;
+use crate::scenario_bridge as bridge;
 use crate::verdict::node_name;
 use agent_core::io::Agent;
 use hal_sim::host::ANNOUNCE_TICK;
@@ -268,14 +270,9 @@ pub fn serve_on<A: Agent, C: BusPort>(
 
 /// The agent process's main: opens `iface`, builds the agent for `sc` and serves it until the
 /// plant goes quiet.
-pub fn agent_main(
-    node: Node,
-    iface: &str,
-    sc: &crate::scenario::Scenario,
-) -> Result<(), CellError> {
-    use crate::scenario_bridge as b;
-    let params = b::scenario_params(sc)?;
-    let (rcc, cpu) = b::agent_configs(sc, &params);
+pub fn agent_main(node: Node, iface: &str, sc: &Scenario) -> Result<(), CellError> {
+    let params = bridge::scenario_params(sc)?;
+    let (rcc, cpu) = bridge::agent_configs(sc, &params);
     let port = SocketCanPort::open(iface)?;
     let period = sc.run.period_us;
     match node {
@@ -297,24 +294,23 @@ pub fn agent_main(
 /// Runs the plant (and supervisor) of a scenario on `iface` against agents on the same bus:
 /// spawned by `agents` (which reaps them when dropped) after waiting for their presence.
 pub fn run_plant<A: AgentSide>(
-    sc: &crate::scenario::Scenario,
+    sc: &Scenario,
     iface: &str,
     agents: &mut A,
     wait_ready: &mut dyn FnMut(&mut A, &mut SocketCanPort) -> Result<(), CellError>,
-    opts: &crate::lockstep::RunOptions,
-    on_event: &mut dyn FnMut(crate::lockstep::Event),
-) -> Result<crate::lockstep::RunResult, CellError> {
-    use crate::scenario_bridge as b;
-    let params = b::scenario_params(sc)?;
-    let mut plant = b::plant(sc)?;
+    opts: &RunOptions,
+    on_event: &mut dyn FnMut(Event),
+) -> Result<RunResult, CellError> {
+    let params = bridge::scenario_params(sc)?;
+    let mut plant = bridge::plant(sc)?;
     let mut port = SocketCanPort::open(iface)?;
     wait_ready(agents, &mut port)?;
-    crate::lockstep::run(
+    lockstep::run(
         &mut plant,
         &mut port,
         agents,
         params,
-        b::max_ticks(sc)?,
+        bridge::max_ticks(sc)?,
         opts,
         on_event,
     )
