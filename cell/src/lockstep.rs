@@ -1,0 +1,829 @@
+//! The lockstep tick loop. The plant is the clock: at tick k it publishes its sensor frames (and
+//! the supervisor's commands), the agents run tick k, the plant waits for both actuator commands
+//! of tick k (in-process they are already there; over a real bus with a wall-clock deadline),
+//! then integrates one tick. A command that misses the deadline is counted and the last one kept,
+//! as a real drive would; after `watchdog_ticks` misses in a row the drive's own command
+//! watchdog disables it and the plant reports the agent silent.
+
+use crate::error::CellError;
+use crate::plant_model::{PlantModel, PlantSample};
+use crate::recorder::{BusLoad, Recorder};
+use crate::supervisor::CellSupervisor;
+use crate::timeline::{CellPhase, Timeline};
+use crate::verdict::Verdict;
+use agent_core::tx::TxCounters;
+use hal_sim::{BusPort, TickTally};
+use host_plant::DriveCommands;
+use protocol::{
+    AgentState, FaultReason, Frame, Message, MessageId, Node, ScenarioParams, SensorReadings,
+};
+use std::time::{Duration, Instant};
+
+/// Where the agents run, as the loop sees it.
+pub trait AgentSide {
+    /// Runs the agents' tick `tick` after the plant queued its frames (in-process: deliver, tick
+    /// both, deliver). Over a real bus the agents run on their own and this does nothing.
+    fn run_agents(&mut self, tick: u32) -> Result<(), CellError>;
+    /// Silences an agent (fault injection). Returns false if this side cannot.
+    fn silence(&mut self, node: Node) -> bool;
+    /// An agent known to be gone (its process exited), and how.
+    fn exited(&mut self) -> Option<(Node, String)>;
+    /// Wall-clock deadline for one tick's commands; `None` when they are in once `run_agents`
+    /// returns (in-process: no wall clock at all).
+    fn deadline(&self) -> Option<Duration>;
+}
+
+/// When to silence an agent (fault injection).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SilenceTrigger {
+    AtTick(u32),
+    /// Once the insertion depth reaches this \[m\] (mid-insertion).
+    AtDepth(f64),
+}
+
+/// Options of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunOptions {
+    /// Overrides the scenario's tick budget.
+    pub max_ticks: Option<u32>,
+    /// Ticks to keep running after the outcome is known (records the stop).
+    pub linger_ticks: u32,
+    pub silence: Option<(Node, SilenceTrigger)>,
+    /// Pace ticks to the wall clock (for real hardware in the loop).
+    pub paced: bool,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        Self {
+            max_ticks: None,
+            linger_ticks: 60,
+            silence: None,
+            paced: false,
+        }
+    }
+}
+
+/// Progress events.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Event {
+    /// A phase entered for the first time.
+    Phase { tick: u32, phase: CellPhase },
+    /// Every 50 ticks.
+    Tick { tick: u32, max_ticks: u32 },
+    /// The plant stopped hearing an agent.
+    Silent { tick: u32, node: Node },
+}
+
+/// What a run produced.
+#[derive(Debug)]
+pub struct RunResult {
+    pub verdict: Verdict,
+    pub recorder: Recorder,
+    pub timeline: Timeline,
+    pub period_us: u32,
+    pub ticks_run: u32,
+    pub start_tick: Option<u32>,
+    pub inserted_tick: Option<u32>,
+    /// Actuator commands that missed their tick (rcc, cpu).
+    pub missed: [u64; 2],
+    /// Actuator commands that arrived after their tick (rcc, cpu).
+    pub late: [u64; 2],
+    /// The agent the plant reported silent, and when.
+    pub silent: Option<(Node, u32)>,
+    /// When the fault injection silenced an agent.
+    pub silenced_at: Option<u32>,
+    pub exited: Option<(Node, String)>,
+    pub peak_force_n: f64,
+    pub digest: u64,
+    pub bus: BusLoad,
+}
+
+impl RunResult {
+    /// Time from `Start` to both agents reporting the insertion complete \[s\].
+    pub fn insertion_time_s(&self) -> Option<f64> {
+        let (s, i) = (self.start_tick?, self.inserted_tick?);
+        // µs → s by division: an exact integer over 1e6 rounds to the nearest decimal (1.949, not
+        // 1.9489999999999998)
+        Some(f64::from(i.saturating_sub(s)) * f64::from(self.period_us) / 1e6)
+    }
+
+    /// The plant's state at the end.
+    pub fn final_sample(&self) -> Option<&PlantSample> {
+        self.recorder.ticks.last().map(|t| &t.plant)
+    }
+}
+
+fn idx(node: Node) -> usize {
+    match node {
+        Node::Cpu => 1,
+        _ => 0,
+    }
+}
+
+const NODES: [Node; 2] = [Node::Rcc, Node::Cpu];
+
+/// After a first wait of `deadline` for an agent that then missed, later waits for it are this
+/// short (it is already late; do not stall the cell on it).
+const MISSING_WAIT: Duration = Duration::from_millis(2);
+
+/// Runs the cell until a verdict (plus `linger_ticks`) or the tick budget.
+pub fn run<P: PlantModel, B: BusPort, A: AgentSide>(
+    plant: &mut P,
+    port: &mut B,
+    agents: &mut A,
+    params: ScenarioParams,
+    max_ticks: u32,
+    opts: &RunOptions,
+    on_event: &mut dyn FnMut(Event),
+) -> Result<RunResult, CellError> {
+    let max_ticks = opts.max_ticks.unwrap_or(max_ticks);
+    let mut run = Lockstep::new(plant, port, agents, params, max_ticks, opts, on_event);
+    for k in 0..max_ticks {
+        run.ticks_run = k + 1;
+        run.publish(k)?;
+        run.inject_silence(k);
+        // Step 2: the agents run tick k.
+        run.agents.run_agents(k)?;
+        let arrived = run.collect(k)?;
+        run.account_misses(k, arrived);
+        if !run.integrate(k, arrived) || run.decided(k) {
+            break;
+        }
+        run.pace(k);
+    }
+    Ok(run.finish())
+}
+
+/// What decides the verdict, as the run goes.
+#[derive(Debug, Default)]
+struct Outcome {
+    /// The plant's state stopped being finite.
+    non_finite: bool,
+    /// The agent the plant stopped hearing, and when.
+    silent: Option<(Node, u32)>,
+    /// An agent process that exited, and how.
+    exited: Option<(Node, String)>,
+    /// The first agent to report a fault, and why.
+    first_fault: Option<(Node, FaultReason)>,
+    /// Both agents report the insertion complete.
+    inserted_tick: Option<u32>,
+    /// The tick the outcome was known.
+    at: Option<u32>,
+}
+
+impl Outcome {
+    /// The verdict, most severe cause first; `stuck`: the agent the supervisor gave up on.
+    fn verdict(&self, stuck: Option<Node>) -> Verdict {
+        if self.non_finite {
+            Verdict::Fault {
+                node: Node::Plant,
+                reason: FaultReason::NonFinite,
+            }
+        } else if let Some((node, _)) = self.silent {
+            Verdict::AgentSilent { node }
+        } else if let Some((node, _)) = &self.exited {
+            Verdict::AgentSilent { node: *node }
+        } else if let Some((node, reason)) = self.first_fault {
+            if reason == FaultReason::HoleNotFound {
+                Verdict::HoleNotFound
+            } else {
+                Verdict::Fault { node, reason }
+            }
+        } else if self.inserted_tick.is_some() {
+            Verdict::Inserted
+        } else if let Some(node) = stuck {
+            Verdict::Fault {
+                node,
+                reason: FaultReason::Timeout,
+            }
+        } else {
+            Verdict::Timeout
+        }
+    }
+}
+
+/// One run of the loop: the plant, the bus and the agents, and what the run has seen so far.
+/// Each tick k: [`publish`](Self::publish) → the agents run → [`collect`](Self::collect) →
+/// [`account_misses`](Self::account_misses) → [`integrate`](Self::integrate) →
+/// [`decided`](Self::decided).
+struct Lockstep<'r, P, B, A> {
+    plant: &'r mut P,
+    port: &'r mut B,
+    agents: &'r mut A,
+    opts: &'r RunOptions,
+    on_event: &'r mut dyn FnMut(Event),
+    period_us: u32,
+    max_ticks: u32,
+    /// Misses in a row after which a drive's command watchdog de-energises it.
+    watchdog: u32,
+    sup: CellSupervisor,
+    rec: Recorder,
+    timeline: Timeline,
+    tx: TxCounters,
+    /// The drive commands in force (a missed one keeps the last).
+    cmd: DriveCommands,
+    /// Each agent's frames per tick, to know when a tick's are all in (rcc, cpu).
+    tally: [TickTally; 2],
+    /// Commands that missed their tick, that came after it, and the current run of misses.
+    missed: [u64; 2],
+    late: [u64; 2],
+    run_of_misses: [u32; 2],
+    silenced_at: Option<u32>,
+    outcome: Outcome,
+    peak_force: f64,
+    wall_start: Instant,
+    ticks_run: u32,
+}
+
+impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
+    fn new(
+        plant: &'r mut P,
+        port: &'r mut B,
+        agents: &'r mut A,
+        params: ScenarioParams,
+        max_ticks: u32,
+        opts: &'r RunOptions,
+        on_event: &'r mut dyn FnMut(Event),
+    ) -> Self {
+        Self {
+            period_us: plant.period_us(),
+            plant,
+            port,
+            agents,
+            opts,
+            on_event,
+            max_ticks,
+            watchdog: u32::from(params.watchdog_ticks.max(1)),
+            sup: CellSupervisor::new(params),
+            rec: Recorder::default(),
+            timeline: Timeline::default(),
+            tx: TxCounters::default(),
+            cmd: DriveCommands::default(),
+            tally: [TickTally::default(), TickTally::default()],
+            missed: [0; 2],
+            late: [0; 2],
+            run_of_misses: [0; 2],
+            silenced_at: None,
+            outcome: Outcome::default(),
+            peak_force: 0.0,
+            wall_start: Instant::now(),
+            ticks_run: 0,
+        }
+    }
+
+    /// Step 1: the supervisor's commands, then the sensor frames. An agent process runs tick k as
+    /// soon as its sensor frame of k is in, so that frame goes last: every other plant frame of
+    /// k is then already on its way (one sender's frames stay in order). In process the order is
+    /// immaterial (the board hands frames over by identifier).
+    fn publish(&mut self, k: u32) -> Result<(), CellError> {
+        let s = self.plant.sensors();
+        let mut msgs = self.sup.messages(k, &self.rec.rcc, &self.rec.cpu);
+        msgs.extend([
+            Message::Sensor(
+                Node::Rcc,
+                SensorReadings {
+                    header: self.tx.header(MessageId::SensorRcc, k),
+                    counts: s.rcc_counts,
+                    drive_fault: s.rcc_drive_fault,
+                },
+            ),
+            Message::Sensor(
+                Node::Cpu,
+                SensorReadings {
+                    header: self.tx.header(MessageId::SensorCpu, k),
+                    counts: s.cpu_counts,
+                    drive_fault: s.cpu_drive_fault,
+                },
+            ),
+        ]);
+        for m in &msgs {
+            let f = m
+                .encode()
+                .map_err(|e| CellError::Plant(format!("cannot encode {m:?}: {e:?}")))?;
+            self.port.transmit(&f)?;
+            self.rec.frame(k, f);
+        }
+        Ok(())
+    }
+
+    /// Fault injection: silences the agent of `opts.silence` once its trigger fires.
+    fn inject_silence(&mut self, k: u32) {
+        if self.silenced_at.is_some() {
+            return;
+        }
+        let Some((node, trig)) = self.opts.silence else {
+            return;
+        };
+        let fire = match trig {
+            SilenceTrigger::AtTick(t) => k >= t,
+            SilenceTrigger::AtDepth(d) => {
+                self.rec.ticks.last().is_some_and(|t| t.plant.depth_m >= d)
+            }
+        };
+        if fire && self.agents.silence(node) {
+            self.silenced_at = Some(k);
+        }
+    }
+
+    /// Step 3: both actuator commands of tick k — and, as each closes its agent's tick with the
+    /// number of frames sent before it, those frames too (over a real bus they may arrive after
+    /// it: the supervisor must see the same status frames in the same tick as in process).
+    /// Returns which commands arrived (rcc, cpu).
+    fn collect(&mut self, k: u32) -> Result<[bool; 2], CellError> {
+        let mut got = [false; 2];
+        let started = Instant::now();
+        while let Some(frame) = self.next_frame(k, got, started)? {
+            self.take(k, frame, &mut got);
+        }
+        Ok(got)
+    }
+
+    /// The next frame on the bus, or `None` once there is nothing (more) to wait for: in process
+    /// when the bus is empty; over a real bus when tick k is complete and drained, or the wait
+    /// for what is missing is over (the deadline, or [`MISSING_WAIT`] if every missing command's
+    /// agent already missed the last tick).
+    fn next_frame(
+        &mut self,
+        k: u32,
+        got: [bool; 2],
+        started: Instant,
+    ) -> Result<Option<Frame>, CellError> {
+        let Some(deadline) = self.agents.deadline() else {
+            return Ok(self.port.receive()?);
+        };
+        let both = got == [true, true];
+        if both && self.tally.iter().all(|t| t.complete(k) != Some(false)) {
+            return Ok(self.port.receive()?);
+        }
+        let first_miss = NODES
+            .iter()
+            .any(|n| !got[idx(*n)] && self.run_of_misses[idx(*n)] == 0);
+        let limit = if both || first_miss {
+            deadline
+        } else {
+            MISSING_WAIT
+        };
+        loop {
+            let left = limit.saturating_sub(started.elapsed());
+            if left.is_zero() {
+                return Ok(None);
+            }
+            if let Some(f) = self.port.receive_timeout(left)? {
+                return Ok(Some(f));
+            }
+        }
+    }
+
+    /// Records a frame seen while collecting tick k, counts it for its sender's tick, and takes
+    /// an actuator command of tick k (a second one, or one of another tick, is late).
+    fn take(&mut self, k: u32, frame: Frame, got: &mut [bool; 2]) {
+        let from = hal_sim::host::sender_of(frame.id());
+        let msg = self.rec.frame(k, frame);
+        if let (Some(m), Some(n @ (Node::Rcc | Node::Cpu))) = (&msg, from) {
+            let t = m.header().tick;
+            match m {
+                Message::Actuator(_, a) => self.tally[idx(n)].close(t, a.frames),
+                _ => self.tally[idx(n)].frame(t),
+            }
+        }
+        let Some(Message::Actuator(node, a)) = msg else {
+            return;
+        };
+        let i = idx(node);
+        if a.header.tick != k || got[i] {
+            self.late[i] += 1;
+            return;
+        }
+        got[i] = true;
+        let duty = a.duty.map(f64::from);
+        match node {
+            Node::Cpu => {
+                self.cmd.cpu = duty;
+                self.cmd.cpu_enable = a.enable;
+            }
+            _ => {
+                self.cmd.rcc = duty;
+                self.cmd.rcc_enable = a.enable;
+            }
+        }
+    }
+
+    /// Counts the commands that missed tick k; after `watchdog` misses in a row the drive's own
+    /// command watchdog de-energises it and the plant reports the agent silent. Notes an agent
+    /// process that exited.
+    fn account_misses(&mut self, k: u32, got: [bool; 2]) {
+        for node in NODES {
+            let i = idx(node);
+            if got[i] {
+                self.run_of_misses[i] = 0;
+                continue;
+            }
+            self.missed[i] += 1;
+            self.run_of_misses[i] += 1;
+            if self.run_of_misses[i] >= self.watchdog {
+                match node {
+                    Node::Cpu => self.cmd.cpu_enable = false,
+                    _ => self.cmd.rcc_enable = false,
+                }
+                if self.outcome.silent.is_none() {
+                    self.outcome.silent = Some((node, k));
+                    (self.on_event)(Event::Silent { tick: k, node });
+                }
+            }
+        }
+        if self.outcome.exited.is_none() {
+            self.outcome.exited = self.agents.exited();
+        }
+    }
+
+    /// Step 4: integrates one tick with the commands in force and records it. False if the plant's
+    /// state is no longer finite (the run ends).
+    fn integrate(&mut self, k: u32, got: [bool; 2]) -> bool {
+        self.plant.step(&self.cmd);
+        let sample = self.plant.sample();
+        self.rec.tick(k, sample, self.plant.digest(), self.cmd, got);
+        if !sample.is_finite() {
+            self.outcome.non_finite = true;
+            self.outcome.at.get_or_insert(k);
+            return false;
+        }
+        if sample.contact_force_n() > self.peak_force {
+            self.peak_force = sample.contact_force_n();
+        }
+        let (rcc, cpu) = (&self.rec.rcc, &self.rec.cpu);
+        if let Some(phase) = self.timeline.update(k, rcc, cpu, sample.contact) {
+            (self.on_event)(Event::Phase { tick: k, phase });
+        }
+        if k.is_multiple_of(50) {
+            (self.on_event)(Event::Tick {
+                tick: k,
+                max_ticks: self.max_ticks,
+            });
+        }
+        true
+    }
+
+    /// Step 5: notes the outcome once it is known; true once the run has lingered after it long
+    /// enough (a peer-silence fault lingers at least two watchdog periods, for the plant to
+    /// detect the silence before the verdict is called).
+    fn decided(&mut self, k: u32) -> bool {
+        let o = &mut self.outcome;
+        for (node, v) in [(Node::Rcc, self.rec.rcc), (Node::Cpu, self.rec.cpu)] {
+            if v.state == AgentState::Fault && o.first_fault.is_none() {
+                o.first_fault = Some((node, v.fault));
+            }
+        }
+        if o.inserted_tick.is_none()
+            && self.rec.rcc.state == AgentState::Inserted
+            && self.rec.cpu.state == AgentState::Inserted
+        {
+            o.inserted_tick = Some(k);
+        }
+        if o.at.is_none()
+            && (o.inserted_tick.is_some()
+                || o.first_fault.is_some()
+                || o.silent.is_some()
+                || o.exited.is_some()
+                || self.sup.stuck.is_some())
+        {
+            o.at = Some(k);
+        }
+        let linger = if o
+            .first_fault
+            .is_some_and(|f| f.1 == FaultReason::PeerSilent)
+        {
+            self.opts.linger_ticks.max(2 * self.watchdog)
+        } else {
+            self.opts.linger_ticks
+        };
+        o.at.is_some_and(|t| k >= t + linger)
+    }
+
+    /// With `opts.paced`, sleeps until tick k + 1 is due on the wall clock.
+    fn pace(&self, k: u32) {
+        if !self.opts.paced {
+            return;
+        }
+        let due = Duration::from_micros(u64::from(k + 1) * u64::from(self.period_us));
+        if let Some(wait) = due.checked_sub(self.wall_start.elapsed()) {
+            std::thread::sleep(wait);
+        }
+    }
+
+    /// The verdict and everything recorded.
+    fn finish(self) -> RunResult {
+        let verdict = self.outcome.verdict(self.sup.stuck);
+        let digest = self.rec.digest();
+        let bus = self.rec.bus_load(self.period_us);
+        RunResult {
+            verdict,
+            timeline: self.timeline,
+            period_us: self.period_us,
+            ticks_run: self.ticks_run,
+            start_tick: self.sup.start_tick(),
+            inserted_tick: self.outcome.inserted_tick,
+            missed: self.missed,
+            late: self.late,
+            silent: self.outcome.silent,
+            silenced_at: self.silenced_at,
+            exited: self.outcome.exited,
+            peak_force_n: self.peak_force,
+            digest,
+            bus,
+            recorder: self.rec,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use agent_core::io::{Agent, TickInput, TickOutput};
+    use hal_sim::{AgentHost, FaultInjection, InProcessBus, InProcessPort};
+    use host_plant::{ContactState, PlantSensors};
+    use protocol::{ActivationKind, AgentStatus, Command, Header, Phase};
+
+    /// A toy plant: each actuator integrates its duty into counts (1000 counts per unit duty per
+    /// tick); its digest is the sum of the counts.
+    #[derive(Default)]
+    struct Toy {
+        counts: [i64; 6],
+        tick: u32,
+    }
+
+    impl PlantModel for Toy {
+        fn period_us(&self) -> u32 {
+            1000
+        }
+        fn sensors(&self) -> PlantSensors {
+            let c = |i: usize| self.counts[i] as i32;
+            PlantSensors {
+                rcc_counts: [c(0), c(1), c(2)],
+                cpu_counts: [c(3), c(4), c(5)],
+                ..PlantSensors::default()
+            }
+        }
+        fn step(&mut self, cmd: &DriveCommands) {
+            for i in 0..3 {
+                if cmd.rcc_enable {
+                    self.counts[i] += (cmd.rcc[i] * 1000.0).round() as i64;
+                }
+                if cmd.cpu_enable {
+                    self.counts[3 + i] += (cmd.cpu[i] * 1000.0).round() as i64;
+                }
+            }
+            self.tick += 1;
+        }
+        fn sample(&self) -> PlantSample {
+            PlantSample {
+                time_us: u64::from(self.tick) * 1000,
+                depth_m: self.counts[0] as f64 * 1e-6,
+                contact: if self.counts[0] > 50_000 {
+                    ContactState::OnePoint
+                } else {
+                    ContactState::Free
+                },
+                ..PlantSample::default()
+            }
+        }
+        fn digest(&self) -> u64 {
+            self.counts.iter().sum::<i64>() as u64
+        }
+    }
+
+    /// Idle → Ready on Arm → GrossMotion on Start → FineMotion after 20 ticks → Inserted after
+    /// 100; duty 0.1 while moving; status every tick; faults PeerSilent when the peer's status
+    /// is missing for `watchdog` ticks.
+    struct Echo {
+        node: Node,
+        state: AgentState,
+        fault: FaultReason,
+        since: u32,
+        last_peer: Option<u32>,
+        alive: u8,
+        watchdog: u32,
+    }
+
+    impl Echo {
+        fn new(node: Node) -> Self {
+            Self {
+                node,
+                state: AgentState::Idle,
+                fault: FaultReason::None,
+                since: 0,
+                last_peer: None,
+                alive: 0,
+                watchdog: 20,
+            }
+        }
+    }
+
+    impl Agent for Echo {
+        fn tick(&mut self, input: &TickInput<'_>) -> TickOutput {
+            let k = (input.now_us / 1000) as u32;
+            for f in input.rx {
+                match Message::decode(f) {
+                    Ok(Message::SupervisorCommand(c)) => match (c.command, self.state) {
+                        (Command::Arm, AgentState::Idle) => self.state = AgentState::Ready,
+                        (Command::Start, AgentState::Ready) => {
+                            self.state = AgentState::GrossMotion;
+                            self.since = k;
+                        }
+                        _ => {}
+                    },
+                    Ok(Message::Status(n, _)) if n != self.node => self.last_peer = Some(k),
+                    _ => {}
+                }
+            }
+            if self.state != AgentState::Fault
+                && self.last_peer.is_some_and(|t| k > t + self.watchdog)
+            {
+                self.state = AgentState::Fault;
+                self.fault = FaultReason::PeerSilent;
+            }
+            match self.state {
+                AgentState::GrossMotion if k >= self.since + 20 => {
+                    self.state = AgentState::FineMotion
+                }
+                AgentState::FineMotion if k >= self.since + 100 => {
+                    self.state = AgentState::Inserted
+                }
+                _ => {}
+            }
+            let mut out = TickOutput::disabled();
+            if matches!(self.state, AgentState::GrossMotion | AgentState::FineMotion) {
+                out.duty = [0.1; 3];
+                out.enable = true;
+            }
+            let status = Message::Status(
+                self.node,
+                AgentStatus {
+                    header: Header {
+                        tick: k,
+                        alive: self.alive,
+                    },
+                    state: self.state,
+                    phase: Phase::None,
+                    fault: self.fault,
+                    missed_frames: 0,
+                    stale_frames: 0,
+                    rejected_frames: 0,
+                },
+            );
+            self.alive = self.alive.wrapping_add(1);
+            let _ = out.tx.push(status.encode().unwrap());
+            out
+        }
+        fn state(&self) -> AgentState {
+            self.state
+        }
+        fn phase(&self) -> Phase {
+            Phase::None
+        }
+        fn fault(&self) -> FaultReason {
+            self.fault
+        }
+    }
+
+    struct EchoSide {
+        bus: InProcessBus,
+        hosts: [AgentHost<Echo, InProcessPort>; 2],
+    }
+
+    impl AgentSide for EchoSide {
+        fn run_agents(&mut self, tick: u32) -> Result<(), CellError> {
+            self.bus.deliver();
+            for h in &mut self.hosts {
+                h.tick(tick)?;
+            }
+            self.bus.deliver();
+            Ok(())
+        }
+        fn silence(&mut self, node: Node) -> bool {
+            self.bus
+                .set_silenced(if node == Node::Rcc { "rcc" } else { "cpu" }, true)
+        }
+        fn exited(&mut self) -> Option<(Node, String)> {
+            None
+        }
+        fn deadline(&self) -> Option<Duration> {
+            None
+        }
+    }
+
+    fn params() -> ScenarioParams {
+        ScenarioParams {
+            header: Header::default(),
+            switch_distance_m: 0.01,
+            blend_width_m: 0.004,
+            insertion_force_n: 10.0,
+            insertion_depth_m: 0.02,
+            activation: ActivationKind::Step,
+            watchdog_ticks: 20,
+        }
+    }
+
+    fn run_echo(opts: &RunOptions, faults: FaultInjection) -> RunResult {
+        let bus = InProcessBus::new(faults);
+        let mut port = bus.attach("plant");
+        let hosts = [
+            AgentHost::new(Node::Rcc, Echo::new(Node::Rcc), bus.attach("rcc"), 1000),
+            AgentHost::new(Node::Cpu, Echo::new(Node::Cpu), bus.attach("cpu"), 1000),
+        ];
+        let mut side = EchoSide { bus, hosts };
+        let mut plant = Toy::default();
+        run(
+            &mut plant,
+            &mut port,
+            &mut side,
+            params(),
+            2000,
+            opts,
+            &mut |_| {},
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn lockstep_runs_the_supervisor_sequence_to_a_verdict_with_no_missed_commands() {
+        let r = run_echo(&RunOptions::default(), FaultInjection::NONE);
+        assert_eq!(r.verdict, Verdict::Inserted);
+        assert_eq!(r.missed, [0, 0]);
+        assert_eq!(r.late, [0, 0]);
+        // Arm at 0 → the agents are Ready in their tick 0 (plant frames of tick k reach them at
+        // k) → the plant hears it at 0 and sends Start at 1; Inserted 100 ticks later.
+        assert_eq!(r.start_tick, Some(1));
+        assert_eq!(r.inserted_tick, Some(101));
+        assert_eq!(r.ticks_run, 101 + RunOptions::default().linger_ticks + 1);
+        // Toy plant: duty 0.1 → 100 counts per tick on each of the six actuators, from the tick
+        // the agents start moving (1) to the tick they report inserted (101, exclusive).
+        assert_eq!(r.final_sample().unwrap().depth_m, 100.0 * 100.0 * 1e-6);
+        let phases: Vec<CellPhase> = r.timeline.first_entries().iter().map(|e| e.1).collect();
+        assert_eq!(
+            phases,
+            vec![
+                CellPhase::Setup,
+                CellPhase::GrossMotion,
+                CellPhase::Switch,
+                CellPhase::Approach,
+                CellPhase::Inserted
+            ]
+        );
+    }
+
+    #[test]
+    fn same_run_same_digest_and_a_different_run_a_different_one() {
+        let a = run_echo(&RunOptions::default(), FaultInjection::NONE);
+        let b = run_echo(&RunOptions::default(), FaultInjection::NONE);
+        assert_eq!(a.digest, b.digest);
+        let c = run_echo(
+            &RunOptions {
+                max_ticks: Some(50),
+                ..RunOptions::default()
+            },
+            FaultInjection::NONE,
+        );
+        assert_ne!(a.digest, c.digest);
+    }
+
+    #[test]
+    fn a_silenced_agent_is_reported_and_its_drives_cut_after_the_watchdog() {
+        let opts = RunOptions {
+            silence: Some((Node::Rcc, SilenceTrigger::AtTick(30))),
+            ..RunOptions::default()
+        };
+        let r = run_echo(&opts, FaultInjection::NONE);
+        assert_eq!(r.silenced_at, Some(30));
+        assert_eq!(r.verdict, Verdict::AgentSilent { node: Node::Rcc });
+        // Misses start at tick 30; the 20th in a row is tick 49.
+        assert_eq!(r.silent, Some((Node::Rcc, 49)));
+        let t49 = &r.recorder.ticks[49];
+        assert!(!t49.cmd.rcc_enable, "drive watchdog cut the drives");
+        assert!(
+            r.recorder.ticks[48].cmd.rcc_enable,
+            "last command kept until then"
+        );
+        // The peer noticed: its status says PeerSilent.
+        assert_eq!(r.recorder.cpu.fault, FaultReason::PeerSilent);
+    }
+
+    #[test]
+    fn lost_frames_are_counted_as_missed_commands_and_the_last_command_is_kept() {
+        let r = run_echo(
+            &RunOptions::default(),
+            FaultInjection {
+                seed: 5,
+                loss: 0.05,
+                ..FaultInjection::NONE
+            },
+        );
+        assert!(r.missed[0] + r.missed[1] > 0);
+        for t in &r.recorder.ticks {
+            if !t.arrived[0] && t.tick > 0 {
+                let prev = &r.recorder.ticks[t.tick as usize - 1];
+                assert_eq!(t.cmd.rcc, prev.cmd.rcc);
+            }
+        }
+    }
+}
