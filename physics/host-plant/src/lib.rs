@@ -12,9 +12,11 @@ pub mod energy;
 pub mod params;
 pub mod plant;
 pub mod rcc_dynamics;
+pub mod skeleton;
 pub mod world;
 
 pub use contact::ContactState;
 pub use energy::Energy;
 pub use params::{ParamError, PlantParams};
-pub use plant::{DriveCommands, Observation, Plant, PlantError, PlantSensors};
+pub use plant::{ContactPoint, DriveCommands, Observation, Plant, PlantError, PlantSensors};
+pub use skeleton::{MachineGeometry, Skeleton};

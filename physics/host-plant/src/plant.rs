@@ -34,6 +34,7 @@ use crate::drive::{CurrentStep, DriveAxis, DriveState, Encoder, end_stop, end_st
 use crate::energy::Energy;
 use crate::params::{ContactParams, IntegratorParams, ParamError, PartsParams, PlantParams};
 use crate::rcc_dynamics::{RccLeg, RccModel};
+use crate::skeleton::{MachineGeometry, Skeleton};
 use crate::world::{GRAVITY_W, World};
 use nalgebra::{Isometry3, Matrix3, Point3, UnitQuaternion, Vector3};
 
@@ -125,6 +126,19 @@ pub struct Observation {
     pub energy: Energy,
     /// sub-steps used in the last tick
     pub substeps: u32,
+}
+
+/// One contact after the last tick, in the hole frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactPoint {
+    /// contact point (midway in the overlap)
+    pub point: Vector3<f64>,
+    /// unit normal: direction of the normal force on the peg
+    pub normal: Vector3<f64>,
+    /// force on the peg (normal and friction)
+    pub force: Vector3<f64>,
+    /// the surface of the part whose edge does not probe (what the probe touches)
+    pub surface: contact::Surface,
 }
 
 /// The plant simulator.
@@ -370,6 +384,36 @@ impl Plant {
     /// The 3-CPU dynamic model.
     pub fn cpu_model(&self) -> &CpuModel {
         &self.cpu
+    }
+
+    /// What drawing the cell needs (placement, models, the parts' profiles).
+    pub fn machine_geometry(&self) -> MachineGeometry {
+        MachineGeometry {
+            world: self.world.clone(),
+            rcc: self.rcc.clone(),
+            cpu: self.cpu.clone(),
+            parts: self.geom.clone(),
+        }
+    }
+
+    /// Both machines' frames and joint points in W now.
+    pub fn skeleton(&self) -> Skeleton {
+        Skeleton::new(&self.world, &self.rcc, &self.cpu, &self.p, &self.q)
+    }
+
+    /// The contacts of the last tick, with the force on the peg at each (what
+    /// [`Observation::contact_wrench_task`] sums).
+    pub fn contacts(&self) -> impl Iterator<Item = ContactPoint> + '_ {
+        self.set
+            .as_slice()
+            .iter()
+            .zip(self.forces.per_contact.iter())
+            .map(|(c, f)| ContactPoint {
+                point: c.point,
+                normal: c.normal,
+                force: *f,
+                surface: c.surface,
+            })
     }
 
     /// Validation hook: switch the contact off (free-motion tests).

@@ -56,6 +56,8 @@ impl RccLeg {
 pub struct RccModel {
     /// a − b
     pub e: f64,
+    /// b, the platform triangle's centre-to-side distance (drawing only: the dynamics need e)
+    pub b: f64,
     /// radial unit vectors r_i
     pub r: [Vector3<f64>; 3],
     /// platform + gripper + peg
@@ -83,6 +85,7 @@ impl RccModel {
         });
         RccModel {
             e: c.a_m - c.b_m,
+            b: c.b_m,
             r,
             m_platform: c.platform_mass_kg * mass_scale,
             m_d: m_reflected + c.limb_rod_mass_kg,
