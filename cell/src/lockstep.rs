@@ -13,7 +13,7 @@ use crate::timeline::{CellPhase, Timeline};
 use crate::verdict::Verdict;
 use agent_core::tx::TxCounters;
 use hal_sim::{BusPort, TickTally};
-use host_plant::DriveCommands;
+use host_plant::{DriveCommands, MachineGeometry};
 use protocol::{
     AgentState, FaultReason, Frame, Message, MessageId, Node, ScenarioParams, SensorReadings,
 };
@@ -97,6 +97,8 @@ pub struct RunResult {
     pub peak_force_n: f64,
     pub digest: u64,
     pub bus: BusLoad,
+    /// What drawing the cell needs, with `recorder.scene` (none for a plant without geometry).
+    pub geometry: Option<MachineGeometry>,
 }
 
 impl RunResult {
@@ -443,6 +445,7 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
         self.plant.step(&self.cmd);
         let sample = self.plant.sample();
         self.rec.tick(k, sample, self.plant.digest(), self.cmd, got);
+        self.plant.record_scene(k, &mut self.rec.scene);
         if !sample.is_finite() {
             self.outcome.non_finite = true;
             self.outcome.at.get_or_insert(k);
@@ -531,6 +534,7 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
             peak_force_n: self.peak_force,
             digest,
             bus,
+            geometry: self.plant.machine_geometry(),
             recorder: self.rec,
         }
     }

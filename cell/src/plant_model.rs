@@ -1,7 +1,8 @@
 //! What the lockstep runner needs from the plant, as a small trait, so the runner is tested on
 //! its own (with a toy plant) and the real plant is one adapter (`impl PlantModel for Plant`).
 
-use host_plant::{ContactState, DriveCommands, Plant, PlantSensors};
+use crate::recorder::{ContactRecord, SceneLog};
+use host_plant::{ContactState, DriveCommands, MachineGeometry, Plant, PlantSensors};
 
 /// What the recorder keeps of the plant's state after a tick.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -60,6 +61,14 @@ pub trait PlantModel {
     fn sample(&self) -> PlantSample;
     /// Running checksum of the plant's state bits.
     fn digest(&self) -> u64;
+    /// What drawing the cell needs (the 3-D scene, Fig. 10); `None` for a plant without
+    /// geometry (a test double), whose runs then have neither.
+    fn machine_geometry(&self) -> Option<MachineGeometry> {
+        None
+    }
+    /// Records the machines' configuration and the contacts after tick `tick` (observation
+    /// only).
+    fn record_scene(&self, _tick: u32, _log: &mut SceneLog) {}
 }
 
 impl PlantModel for Plant {
@@ -94,5 +103,19 @@ impl PlantModel for Plant {
 
     fn digest(&self) -> u64 {
         Plant::digest(self)
+    }
+
+    fn machine_geometry(&self) -> Option<MachineGeometry> {
+        Some(Plant::machine_geometry(self))
+    }
+
+    fn record_scene(&self, tick: u32, log: &mut SceneLog) {
+        let (p, _, q, _) = self.state();
+        let c = q.coords;
+        let contacts = self.contacts().map(|c| ContactRecord {
+            point: c.point.into(),
+            force: c.force.into(),
+        });
+        log.push(tick, p.into(), [c.x, c.y, c.z, c.w], contacts);
     }
 }

@@ -1,6 +1,7 @@
 //! Everything a run records: every frame on the bus (by the tick in its header), the plant's
 //! state and the commands per tick, the agents' views and telemetry. From this come the digest,
-//! the bus load, the CSV, the plots and the candump log.
+//! the bus load, the CSV, the plots and the candump log; and, for the 3-D scene and Fig. 10, the
+//! machines' configuration and the contacts per tick ([`SceneLog`]).
 
 use crate::digest::Fnv64;
 use crate::plant_model::PlantSample;
@@ -55,7 +56,67 @@ pub struct Recorder {
     pub cpu_tel: TelemetryView,
     /// Frames that did not decode.
     pub undecodable: u64,
+    /// The machines' configuration and the contacts per tick (empty for a plant without
+    /// geometry).
+    pub scene: SceneLog,
     seq: u64,
+}
+
+/// The machines' configuration after one tick: from it and the run's
+/// [`host_plant::MachineGeometry`] the whole skeleton follows, so a tick costs 64 bytes and the
+/// contacts only while there are any.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SceneTick {
+    pub tick: u32,
+    /// 3-RCC platform position in its (true) base frame \[m\].
+    pub p: [f64; 3],
+    /// 3-CPU orientation in its (true) fixed frame, unit quaternion (i, j, k, w).
+    pub q: [f64; 4],
+    /// This tick's contacts: `SceneLog::contacts[contacts.0..contacts.1]`.
+    pub contacts: (u32, u32),
+}
+
+/// One contact, in the hole frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactRecord {
+    /// Contact point \[m\].
+    pub point: [f64; 3],
+    /// Force on the peg \[N\].
+    pub force: [f64; 3],
+}
+
+/// What the 3-D scene and the Fig. 10 animation need per tick.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SceneLog {
+    pub ticks: Vec<SceneTick>,
+    pub contacts: Vec<ContactRecord>,
+}
+
+impl SceneLog {
+    /// Records the configuration and the contacts after tick `tick`.
+    pub fn push(
+        &mut self,
+        tick: u32,
+        p: [f64; 3],
+        q: [f64; 4],
+        contacts: impl Iterator<Item = ContactRecord>,
+    ) {
+        let start = self.contacts.len() as u32;
+        self.contacts.extend(contacts);
+        self.ticks.push(SceneTick {
+            tick,
+            p,
+            q,
+            contacts: (start, self.contacts.len() as u32),
+        });
+    }
+
+    /// The contacts of a recorded tick.
+    pub fn contacts_of(&self, t: &SceneTick) -> &[ContactRecord] {
+        self.contacts
+            .get(t.contacts.0 as usize..t.contacts.1 as usize)
+            .unwrap_or(&[])
+    }
 }
 
 impl Recorder {

@@ -88,6 +88,13 @@ impl Timeline {
         self.current
     }
 
+    /// The phase the cell was in at (the end of) tick `tick`, as far as the kept transitions
+    /// tell.
+    pub fn phase_at(&self, tick: u32) -> Option<CellPhase> {
+        let n = self.entries.partition_point(|e| e.0 <= tick);
+        n.checked_sub(1).map(|i| self.entries[i].1)
+    }
+
     /// First tick the phase was entered.
     pub fn first_tick(&self, phase: CellPhase) -> Option<u32> {
         self.entries.iter().find(|e| e.1 == phase).map(|e| e.0)
@@ -182,6 +189,9 @@ mod tests {
             ]
         );
         assert_eq!(t.first_tick(P::Switch), Some(2));
+        assert_eq!(t.phase_at(6), Some(P::TwoPoint));
+        assert_eq!(t.phase_at(7), Some(P::OnePoint));
+        assert_eq!(t.phase_at(1000), Some(P::Inserted));
         // The one-point re-entry is a transition but not a first entry.
         assert_eq!(t.entries.len(), 10);
     }

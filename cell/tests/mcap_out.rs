@@ -31,7 +31,7 @@ fn short_run() -> RunResult {
 }
 
 fn mcap_bytes(r: &RunResult) -> Vec<u8> {
-    mcap_out::write(Cursor::new(Vec::new()), r)
+    mcap_out::write(Cursor::new(Vec::new()), r, false)
         .expect("write mcap")
         .into_inner()
 }
@@ -348,7 +348,8 @@ fn same_scenario_gives_a_byte_identical_file() {
 fn write_all_writes_the_mcap_and_lists_it() {
     let (r, bytes) = shared();
     let dir = std::env::temp_dir().join(format!("host-plant-mcap-{}", std::process::id()));
-    let files = outputs::write_all(&dir, r, "can0").expect("outputs");
+    let files = outputs::write_all(&dir, r, "can0", &outputs::OutputOptions { scene: false })
+        .expect("outputs");
     assert!(files.iter().any(|f| f == "trajectory.mcap"), "{files:?}");
     let on_disk = std::fs::read(dir.join("trajectory.mcap")).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
@@ -365,6 +366,6 @@ fn an_unwritable_path_is_an_error_not_a_panic() {
         .join(format!("host-plant-mcap-missing-{}", std::process::id()))
         .join("no-such-dir")
         .join("trajectory.mcap");
-    let err = mcap_out::write_file(&path, r).unwrap_err();
+    let err = mcap_out::write_file(&path, r, false).unwrap_err();
     assert!(matches!(err, mcap_out::McapOutError::Io(_)), "{err}");
 }

@@ -11,10 +11,16 @@
 //! - `/can/<message>` (e.g. `/can/telemetry_rcc`): each frame that decodes, decoded, one channel
 //!   per identifier, at its frame's time: the per-message signals, in SI units.
 //! - `/cell/phase`: the cell's phase transitions (the timeline), at the end of their tick.
+//! - the 3-D scene (unless skipped, and for a plant with geometry): `/tf`, `/scene/parts`,
+//!   `/scene/machines`, `/scene/contacts` in Foxglove's own schemas ([`super::scene3d`]), at the
+//!   end of their tick as `/plant/state` (the parts at t = 0).
 //!
+
 //! Times are simulated (tick × period), never the wall clock, and the writer runs single-threaded
 //! with fixed options, so the same scenario gives a byte-identical file.
 
+use super::foxglove::{FRAME_TRANSFORMS_SCHEMA, SCENE_UPDATE_SCHEMA};
+use super::scene3d::{self, SCENE_PERIOD_TICKS, Scene};
 use crate::lockstep::RunResult;
 use crate::recorder::{LoggedFrame, TickRecord};
 use crate::timeline::{CellPhase, Timeline};
@@ -69,9 +75,15 @@ fn snake(camel: &str) -> String {
     s
 }
 
-/// Writes the run to `w` (an MCAP file) and returns `w`.
-pub fn write<W: Write + Seek>(w: W, r: &RunResult) -> Result<W, McapOutError> {
+/// Writes the run to `w` (an MCAP file) and returns `w`; with its 3-D scene if `scene` (and the
+/// run has one).
+pub fn write<W: Write + Seek>(w: W, r: &RunResult, scene: bool) -> Result<W, McapOutError> {
     let frames = r.recorder.canonical_frames();
+    let scene = r.geometry.as_ref().filter(|_| scene).map(|geometry| Scene {
+        geometry,
+        log: &r.recorder.scene,
+        timeline: &r.timeline,
+    });
     write_parts(
         w,
         &r.recorder.ticks,
@@ -79,13 +91,14 @@ pub fn write<W: Write + Seek>(w: W, r: &RunResult) -> Result<W, McapOutError> {
         &r.timeline,
         r.period_us,
         &run_metadata(r),
+        scene.as_ref(),
     )
 }
 
 /// Writes the run to the file `path` (created or truncated).
-pub fn write_file(path: &Path, r: &RunResult) -> Result<(), McapOutError> {
+pub fn write_file(path: &Path, r: &RunResult, scene: bool) -> Result<(), McapOutError> {
     let file = std::fs::File::create(path)?;
-    let buffered = write(std::io::BufWriter::new(file), r)?;
+    let buffered = write(std::io::BufWriter::new(file), r, scene)?;
     buffered.into_inner().map_err(|e| e.into_error())?;
     Ok(())
 }
@@ -114,6 +127,38 @@ enum Item {
     Phase(usize),
     /// Index into the frames (and their times).
     Frame(usize),
+    /// The 3-D scene's rigid parts.
+    Parts,
+    /// Index into the scene log: the transforms.
+    Tf(usize),
+    /// Index into the scene log: machines and contacts.
+    Scene(usize),
+}
+
+/// The 3-D scene's channels.
+struct SceneChannels {
+    tf: u16,
+    parts: u16,
+    machines: u16,
+    contacts: u16,
+}
+
+fn add_scene_channels<W: Write + Seek>(
+    out: &mut mcap::Writer<W>,
+) -> Result<SceneChannels, McapOutError> {
+    let tf = out.add_schema(
+        "foxglove.FrameTransforms",
+        "jsonschema",
+        FRAME_TRANSFORMS_SCHEMA,
+    )?;
+    let scene = out.add_schema("foxglove.SceneUpdate", "jsonschema", SCENE_UPDATE_SCHEMA)?;
+    let none = BTreeMap::new();
+    Ok(SceneChannels {
+        tf: out.add_channel(tf, scene3d::TF_TOPIC, "json", &none)?,
+        parts: out.add_channel(scene, scene3d::PARTS_TOPIC, "json", &none)?,
+        machines: out.add_channel(scene, scene3d::MACHINES_TOPIC, "json", &none)?,
+        contacts: out.add_channel(scene, scene3d::CONTACTS_TOPIC, "json", &none)?,
+    })
 }
 
 /// Writes tick records, frames (in canonical order) and the timeline. Public so the format can be
@@ -125,6 +170,7 @@ pub fn write_parts<W: Write + Seek>(
     timeline: &Timeline,
     period_us: u32,
     metadata: &BTreeMap<String, String>,
+    scene: Option<&Scene>,
 ) -> Result<W, McapOutError> {
     let period_ns = u64::from(period_us) * 1000;
     // zstd single-threaded: the output must not depend on the machine's core count.
@@ -171,6 +217,10 @@ pub fn write_parts<W: Write + Seek>(
         let ch = out.add_channel(sid, &message_topic(id), "json", &meta)?;
         msg_ch.insert(id.raw(), ch);
     }
+    let scene_out = match scene {
+        Some(sc) => Some((sc, add_scene_channels(&mut out)?)),
+        None => None,
+    };
     out.write_metadata(&Metadata {
         name: "cell.run".to_owned(),
         metadata: metadata.clone(),
@@ -201,6 +251,15 @@ pub fn write_parts<W: Write + Seek>(
             .enumerate()
             .map(|(i, t)| (*t, 2, Item::Frame(i))),
     );
+    if let Some((sc, _)) = &scene_out {
+        order.push((0, 0, Item::Parts));
+        for (i, t) in sc.log.ticks.iter().enumerate() {
+            order.push((end_of(t.tick), 0, Item::Tf(i)));
+            if t.tick.is_multiple_of(SCENE_PERIOD_TICKS) {
+                order.push((end_of(t.tick), 0, Item::Scene(i)));
+            }
+        }
+    }
     order.sort_by_key(|o| (o.0, o.1));
 
     let mut seq: BTreeMap<u16, u32> = BTreeMap::new();
@@ -253,8 +312,31 @@ pub fn write_parts<W: Write + Seek>(
                     put(&mut out, ch, time, &buf)?;
                 }
             }
+            Item::Parts => {
+                if let Some((sc, ch)) = &scene_out {
+                    serde_json::to_writer(&mut buf, &sc.parts())?;
+                    put(&mut out, ch.parts, time, &buf)?;
+                }
+            }
+            Item::Tf(i) => {
+                if let Some((sc, ch)) = &scene_out {
+                    serde_json::to_writer(&mut buf, &sc.transforms(&sc.log.ticks[i], time))?;
+                    put(&mut out, ch.tf, time, &buf)?;
+                }
+            }
+            Item::Scene(i) => {
+                if let Some((sc, ch)) = &scene_out {
+                    let t = &sc.log.ticks[i];
+                    serde_json::to_writer(&mut buf, &sc.machines(t, time))?;
+                    put(&mut out, ch.machines, time, &buf)?;
+                    buf.clear();
+                    serde_json::to_writer(&mut buf, &sc.contacts(t, time))?;
+                    put(&mut out, ch.contacts, time, &buf)?;
+                }
+            }
         }
     }
+
     out.finish()?;
     Ok(out.into_inner())
 }
@@ -870,6 +952,7 @@ mod tests {
             &Timeline::default(),
             1000,
             &BTreeMap::new(),
+            None,
         )
         .unwrap()
         .into_inner();

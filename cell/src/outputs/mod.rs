@@ -4,8 +4,12 @@
 pub mod candump;
 pub mod csv;
 pub mod fonts;
+pub mod foxglove;
 pub mod mcap_out;
+pub mod palette;
+pub mod parts;
 pub mod plots;
+pub mod scene3d;
 
 use crate::lockstep::RunResult;
 use crate::verdict::node_name;
@@ -100,9 +104,28 @@ pub fn summary_json(r: &RunResult) -> serde_json::Value {
     })
 }
 
+/// What [`write_all`] writes besides the always-written files.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct OutputOptions {
+    /// Fig. 10: the animation and its stills, and the MCAP file's 3-D scene (the slow part of
+    /// the outputs; a sweep skips it).
+    pub scene: bool,
+}
+
+impl Default for OutputOptions {
+    fn default() -> Self {
+        OutputOptions { scene: true }
+    }
+}
+
 /// Writes everything into `dir` (created if needed). Returns the file names written; a figure
 /// that cannot be drawn (e.g. no fonts on the machine) is reported, not fatal.
-pub fn write_all(dir: &Path, r: &RunResult, iface: &str) -> Result<Vec<String>, String> {
+pub fn write_all(
+    dir: &Path,
+    r: &RunResult,
+    iface: &str,
+    opts: &OutputOptions,
+) -> Result<Vec<String>, String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let mut written = Vec::new();
     let put = |name: &str, text: &str| {
@@ -119,7 +142,7 @@ pub fn write_all(dir: &Path, r: &RunResult, iface: &str) -> Result<Vec<String>, 
     )?;
     written.push("bus.log".to_owned());
     let name = "trajectory.mcap";
-    mcap_out::write_file(&dir.join(name), r).map_err(|e| format!("{name}: {e}"))?;
+    mcap_out::write_file(&dir.join(name), r, opts.scene).map_err(|e| format!("{name}: {e}"))?;
     written.push(name.to_owned());
     let json = serde_json::to_string_pretty(&summary_json(r)).map_err(|e| e.to_string())?;
     put("summary.json", &json)?;

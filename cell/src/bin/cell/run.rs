@@ -34,6 +34,8 @@ pub struct RunArgs {
     pub can: Option<String>,
     #[command(flatten)]
     pub ticks: TickArgs,
+    #[command(flatten)]
+    pub outputs: OutputArgs,
     /// Random frame loss on the in-process bus (0..1), seeded from the scenario.
     #[arg(long, default_value_t = 0.0)]
     pub loss: f64,
@@ -41,6 +43,23 @@ pub struct RunArgs {
     /// for your own.
     #[arg(long)]
     pub print_scenario: bool,
+}
+
+/// Which outputs to write (`cell run` and `cell plant`).
+#[derive(Args)]
+pub struct OutputArgs {
+    /// Skip Fig. 10 (the animation and its stills) and the MCAP file's 3-D scene: faster, for
+    /// sweeps.
+    #[arg(long)]
+    pub no_scene: bool,
+}
+
+impl OutputArgs {
+    fn options(&self) -> outputs::OutputOptions {
+        outputs::OutputOptions {
+            scene: !self.no_scene,
+        }
+    }
 }
 
 /// How the plant runs its ticks (`cell run` and `cell plant`).
@@ -86,6 +105,8 @@ pub struct PlantArgs {
     pub can: String,
     #[command(flatten)]
     pub ticks: TickArgs,
+    #[command(flatten)]
+    pub outputs: OutputArgs,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -119,12 +140,18 @@ pub fn fail(e: CellError) -> ExitCode {
     ExitCode::from(1)
 }
 
-fn finish(r: &RunResult, out: &Path, iface: &str, progress: &mut Progress) -> ExitCode {
+fn finish(
+    r: &RunResult,
+    out: &Path,
+    iface: &str,
+    opts: &outputs::OutputOptions,
+    progress: &mut Progress,
+) -> ExitCode {
     progress.finish();
     // A closed stdout (e.g. `| head`) must not turn the verdict into a panic.
     let mut stdout = std::io::stdout().lock();
     let _ = write!(stdout, "{}", outputs::summary_text(r));
-    match outputs::write_all(out, r, iface) {
+    match outputs::write_all(out, r, iface, opts) {
         Ok(files) => {
             let _ = writeln!(stdout, "files in {}: {}", out.display(), files.join(", "));
         }
@@ -189,6 +216,7 @@ pub fn run(a: RunArgs) -> ExitCode {
             &r,
             &a.out,
             a.can.as_deref().unwrap_or("can0"),
+            &a.outputs.options(),
             &mut progress,
         ),
         Err(e) => {
@@ -216,7 +244,7 @@ pub fn plant(a: PlantArgs) -> ExitCode {
         &mut on_event,
     );
     match result {
-        Ok(r) => finish(&r, &a.out, &a.can, &mut progress),
+        Ok(r) => finish(&r, &a.out, &a.can, &a.outputs.options(), &mut progress),
         Err(e) => {
             progress.finish();
             fail(e)
