@@ -172,101 +172,51 @@ fn log_times_are_simulated_time() {
     }
 }
 
-/// A JSON Schema subset validator (type, properties, required, additionalProperties: false,
-/// items, minItems/maxItems, enum): the keywords the file's schemas use.
-fn validate(v: &Value, s: &Value, path: &str) -> Result<(), String> {
-    if let Some(e) = s.get("enum").and_then(Value::as_array)
-        && !e.contains(v)
-    {
-        return Err(format!("{path}: {v} not in {e:?}"));
-    }
-    let ty = s["type"]
-        .as_str()
-        .ok_or(format!("{path}: schema has no type"))?;
-    let ok = match ty {
-        "object" => v.is_object(),
-        "array" => v.is_array(),
-        "integer" => v.is_i64() || v.is_u64(),
-        "number" => v.is_number(),
-        "string" => v.is_string(),
-        "boolean" => v.is_boolean(),
-        other => return Err(format!("{path}: unknown type {other}")),
-    };
-    if !ok {
-        return Err(format!("{path}: {v} is not {ty}"));
-    }
-    if let Some(obj) = v.as_object() {
-        let props = s["properties"].as_object().cloned().unwrap_or_default();
-        for req in s["required"].as_array().into_iter().flatten() {
-            let k = req.as_str().unwrap();
-            if !obj.contains_key(k) {
-                return Err(format!("{path}: missing required {k}"));
-            }
-        }
-        for (k, val) in obj {
-            match props.get(k) {
-                Some(ps) => validate(val, ps, &format!("{path}.{k}"))?,
-                None if s["additionalProperties"] == false => {
-                    return Err(format!("{path}: unexpected field {k}"));
-                }
-                None => {}
-            }
-        }
-    }
-    if let Some(a) = v.as_array() {
-        if let Some(n) = s["minItems"].as_u64()
-            && (a.len() as u64) < n
-        {
-            return Err(format!("{path}: {} < {n} items", a.len()));
-        }
-        if let Some(n) = s["maxItems"].as_u64()
-            && (a.len() as u64) > n
-        {
-            return Err(format!("{path}: {} > {n} items", a.len()));
-        }
-        for (i, x) in a.iter().enumerate() {
-            validate(x, &s["items"], &format!("{path}[{i}]"))?;
-        }
-    }
-    Ok(())
-}
-
-#[test]
-fn the_validator_rejects_what_it_should() {
-    let s: Value = serde_json::json!({"type": "object", "properties": {
-        "a": {"type": "integer"}, "b": {"type": "array", "items": {"type": "number"}, "maxItems": 2},
-        "c": {"type": "string", "enum": ["x"]}}, "required": ["a"], "additionalProperties": false});
-    assert!(validate(&serde_json::json!({"a": 1, "b": [1.5], "c": "x"}), &s, "").is_ok());
-    for bad in [
-        serde_json::json!({"b": [1.0]}),
-        serde_json::json!({"a": 1.5}),
-        serde_json::json!({"a": 1, "b": [1, 2, 3]}),
-        serde_json::json!({"a": 1, "c": "y"}),
-        serde_json::json!({"a": 1, "d": 0}),
-        serde_json::json!({"a": 1, "b": ["s"]}),
-    ] {
-        assert!(validate(&bad, &s, "").is_err(), "{bad}");
-    }
-}
-
 #[test]
 fn every_payload_validates_against_its_schema() {
     let (_, bytes) = shared();
-    let mut schemas: BTreeMap<u16, Value> = BTreeMap::new();
+    let mut validators: BTreeMap<u16, jsonschema::Validator> = BTreeMap::new();
     let mut n = 0;
     for m in mcap::MessageStream::new(bytes).unwrap() {
         let m = m.unwrap();
-        let schema = schemas.entry(m.channel.id).or_insert_with(|| {
+        let v = validators.entry(m.channel.id).or_insert_with(|| {
             let s = m.channel.schema.as_ref().unwrap();
-            serde_json::from_slice(&s.data).unwrap()
+            jsonschema::validator_for(&serde_json::from_slice(&s.data).unwrap()).unwrap()
         });
-        let v: Value = serde_json::from_slice(&m.data).unwrap();
-        if let Err(e) = validate(&v, schema, &m.channel.topic) {
+        let payload: Value = serde_json::from_slice(&m.data).unwrap();
+        if let Err(e) = v.validate(&payload) {
             panic!("message {} on {}: {e}", m.sequence, m.channel.topic);
         }
         n += 1;
     }
     assert!(n > 0);
+}
+
+/// The schemas name every field and every enum value: a payload with a field too many, one
+/// missing, a state that is no variant or a fraction for a count does not validate.
+#[test]
+fn the_schemas_reject_what_the_payloads_never_are() {
+    let (_, bytes) = shared();
+    let m = mcap::MessageStream::new(bytes)
+        .unwrap()
+        .map(|m| m.unwrap())
+        .find(|m| m.channel.topic == "/can/status_rcc")
+        .expect("a status frame");
+    let s = m.channel.schema.as_ref().unwrap();
+    let v = jsonschema::validator_for(&serde_json::from_slice(&s.data).unwrap()).unwrap();
+    let good: Value = serde_json::from_slice(&m.data).unwrap();
+    assert!(v.is_valid(&good));
+    let mut extra = good.clone();
+    extra["extra"] = Value::from(1);
+    let mut missing = good.clone();
+    missing.as_object_mut().unwrap().remove("fault");
+    let mut unknown = good.clone();
+    unknown["state"] = Value::from("Flying");
+    let mut fraction = good;
+    fraction["missed_frames"] = Value::from(1.5);
+    for bad in [extra, missing, unknown, fraction] {
+        assert!(!v.is_valid(&bad), "{bad}");
+    }
 }
 
 fn close(a: &Value, b: f64) -> bool {
@@ -334,6 +284,95 @@ fn payloads_carry_the_recorded_values() {
             assert_eq!(m.3["error"][i].as_f64().unwrap() as f32, t.error[i]);
         }
     }
+}
+
+/// The decoded channels' JSON is generated from the protocol's layout table; field by field it
+/// is what the decoder gives for the same frame.
+#[test]
+fn decoded_payloads_are_the_decoders_values() {
+    use protocol::{Message, MessageId};
+    let (r, bytes) = shared();
+    let msgs = messages(bytes);
+    let mut next: BTreeMap<String, usize> = BTreeMap::new();
+    let mut kinds = std::collections::HashSet::new();
+    let f32s = |v: &Value| -> Vec<f32> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap() as f32)
+            .collect()
+    };
+    let f = |v: &Value| v.as_f64().unwrap() as f32;
+    let name = |v: &dyn std::fmt::Debug| format!("{v:?}");
+    for frame in r.recorder.canonical_frames() {
+        let Ok(m) = Message::decode(&frame.frame) else {
+            continue;
+        };
+        let topic = mcap_out::message_topic(MessageId::from_raw(frame.frame.id()).unwrap());
+        let i = next.entry(topic.clone()).or_default();
+        let v = &msgs
+            .iter()
+            .filter(|x| x.0 == topic)
+            .nth(*i)
+            .expect("one JSON message per decoded frame")
+            .3;
+        *i += 1;
+        assert_eq!(v["tick"], m.header().tick);
+        assert_eq!(v["alive"], m.header().alive);
+        kinds.insert(std::mem::discriminant(&m));
+        match m {
+            Message::EmergencyStop(e) => {
+                assert_eq!(v["source"], name(&e.source));
+                assert_eq!(v["reason"], name(&e.reason));
+            }
+            Message::SupervisorCommand(c) => assert_eq!(v["command"], name(&c.command)),
+            Message::ScenarioParams(p) => {
+                assert_eq!(f(&v["switch_distance_m"]), p.switch_distance_m);
+                assert_eq!(f(&v["blend_width_m"]), p.blend_width_m);
+                assert_eq!(f(&v["insertion_force_n"]), p.insertion_force_n);
+                assert_eq!(f(&v["insertion_depth_m"]), p.insertion_depth_m);
+                assert_eq!(v["activation"], name(&p.activation));
+                assert_eq!(v["watchdog_ticks"], p.watchdog_ticks);
+            }
+            Message::Sensor(_, s) => {
+                assert_eq!(v["counts"], serde_json::json!(s.counts));
+                assert_eq!(v["drive_fault"], s.drive_fault);
+            }
+            Message::Actuator(_, a) => {
+                assert_eq!(f32s(&v["duty"]), a.duty);
+                assert_eq!(v["enable"], a.enable);
+                assert_eq!(v["frames"], a.frames);
+            }
+            Message::HolePose(h) => {
+                assert_eq!(f32s(&v["mouth_m"]), h.mouth);
+                assert_eq!(f32s(&v["axis"]), h.axis);
+                assert_eq!(v["state"], name(&h.state));
+                assert_eq!(v["aligned"], h.aligned);
+            }
+            Message::PegState(p) => {
+                assert_eq!(f32s(&v["tip_m"]), p.tip);
+                assert_eq!(f(&v["distance_z_m"]), p.distance_z);
+                assert_eq!(v["state"], name(&p.state));
+                assert_eq!(v["phase"], name(&p.phase));
+            }
+            Message::Status(_, s) => {
+                assert_eq!(v["state"], name(&s.state));
+                assert_eq!(v["phase"], name(&s.phase));
+                assert_eq!(v["fault"], name(&s.fault));
+                assert_eq!(v["missed_frames"], s.missed_frames);
+                assert_eq!(v["stale_frames"], s.stale_frames);
+                assert_eq!(v["rejected_frames"], s.rejected_frames);
+            }
+            Message::Heartbeat(_, h) => assert_eq!(v["state"], name(&h.state)),
+            Message::Telemetry(_, t) => {
+                assert_eq!(f32s(&v["error"]), t.error);
+                assert_eq!(f32s(&v["effort_n"]), t.effort);
+                assert_eq!(f(&v["activation"]), t.activation);
+            }
+        }
+    }
+    // every kind of message but the emergency stop occurs in a normal run
+    assert!(kinds.len() >= 9, "{} kinds", kinds.len());
 }
 
 #[test]

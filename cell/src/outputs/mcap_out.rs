@@ -9,16 +9,17 @@
 //! - `/can/frames`: every frame of `bus.log`, raw (tick, identifier, name, DLC, hex payload), at
 //!   the same timestamps as `bus.log` (frames of a tick back to back from the tick's start).
 //! - `/can/<message>` (e.g. `/can/telemetry_rcc`): each frame that decodes, decoded, one channel
-//!   per identifier, at its frame's time: the per-message signals, in SI units.
+//!   per identifier, at its frame's time: the per-message signals, in SI units — payloads and
+//!   schemas generated from the protocol's layout table ([`super::can_json`]).
 //! - `/cell/phase`: the cell's phase transitions (the timeline), at the end of their tick.
 //! - the 3-D scene (unless skipped, and for a plant with geometry): `/tf`, `/scene/parts`,
 //!   `/scene/machines`, `/scene/contacts` in Foxglove's own schemas ([`super::scene3d`]), at the
 //!   end of their tick as `/plant/state` (the parts at t = 0).
 //!
-
 //! Times are simulated (tick × period), never the wall clock, and the writer runs single-threaded
 //! with fixed options, so the same scenario gives a byte-identical file.
 
+use super::can_json;
 use super::foxglove::{FRAME_TRANSFORMS_SCHEMA, SCENE_UPDATE_SCHEMA};
 use super::scene3d::{self, SCENE_PERIOD_TICKS, Scene};
 use crate::lockstep::RunResult;
@@ -27,10 +28,7 @@ use crate::timeline::{CellPhase, Timeline};
 use hal_sim::buslen::{BitRates, fd_frame_time_ns};
 use host_plant::{ContactState, DriveCommands};
 use mcap::records::{MessageHeader, Metadata};
-use protocol::{
-    ActivationKind, AgentState, Command, FaultReason, Message, MessageId, Node, Phase,
-    frame::FD_LENGTHS,
-};
+use protocol::{AgentState, FaultReason, Message, MessageId, Phase, frame::FD_LENGTHS};
 use serde::Serialize;
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
@@ -200,14 +198,15 @@ pub fn write_parts<W: Write + Seek>(
     let frame_ch = out.add_channel(frame_schema, FRAMES_TOPIC, "json", &no_meta)?;
     let phase_ch = out.add_channel(phase_schema, PHASE_TOPIC, "json", &no_meta)?;
     // One channel per identifier; the two machines' variants of a message share its schema.
-    let mut schema_ids: BTreeMap<&'static str, u16> = BTreeMap::new();
+    let mut schema_ids: BTreeMap<String, u16> = BTreeMap::new();
     let mut msg_ch: BTreeMap<u16, u16> = BTreeMap::new();
     for id in MessageId::ALL {
-        let (name, schema) = message_schema(id);
-        let sid = match schema_ids.get(name) {
+        let name = can_json::schema_name(id);
+        let sid = match schema_ids.get(&name) {
             Some(s) => *s,
             None => {
-                let s = out.add_schema(name, encoding, &serde_json::to_vec(&schema)?)?;
+                let schema = serde_json::to_vec(&can_json::schema(id))?;
+                let s = out.add_schema(&name, encoding, &schema)?;
                 schema_ids.insert(name, s);
                 s
             }
@@ -304,11 +303,12 @@ pub fn write_parts<W: Write + Seek>(
                 let decoded = Message::decode(&f.frame).ok();
                 serde_json::to_writer(&mut buf, &FrameMsg::new(f, decoded.is_some()))?;
                 put(&mut out, frame_ch, time, &buf)?;
-                if let Some(m) = decoded
-                    && let Some(ch) = msg_ch.get(&f.frame.id()).copied()
+                if decoded.is_some()
+                    && let Some(id) = MessageId::from_raw(f.frame.id())
+                    && let Some(ch) = msg_ch.get(&id.raw()).copied()
                 {
                     buf.clear();
-                    write_message(&mut buf, &m)?;
+                    serde_json::to_writer(&mut buf, &can_json::message(id, f.frame.data()))?;
                     put(&mut out, ch, time, &buf)?;
                 }
             }
@@ -336,7 +336,6 @@ pub fn write_parts<W: Write + Seek>(
             }
         }
     }
-
     out.finish()?;
     Ok(out.into_inner())
 }
@@ -515,178 +514,6 @@ impl FrameMsg {
     }
 }
 
-/// A decoded message's JSON: the header's tick and alive counter, then its fields (typed, so
-/// f32 values print as their shortest decimal, not widened to f64 digits).
-fn write_message(buf: &mut Vec<u8>, m: &Message) -> Result<(), serde_json::Error> {
-    #[derive(Serialize)]
-    struct With<T: Serialize> {
-        tick: u32,
-        alive: u8,
-        #[serde(flatten)]
-        body: T,
-    }
-    #[derive(Serialize)]
-    struct EStop {
-        source: Node,
-        reason: FaultReason,
-    }
-    #[derive(Serialize)]
-    struct Cmd {
-        command: Command,
-    }
-    #[derive(Serialize)]
-    struct Params {
-        switch_distance_m: f32,
-        blend_width_m: f32,
-        insertion_force_n: f32,
-        insertion_depth_m: f32,
-        activation: ActivationKind,
-        watchdog_ticks: u8,
-    }
-    #[derive(Serialize)]
-    struct Sensor {
-        counts: [i32; 3],
-        drive_fault: bool,
-    }
-    #[derive(Serialize)]
-    struct Actuator {
-        duty: [f32; 3],
-        enable: bool,
-        /// frames the agent sent in the tick before this one (it closes the tick)
-        frames: u8,
-    }
-    #[derive(Serialize)]
-    struct Hole {
-        mouth_m: [f32; 3],
-        axis: [f32; 3],
-        state: AgentState,
-        aligned: bool,
-    }
-    #[derive(Serialize)]
-    struct Peg {
-        tip_m: [f32; 3],
-        distance_z_m: f32,
-        state: AgentState,
-        phase: Phase,
-    }
-    #[derive(Serialize)]
-    struct Status {
-        state: AgentState,
-        phase: Phase,
-        fault: FaultReason,
-        missed_frames: u16,
-        stale_frames: u16,
-        rejected_frames: u16,
-    }
-    #[derive(Serialize)]
-    struct Beat {
-        state: AgentState,
-    }
-    #[derive(Serialize)]
-    struct Tel {
-        error: [f32; 3],
-        effort_n: [f32; 3],
-        activation: f32,
-    }
-    fn put<T: Serialize>(
-        buf: &mut Vec<u8>,
-        h: protocol::Header,
-        body: T,
-    ) -> Result<(), serde_json::Error> {
-        serde_json::to_writer(
-            buf,
-            &With {
-                tick: h.tick,
-                alive: h.alive,
-                body,
-            },
-        )
-    }
-    let h = m.header();
-    match *m {
-        Message::EmergencyStop(e) => put(
-            buf,
-            h,
-            EStop {
-                source: e.source,
-                reason: e.reason,
-            },
-        ),
-        Message::SupervisorCommand(c) => put(buf, h, Cmd { command: c.command }),
-        Message::ScenarioParams(p) => put(
-            buf,
-            h,
-            Params {
-                switch_distance_m: p.switch_distance_m,
-                blend_width_m: p.blend_width_m,
-                insertion_force_n: p.insertion_force_n,
-                insertion_depth_m: p.insertion_depth_m,
-                activation: p.activation,
-                watchdog_ticks: p.watchdog_ticks,
-            },
-        ),
-        Message::Sensor(_, s) => put(
-            buf,
-            h,
-            Sensor {
-                counts: s.counts,
-                drive_fault: s.drive_fault,
-            },
-        ),
-        Message::Actuator(_, a) => put(
-            buf,
-            h,
-            Actuator {
-                duty: a.duty,
-                enable: a.enable,
-                frames: a.frames,
-            },
-        ),
-        Message::HolePose(p) => put(
-            buf,
-            h,
-            Hole {
-                mouth_m: p.mouth,
-                axis: p.axis,
-                state: p.state,
-                aligned: p.aligned,
-            },
-        ),
-        Message::PegState(p) => put(
-            buf,
-            h,
-            Peg {
-                tip_m: p.tip,
-                distance_z_m: p.distance_z,
-                state: p.state,
-                phase: p.phase,
-            },
-        ),
-        Message::Status(_, s) => put(
-            buf,
-            h,
-            Status {
-                state: s.state,
-                phase: s.phase,
-                fault: s.fault,
-                missed_frames: s.missed_frames,
-                stale_frames: s.stale_frames,
-                rejected_frames: s.rejected_frames,
-            },
-        ),
-        Message::Heartbeat(_, b) => put(buf, h, Beat { state: b.state }),
-        Message::Telemetry(_, t) => put(
-            buf,
-            h,
-            Tel {
-                error: t.error,
-                effort_n: t.effort,
-                activation: t.activation,
-            },
-        ),
-    }
-}
-
 // ---- schemas ---------------------------------------------------------------------------------
 
 fn int() -> Value {
@@ -807,90 +634,6 @@ fn phase_schema() -> Value {
             ("first_entry", boolean()),
         ],
     )
-}
-
-/// The schema name and schema of the decoded messages of `id`.
-fn message_schema(id: MessageId) -> (&'static str, Value) {
-    use MessageId as I;
-    let (name, fields): (&'static str, Vec<(&str, Value)>) = match id {
-        I::EmergencyStop => (
-            "cell.EmergencyStop",
-            vec![
-                ("source", variants(Node::ALL)),
-                ("reason", variants(FaultReason::ALL)),
-            ],
-        ),
-        I::SupervisorCommand => (
-            "cell.SupervisorCommand",
-            vec![("command", variants(Command::ALL))],
-        ),
-        I::ScenarioParams => (
-            "cell.ScenarioParams",
-            vec![
-                ("switch_distance_m", num()),
-                ("blend_width_m", num()),
-                ("insertion_force_n", num()),
-                ("insertion_depth_m", num()),
-                ("activation", variants(ActivationKind::ALL)),
-                ("watchdog_ticks", int()),
-            ],
-        ),
-        I::SensorRcc | I::SensorCpu => (
-            "cell.SensorReadings",
-            vec![("counts", vec3(int())), ("drive_fault", boolean())],
-        ),
-        I::ActuatorRcc | I::ActuatorCpu => (
-            "cell.ActuatorCommand",
-            vec![
-                ("duty", vec3(num())),
-                ("enable", boolean()),
-                ("frames", int()),
-            ],
-        ),
-        I::HolePose => (
-            "cell.HolePose",
-            vec![
-                ("mouth_m", vec3(num())),
-                ("axis", vec3(num())),
-                ("state", variants(AgentState::ALL)),
-                ("aligned", boolean()),
-            ],
-        ),
-        I::PegState => (
-            "cell.PegState",
-            vec![
-                ("tip_m", vec3(num())),
-                ("distance_z_m", num()),
-                ("state", variants(AgentState::ALL)),
-                ("phase", variants(Phase::ALL)),
-            ],
-        ),
-        I::StatusRcc | I::StatusCpu => (
-            "cell.AgentStatus",
-            vec![
-                ("state", variants(AgentState::ALL)),
-                ("phase", variants(Phase::ALL)),
-                ("fault", variants(FaultReason::ALL)),
-                ("missed_frames", int()),
-                ("stale_frames", int()),
-                ("rejected_frames", int()),
-            ],
-        ),
-        I::HeartbeatPlant | I::HeartbeatRcc | I::HeartbeatCpu => {
-            ("cell.Heartbeat", vec![("state", variants(AgentState::ALL))])
-        }
-        I::TelemetryRcc | I::TelemetryCpu => (
-            "cell.Telemetry",
-            vec![
-                ("error", vec3(num())),
-                ("effort_n", vec3(num())),
-                ("activation", num()),
-            ],
-        ),
-    };
-    let mut all = vec![("tick", int()), ("alive", int())];
-    all.extend(fields);
-    (name, object(name, &all))
 }
 
 #[cfg(test)]

@@ -1,6 +1,7 @@
 //! The files a run leaves: the paper's figures, the candump log, the trajectory CSV, the whole
 //! run as MCAP (Foxglove) and a JSON summary; and the summary printed at the end.
 
+pub mod can_json;
 pub mod candump;
 pub mod csv;
 pub mod fonts;
