@@ -4,6 +4,7 @@
 pub mod can_json;
 pub mod candump;
 pub mod csv;
+pub mod fig10;
 pub mod fonts;
 pub mod foxglove;
 pub mod mcap_out;
@@ -151,6 +152,12 @@ pub fn write_all(
     match plots::paper_figures(dir, &r.recorder.ticks, r.period_us) {
         Ok(mut names) => written.append(&mut names),
         Err(e) => eprintln!("warning: figures not drawn: {e}"),
+    }
+    if opts.scene {
+        match fig10::write(dir, r) {
+            Ok(mut names) => written.append(&mut names),
+            Err(e) => eprintln!("warning: Fig. 10 not drawn: {e}"),
+        }
     }
     Ok(written)
 }
