@@ -209,6 +209,14 @@ pub fn schema(id: MessageId) -> Value {
 /// The little-endian unsigned value of `bits` bits from bit `start` of `data` (bit 0 is the
 /// least significant bit of byte 0); bits past the end read as zero.
 fn read_bits(data: &[u8], start: usize, bits: usize) -> u64 {
+    if start % 8 == 0 && bits % 8 == 0 && bits <= 64 {
+        let bytes = data.get(start / 8..).unwrap_or(&[]);
+        return bytes
+            .iter()
+            .take(bits / 8)
+            .rev()
+            .fold(0u64, |v, b| (v << 8) | u64::from(*b));
+    }
     (0..bits.min(64)).fold(0u64, |v, i| {
         let b = start + i;
         let set = data.get(b / 8).is_some_and(|byte| byte >> (b % 8) & 1 == 1);
@@ -218,14 +226,14 @@ fn read_bits(data: &[u8], start: usize, bits: usize) -> u64 {
 
 /// One signal's value, typed (an f32 prints as its shortest decimal, not widened to f64's).
 #[derive(Debug, Clone, PartialEq)]
-pub enum Scalar {
+pub enum Scalar<'a> {
     F32(f32),
     Int(i64),
     Bool(bool),
-    Name(String),
+    Name(&'a str),
 }
 
-impl Serialize for Scalar {
+impl Serialize for Scalar<'_> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         match self {
             Scalar::F32(v) => s.serialize_f32(*v),
@@ -236,29 +244,14 @@ impl Serialize for Scalar {
     }
 }
 
-fn value(s: &Signal, raw: u64) -> Scalar {
-    match s.kind {
-        SignalKind::F32 => Scalar::F32(f32::from_bits(raw as u32)),
-        SignalKind::U8 | SignalKind::U16 | SignalKind::U32 => Scalar::Int(raw as i64),
-        SignalKind::I32 => Scalar::Int(i64::from(raw as u32 as i32)),
-        SignalKind::Bool => Scalar::Bool(raw != 0),
-        // A count of 1/65535, as the decoder computes it (in f32).
-        SignalKind::UnitU16 => Scalar::F32(f32::from(raw as u16) / 65535.0),
-        SignalKind::Enum(e) => variants(e)
-            .into_iter()
-            .find(|v| u64::from(v.0) == raw)
-            .map_or(Scalar::Int(raw as i64), |v| Scalar::Name(v.1)),
-    }
-}
-
 /// A field's value: one signal's, or an array's.
 #[derive(Debug, Clone, PartialEq)]
-pub enum FieldValue {
-    One(Scalar),
-    Many(Vec<Scalar>),
+pub enum FieldValue<'a> {
+    One(Scalar<'a>),
+    Many(Vec<Scalar<'a>>),
 }
 
-impl Serialize for FieldValue {
+impl Serialize for FieldValue<'_> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         match self {
             FieldValue::One(v) => v.serialize(s),
@@ -269,30 +262,91 @@ impl Serialize for FieldValue {
 
 /// A decoded frame's fields, serialised as one JSON object in wire order.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Fields(pub Vec<(String, FieldValue)>);
+pub struct Fields<'a>(pub Vec<(&'a str, FieldValue<'a>)>);
 
-impl Serialize for Fields {
+impl Serialize for Fields<'_> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         s.collect_map(self.0.iter().map(|(k, v)| (k, v)))
     }
 }
 
-/// One decoded frame of `id`: its fields in wire order.
-pub fn message(id: MessageId, data: &[u8]) -> Fields {
-    let mut out = Vec::new();
-    for f in fields(&id.layout()) {
-        let mut vals: Vec<Scalar> = f
-            .signals
-            .iter()
-            .map(|(start, s)| value(s, read_bits(data, *start, width(s))))
-            .collect();
-        let v = match vals.len() {
-            1 => FieldValue::One(vals.remove(0)),
-            _ => FieldValue::Many(vals),
-        };
-        out.push((f.name, v));
+/// The encoding of every identifier's decoded frames, worked out once from the layout table.
+#[derive(Debug, Clone)]
+pub struct Encoder {
+    /// The fields of each identifier, in `MessageId::ALL` order.
+    fields: Vec<Vec<Field>>,
+    /// Each wire enum's variants (code, name).
+    enums: Vec<(EnumKind, Vec<(u8, String)>)>,
+}
+
+impl Default for Encoder {
+    fn default() -> Self {
+        Self::new()
     }
-    Fields(out)
+}
+
+impl Encoder {
+    pub fn new() -> Encoder {
+        let fields: Vec<Vec<Field>> = MessageId::ALL
+            .iter()
+            .map(|id| fields(&id.layout()))
+            .collect();
+        let mut enums: Vec<(EnumKind, Vec<(u8, String)>)> = Vec::new();
+        for f in fields.iter().flatten() {
+            for (_, s) in &f.signals {
+                if let SignalKind::Enum(e) = s.kind
+                    && !enums.iter().any(|x| x.0 == e)
+                {
+                    enums.push((e, variants(e)));
+                }
+            }
+        }
+        Encoder { fields, enums }
+    }
+
+    fn value(&self, s: &Signal, raw: u64) -> Scalar<'_> {
+        match s.kind {
+            SignalKind::F32 => Scalar::F32(f32::from_bits(raw as u32)),
+            SignalKind::U8 | SignalKind::U16 | SignalKind::U32 => Scalar::Int(raw as i64),
+            SignalKind::I32 => Scalar::Int(i64::from(raw as u32 as i32)),
+            SignalKind::Bool => Scalar::Bool(raw != 0),
+            // A count of 1/65535, as the decoder computes it (in f32).
+            SignalKind::UnitU16 => Scalar::F32(f32::from(raw as u16) / 65535.0),
+            SignalKind::Enum(e) => self
+                .enums
+                .iter()
+                .find(|x| x.0 == e)
+                .and_then(|x| x.1.iter().find(|v| u64::from(v.0) == raw))
+                .map_or(Scalar::Int(raw as i64), |v| Scalar::Name(&v.1)),
+        }
+    }
+
+    /// One decoded frame of `id`: its fields in wire order.
+    pub fn message(&self, id: MessageId, data: &[u8]) -> Fields<'_> {
+        let Some(fs) = MessageId::ALL
+            .iter()
+            .position(|i| *i == id)
+            .and_then(|i| self.fields.get(i))
+        else {
+            return Fields(Vec::new());
+        };
+        let out = fs
+            .iter()
+            .map(|f| {
+                let mut vals: Vec<Scalar<'_>> = f
+                    .signals
+                    .iter()
+                    .map(|(start, s)| self.value(s, read_bits(data, *start, width(s))))
+                    .collect();
+                let v = match vals.len() {
+                    1 => FieldValue::One(vals.remove(0)),
+                    _ => FieldValue::Many(vals),
+                };
+                (f.name.as_str(), v)
+            })
+            .collect();
+        Fields(out)
+    }
 }
 
 #[cfg(test)]
@@ -377,5 +431,16 @@ mod tests {
         assert_eq!(read_bits(&data, 4, 8), 0x5A);
         assert_eq!(read_bits(&data, 0, 16), 0x05A0);
         assert_eq!(read_bits(&data, 16, 16), 0xFF, "past the end is zero");
+        // the byte-aligned shortcut reads what bit by bit reads
+        let data: Vec<u8> = (0..12u8).map(|i| i.wrapping_mul(37) ^ 0x5C).collect();
+        for start in [0, 8, 16, 40] {
+            for bits in [8, 16, 32] {
+                let slow = (0..bits).fold(0u64, |v, i| {
+                    let b = start + i;
+                    v | (u64::from(data[b / 8] >> (b % 8) & 1) << i)
+                });
+                assert_eq!(read_bits(&data, start, bits), slow, "{start} {bits}");
+            }
+        }
     }
 }

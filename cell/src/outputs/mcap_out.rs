@@ -225,6 +225,7 @@ pub fn write_parts<W: Write + Seek>(
         metadata: metadata.clone(),
     })?;
 
+    let can_json = can_json::Encoder::new();
     let frame_times = frame_times_ns(frames, period_ns);
     // Log-time order; at equal times a tick's end (state, phase) before the next tick's frames,
     // which carry it.
@@ -308,7 +309,7 @@ pub fn write_parts<W: Write + Seek>(
                     && let Some(ch) = msg_ch.get(&id.raw()).copied()
                 {
                     buf.clear();
-                    serde_json::to_writer(&mut buf, &can_json::message(id, f.frame.data()))?;
+                    serde_json::to_writer(&mut buf, &can_json.message(id, f.frame.data()))?;
                     put(&mut out, ch, time, &buf)?;
                 }
             }
