@@ -63,6 +63,7 @@ fn the_scene_channels_carry_foxgloves_published_schemas() {
     let summary = mcap::Summary::read(bytes).unwrap().unwrap();
     let want = [
         (scene3d::TF_TOPIC, "foxglove.FrameTransforms"),
+        (scene3d::TF_STATIC_TOPIC, "foxglove.FrameTransforms"),
         (scene3d::PARTS_TOPIC, "foxglove.SceneUpdate"),
         (scene3d::MACHINES_TOPIC, "foxglove.SceneUpdate"),
         (scene3d::CONTACTS_TOPIC, "foxglove.SceneUpdate"),
@@ -122,6 +123,7 @@ fn every_message_validates_against_its_channels_schema() {
         *per_topic.entry(m.channel.topic.clone()).or_default() += 1;
     }
     assert_eq!(per_topic[scene3d::TF_TOPIC], TICKS as usize);
+    assert_eq!(per_topic[scene3d::TF_STATIC_TOPIC], 1);
     assert_eq!(per_topic[scene3d::PARTS_TOPIC], 1);
     let sampled = TICKS.div_ceil(SCENE_PERIOD_TICKS) as usize;
     assert_eq!(per_topic[scene3d::MACHINES_TOPIC], sampled);
@@ -164,15 +166,21 @@ fn iso(t: &Value) -> Isometry3<f64> {
     )
 }
 
-/// The frame `child`'s pose in `world`, composed from one `/tf` message.
-fn pose_in_world(tf: &Value, child: &str) -> Isometry3<f64> {
-    let all = tf["transforms"].as_array().unwrap();
+/// The frame `child`'s pose in `world`, composed from `/tf_static` and one `/tf` message.
+fn pose_in_world(fixed: &Value, tf: &Value, child: &str) -> Isometry3<f64> {
+    let all: Vec<&Value> = fixed["transforms"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .chain(tf["transforms"].as_array().unwrap())
+        .collect();
     let mut pose = Isometry3::identity();
     let mut frame = child.to_owned();
     while frame != scene3d::WORLD {
         let t = all
             .iter()
             .find(|t| t["child_frame_id"] == frame.as_str())
+            .copied()
             .unwrap_or_else(|| panic!("no transform to {frame}"));
         pose = iso(t) * pose;
         frame = t["parent_frame_id"].as_str().unwrap().to_owned();
@@ -218,6 +226,7 @@ fn the_scene_shows_the_plants_poses_legs_and_contacts() {
     let by_topic = |topic: &str| -> Vec<&(String, u64, Value)> {
         msgs.iter().filter(|m| m.0 == topic).collect()
     };
+    let fixed = &by_topic(scene3d::TF_STATIC_TOPIC)[0].2;
     let (tf, machines, contacts) = (
         by_topic(scene3d::TF_TOPIC),
         by_topic(scene3d::MACHINES_TOPIC),
@@ -236,12 +245,16 @@ fn the_scene_shows_the_plants_poses_legs_and_contacts() {
         let (time, msg) = (tf[k].1, &tf[k].2);
         assert_eq!(time, (u64::from(rec.tick) + 1) * period_ns);
         let (peg, hole) = plant.part_poses();
-        same_pose(&pose_in_world(msg, scene3d::PEG), &peg, "peg");
-        same_pose(&pose_in_world(msg, scene3d::HOLE), &hole, "hole");
+        same_pose(&pose_in_world(fixed, msg, scene3d::PEG), &peg, "peg");
+        same_pose(&pose_in_world(fixed, msg, scene3d::HOLE), &hole, "hole");
         let sk = plant.skeleton();
-        same_pose(&pose_in_world(msg, scene3d::RCC_BASE), &sk.rcc.base, "base");
         same_pose(
-            &pose_in_world(msg, scene3d::CPU_PLATFORM),
+            &pose_in_world(fixed, msg, scene3d::RCC_BASE),
+            &sk.rcc.base,
+            "base",
+        );
+        same_pose(
+            &pose_in_world(fixed, msg, scene3d::CPU_PLATFORM),
             &sk.cpu.platform,
             "wrist",
         );

@@ -12,7 +12,7 @@
 //!   per identifier, at its frame's time: the per-message signals, in SI units — payloads and
 //!   schemas generated from the protocol's layout table ([`super::can_json`]).
 //! - `/cell/phase`: the cell's phase transitions (the timeline), at the end of their tick.
-//! - the 3-D scene (unless skipped, and for a plant with geometry): `/tf`, `/scene/parts`,
+//! - the 3-D scene (unless skipped, and for a plant with geometry): `/tf`, `/tf_static`, `/scene/parts`,
 //!   `/scene/machines`, `/scene/contacts` in Foxglove's own schemas ([`super::scene3d`]), at the
 //!   end of their tick as `/plant/state` (the parts at t = 0).
 //!
@@ -125,7 +125,7 @@ enum Item {
     Phase(usize),
     /// Index into the frames (and their times).
     Frame(usize),
-    /// The 3-D scene's rigid parts.
+    /// The 3-D scene's fixed transforms and rigid parts.
     Parts,
     /// Index into the scene log: the transforms.
     Tf(usize),
@@ -136,6 +136,7 @@ enum Item {
 /// The 3-D scene's channels.
 struct SceneChannels {
     tf: u16,
+    tf_static: u16,
     parts: u16,
     machines: u16,
     contacts: u16,
@@ -153,6 +154,7 @@ fn add_scene_channels<W: Write + Seek>(
     let none = BTreeMap::new();
     Ok(SceneChannels {
         tf: out.add_channel(tf, scene3d::TF_TOPIC, "json", &none)?,
+        tf_static: out.add_channel(tf, scene3d::TF_STATIC_TOPIC, "json", &none)?,
         parts: out.add_channel(scene, scene3d::PARTS_TOPIC, "json", &none)?,
         machines: out.add_channel(scene, scene3d::MACHINES_TOPIC, "json", &none)?,
         contacts: out.add_channel(scene, scene3d::CONTACTS_TOPIC, "json", &none)?,
@@ -315,6 +317,9 @@ pub fn write_parts<W: Write + Seek>(
             }
             Item::Parts => {
                 if let Some((sc, ch)) = &scene_out {
+                    serde_json::to_writer(&mut buf, &sc.fixed_transforms())?;
+                    put(&mut out, ch.tf_static, time, &buf)?;
+                    buf.clear();
                     serde_json::to_writer(&mut buf, &sc.parts())?;
                     put(&mut out, ch.parts, time, &buf)?;
                 }

@@ -3,10 +3,11 @@
 //! [`MachineGeometry`] and its per-tick configuration ([`SceneLog`]).
 //!
 //! Channels (Foxglove's published schemas, `cell/schemas/foxglove/`):
-//! - `/tf` (`foxglove.FrameTransforms`), every tick: `world` → `rcc_base` → `rcc_platform` →
-//!   `peg` and `world` → `cpu_base` → `cpu_platform` → `hole`, calibration and grasp errors
-//!   included. Every message holds all six, so any one (what a viewer fetches after a seek) is
-//!   the whole tree.
+//! - `/tf_static` (`foxglove.FrameTransforms`), once at t = 0, and `/tf`, every tick: the frame
+//!   tree `world` → `rcc_base` → `rcc_platform` → `peg` and `world` → `cpu_base` →
+//!   `cpu_platform` → `hole`, the true poses (calibration and grasp errors included). The four
+//!   transforms that never change are in `/tf_static`, the two that move (the platform's
+//!   translation, the wrist's rotation) in `/tf`.
 //! - `/scene/parts` (`foxglove.SceneUpdate`), once at t = 0: what is fixed in a moving frame and
 //!   follows it (frame-locked): the base and platform triangles, the peg and the hole part
 //!   (meshes of the contact model's profiles, chamfers included).
@@ -28,6 +29,7 @@ use host_plant::MachineGeometry;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3 as V3};
 
 pub const TF_TOPIC: &str = "/tf";
+pub const TF_STATIC_TOPIC: &str = "/tf_static";
 pub const PARTS_TOPIC: &str = "/scene/parts";
 pub const MACHINES_TOPIC: &str = "/scene/machines";
 pub const CONTACTS_TOPIC: &str = "/scene/contacts";
@@ -140,21 +142,30 @@ fn phase_style(timeline: &Timeline, tick: u32) -> (Rgb, &'static str) {
 }
 
 impl Scene<'_> {
-    /// `/tf` after tick `t`.
-    pub fn transforms(&self, t: &SceneTick, time_ns: u64) -> FrameTransforms {
+    /// `/tf_static`: the transforms that never change.
+    pub fn fixed_transforms(&self) -> FrameTransforms {
         let w = &self.geometry.world;
+        let s = Time::ZERO;
+        FrameTransforms {
+            transforms: vec![
+                transform(s, WORLD, RCC_BASE, &w.rcc_base),
+                transform(s, RCC_PLATFORM, PEG, &w.peg_in_platform),
+                transform(s, WORLD, CPU_BASE, &w.cpu_base),
+                transform(s, CPU_PLATFORM, HOLE, &w.hole_in_platform),
+            ],
+        }
+    }
+
+    /// `/tf` after tick `t`: the platform's translation and the wrist's rotation.
+    pub fn transforms(&self, t: &SceneTick, time_ns: u64) -> FrameTransforms {
         let (p, q) = configuration(t);
         let s = Time::from_ns(time_ns);
         let platform = Isometry3::from_parts(Translation3::from(p), UnitQuaternion::identity());
         let wrist = Isometry3::from_parts(Translation3::identity(), q);
         FrameTransforms {
             transforms: vec![
-                transform(s, WORLD, RCC_BASE, &w.rcc_base),
                 transform(s, RCC_BASE, RCC_PLATFORM, &platform),
-                transform(s, RCC_PLATFORM, PEG, &w.peg_in_platform),
-                transform(s, WORLD, CPU_BASE, &w.cpu_base),
                 transform(s, CPU_BASE, CPU_PLATFORM, &wrist),
-                transform(s, CPU_PLATFORM, HOLE, &w.hole_in_platform),
             ],
         }
     }
