@@ -22,10 +22,7 @@ pub type Drawn =
 
 impl Canvas {
     pub fn new(w: u32, h: u32, bg: Rgb) -> Canvas {
-        let mut rgb = Vec::with_capacity((3 * w * h) as usize);
-        for _ in 0..w * h {
-            rgb.extend([bg.0, bg.1, bg.2]);
-        }
+        let rgb = [bg.0, bg.1, bg.2].repeat((w * h) as usize);
         Canvas { w, h, rgb }
     }
 

@@ -82,8 +82,8 @@ pub struct GifWriter<W: Write> {
     palette: Palette,
     width: u16,
     height: u16,
-    /// The last frame, as palette indices.
-    last: Option<Vec<u8>>,
+    /// The last frame, as RGB and as palette indices.
+    last: Option<(Vec<u8>, Vec<u8>)>,
 }
 
 impl<W: Write> GifWriter<W> {
@@ -104,51 +104,67 @@ impl<W: Write> GifWriter<W> {
         })
     }
 
+    /// Maps `rgb` pixels to palette indices into `out` (runs of one colour looked up once).
+    fn map(palette: &mut Palette, rgb: &[u8], out: &mut [u8]) {
+        let mut run: Option<(Rgb, u8)> = None;
+        for (p, o) in rgb.chunks_exact(3).zip(out.iter_mut()) {
+            let px = (p[0], p[1], p[2]);
+            *o = match run {
+                Some((c, i)) if c == px => i,
+                _ => {
+                    let i = palette.index(px);
+                    run = Some((px, i));
+                    i
+                }
+            };
+        }
+    }
+
     /// Adds a frame shown for `delay_cs` hundredths of a second.
     pub fn frame(&mut self, c: &Canvas, delay_cs: u16) -> Result<(), gif::EncodingError> {
         let (w, h) = (usize::from(self.width), usize::from(self.height));
-        let idx: Vec<u8> = c
-            .rgb
-            .chunks_exact(3)
-            .take(w * h)
-            .map(|p| self.palette.index((p[0], p[1], p[2])))
-            .collect();
+        let rgb = &c.rgb[..3 * w * h];
         let mut frame = gif::Frame {
             delay: delay_cs,
             dispose: gif::DisposalMethod::Keep,
             ..gif::Frame::default()
         };
-        match &self.last {
-            None => {
-                frame.width = self.width;
-                frame.height = self.height;
-                frame.buffer = idx.as_slice().into();
-                self.encoder.write_frame(&frame)?;
-            }
-            Some(last) => {
-                let (x0, y0, x1, y1) = changed_box(last, &idx, w, h);
-                let mut buf = Vec::with_capacity((x1 - x0) * (y1 - y0));
-                for y in y0..y1 {
-                    for x in x0..x1 {
-                        let i = y * w + x;
-                        buf.push(if idx[i] == last[i] {
-                            TRANSPARENT
-                        } else {
-                            idx[i]
-                        });
-                    }
-                }
-                frame.left = x0 as u16;
-                frame.top = y0 as u16;
-                frame.width = (x1 - x0) as u16;
-                frame.height = (y1 - y0) as u16;
-                frame.transparent = Some(TRANSPARENT);
-                frame.buffer = buf.into();
-                self.encoder.write_frame(&frame)?;
+        let Some((last_rgb, idx)) = &mut self.last else {
+            let mut idx = vec![0u8; w * h];
+            Self::map(&mut self.palette, rgb, &mut idx);
+            frame.width = self.width;
+            frame.height = self.height;
+            frame.buffer = idx.as_slice().into();
+            self.encoder.write_frame(&frame)?;
+            self.last = Some((rgb.to_vec(), idx));
+            return Ok(());
+        };
+        // Only the changed pixels are looked up, and only the box around them is stored.
+        let (x0, y0, x1, y1) = changed_box(last_rgb, rgb, w, h);
+        for y in y0..y1 {
+            let (a, b) = (3 * (y * w + x0), 3 * (y * w + x1));
+            Self::map(
+                &mut self.palette,
+                &rgb[a..b],
+                &mut idx[y * w + x0..y * w + x1],
+            );
+        }
+        let mut buf = Vec::with_capacity((x1 - x0) * (y1 - y0));
+        for y in y0..y1 {
+            for x in x0..x1 {
+                let i = y * w + x;
+                let same = rgb[3 * i..3 * i + 3] == last_rgb[3 * i..3 * i + 3];
+                buf.push(if same { TRANSPARENT } else { idx[i] });
             }
         }
-        self.last = Some(idx);
-        Ok(())
+        last_rgb.copy_from_slice(rgb);
+        frame.left = x0 as u16;
+        frame.top = y0 as u16;
+        frame.width = (x1 - x0) as u16;
+        frame.height = (y1 - y0) as u16;
+        frame.transparent = Some(TRANSPARENT);
+        frame.buffer = buf.into();
+        self.encoder.write_frame(&frame)
     }
 
     /// Finishes the file and returns the writer.
@@ -157,23 +173,25 @@ impl<W: Write> GifWriter<W> {
     }
 }
 
-/// The box (x0, y0, x1, y1), end exclusive, of the pixels that differ; one pixel if none does.
+/// The box (x0, y0, x1, y1), end exclusive, of the pixels that differ between two RGB images of
+/// width `w` and height `h`; one pixel if none does.
 fn changed_box(a: &[u8], b: &[u8], w: usize, h: usize) -> (usize, usize, usize, usize) {
     let (mut x0, mut y0, mut x1, mut y1) = (w, h, 0, 0);
+    let row = 3 * w;
     for y in 0..h {
-        let (ra, rb) = (&a[y * w..(y + 1) * w], &b[y * w..(y + 1) * w]);
+        let (ra, rb) = (&a[y * row..(y + 1) * row], &b[y * row..(y + 1) * row]);
         if ra == rb {
             continue;
         }
-        let first = ra.iter().zip(rb).position(|(p, q)| p != q).unwrap_or(0);
-        let last = w - ra
-            .iter()
-            .rev()
-            .zip(rb.iter().rev())
-            .position(|(p, q)| p != q)
-            .unwrap_or(0);
+        let first = ra.iter().zip(rb).position(|(p, q)| p != q).unwrap_or(0) / 3;
+        let last = row
+            - ra.iter()
+                .rev()
+                .zip(rb.iter().rev())
+                .position(|(p, q)| p != q)
+                .unwrap_or(0);
         x0 = x0.min(first);
-        x1 = x1.max(last);
+        x1 = x1.max(last.div_ceil(3));
         y0 = y0.min(y);
         y1 = y + 1;
     }
@@ -210,10 +228,10 @@ mod tests {
     #[test]
     fn the_changed_box_bounds_exactly_the_changed_pixels() {
         let (w, h) = (6, 4);
-        let a = vec![0u8; w * h];
+        let a = vec![0u8; 3 * w * h];
         let mut b = a.clone();
-        b[w + 2] = 1;
-        b[2 * w + 4] = 1;
+        b[3 * (w + 2)] = 1; // red of (2, 1)
+        b[3 * (2 * w + 4) + 2] = 1; // blue of (4, 2)
         assert_eq!(changed_box(&a, &b, w, h), (2, 1, 5, 3));
         assert_eq!(changed_box(&a, &a, w, h), (0, 0, 1, 1));
     }

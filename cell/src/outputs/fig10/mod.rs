@@ -76,8 +76,8 @@ const ARROW_MAX_M: f64 = 0.012;
 const DRAWN_CLEARANCE: f64 = 1.5e-3;
 
 /// Frames on the gross motion, on the final phases; their delays and the holds (1/100 s).
-const GROSS_FRAMES: usize = 16;
-const FINAL_FRAMES: usize = 40;
+const GROSS_FRAMES: usize = 12;
+const FINAL_FRAMES: usize = 32;
 const GROSS_DELAY: u16 = 6;
 const FINAL_DELAY: u16 = 8;
 const HOLD_DELAY: u16 = 60;
@@ -384,26 +384,27 @@ impl<'a> Renderer<'a> {
         let s = self.s;
         let sk = self.skeleton(i);
         let mut out = self.background.clone();
-        // each panel drawn in a canvas of its own (which clips it), then placed
-        let mut global = Canvas::new(GLOBAL.1 * s, PANEL_H * s, WHITE);
+        // (a) fits its panel by construction; (b) and (c) are drawn in canvases of their own,
+        // which clip them
         let scene_tick = &self.r.recorder.scene.ticks[i];
         let contacts = self.r.recorder.scene.contacts_of(scene_tick);
         let phase = self.r.timeline.phase_at(scene_tick.tick);
         let pc = phase.map_or(GREY, palette::phase);
-        global
-            .draw(|a| -> Drawn {
-                view::draw(a, &self.view, &sk, &self.sizes, s)?;
-                if !contacts.is_empty() {
-                    // where the contact is, the parts being a few pixels here
-                    let at = self
-                        .view
-                        .px(&nalgebra::Point3::from(sk.hole.translation.vector));
-                    a.draw(&Circle::new(at, 16 * s, color(pc).stroke_width(2 * s)))?;
-                }
-                Ok(())
-            })
-            .map_err(Fig10Error::Draw)?;
-        out.blit(&global, GLOBAL.0 * s, PANEL_TOP * s);
+        out.draw(|root| -> Drawn {
+            let a = root
+                .clone()
+                .shrink((GLOBAL.0 * s, PANEL_TOP * s), (GLOBAL.1 * s, PANEL_H * s));
+            view::draw(&a, &self.view, &sk, &self.sizes, s)?;
+            if !contacts.is_empty() {
+                // where the contact is, the parts being a few pixels here
+                let at = self
+                    .view
+                    .px(&nalgebra::Point3::from(sk.hole.translation.vector));
+                a.draw(&Circle::new(at, 16 * s, color(pc).stroke_width(2 * s)))?;
+            }
+            Ok(())
+        })
+        .map_err(Fig10Error::Draw)?;
         // (b), (c)
         let pih = sk.hole.inverse() * sk.peg;
         let u = section::plane_direction(&pih, contacts, self.reach, prev);
