@@ -11,6 +11,8 @@
 //!   fits 32 bytes and a valid FD length.
 //! - [`frame`]: the transport-neutral CAN FD [`Frame`] and [`Message::encode`] /
 //!   [`Message::decode`].
+//! - [`routing`]: who sends and who takes each message (from the layout table), and each
+//!   node's own identifiers.
 //! - [`dbc`]: the DBC generator (`protocol/pkm-cell.dbc`; regenerate with
 //!   `UPDATE_DBC=1 cargo test -p protocol --test dbc`).
 //!
@@ -28,6 +30,7 @@ pub mod frame;
 pub mod ids;
 pub mod layout;
 pub mod messages;
+pub mod routing;
 
 pub use frame::{DecodeError, EncodeError, Frame, FrameError, MAX_FD_PAYLOAD};
 pub use ids::MessageId;
