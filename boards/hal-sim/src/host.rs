@@ -55,47 +55,14 @@ pub enum HostError {
     Encode(protocol::EncodeError),
 }
 
-/// Which node sends a message ID (the plant also acts as the cell supervisor).
-pub fn sender_of(id: u16) -> Option<Node> {
-    use MessageId as M;
-    Some(match MessageId::from_raw(id)? {
-        M::EmergencyStop => return None,
-        M::SupervisorCommand | M::ScenarioParams | M::SensorRcc | M::SensorCpu => Node::Plant,
-        M::HeartbeatPlant => Node::Plant,
-        M::ActuatorRcc | M::PegState | M::StatusRcc | M::HeartbeatRcc | M::TelemetryRcc => {
-            Node::Rcc
-        }
-        M::ActuatorCpu | M::HolePose | M::StatusCpu | M::HeartbeatCpu | M::TelemetryCpu => {
-            Node::Cpu
-        }
-    })
+/// The acceptance filter of `node`'s CAN controller: the protocol's receivers of each message.
+/// Unknown IDs pass: the agent's decoder counts them as rejected.
+fn accepts(node: Node, id: u16) -> bool {
+    MessageId::from_raw(id).is_none_or(|m| m.accepts(node))
 }
 
-/// The other machine.
-fn peer_of(node: Node) -> Node {
-    match node {
-        Node::Cpu => Node::Rcc,
-        _ => Node::Cpu,
-    }
-}
-
-fn sensor_id(node: Node) -> u16 {
-    match node {
-        Node::Cpu => MessageId::SensorCpu.raw(),
-        _ => MessageId::SensorRcc.raw(),
-    }
-}
-
-/// The acceptance filter of `node`'s CAN controller.
-pub fn accepts(node: Node, id: u16) -> bool {
-    use MessageId as M;
-    match MessageId::from_raw(id) {
-        Some(M::ActuatorRcc | M::ActuatorCpu) => false,
-        Some(M::SensorRcc) => node == Node::Rcc,
-        Some(M::SensorCpu) => node == Node::Cpu,
-        // Unknown IDs pass: the agent's decoder counts them as rejected.
-        _ => true,
-    }
+fn is_sensor_of(node: Node, id: u16) -> bool {
+    node.sensor_id().is_some_and(|s| s.raw() == id)
 }
 
 /// The agent's view of the bus: frames released for the current tick.
@@ -316,7 +283,7 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
             return;
         }
         if let (Some(m), Some(t)) = (&msg, tick)
-            && sender_of(f.id()) == Some(peer_of(self.node))
+            && MessageId::sender_of_raw(f.id()).is_some_and(|n| self.node.peer() == Some(n))
         {
             if let Message::Actuator(_, a) = m {
                 self.peer_tally.close(t, a.frames);
@@ -328,7 +295,7 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
         if !accepts(self.node, f.id()) {
             return;
         }
-        if f.id() == sensor_id(self.node)
+        if is_sensor_of(self.node, f.id())
             && let Some(t) = tick
         {
             self.latest_sensor_tick = Some(self.latest_sensor_tick.map_or(t, |l| l.max(t)));
@@ -349,11 +316,12 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
         let mut keep = VecDeque::with_capacity(self.held.len());
         let mut due_now: Vec<Frame> = Vec::new();
         for (tick, f) in self.held.drain(..) {
-            let from_plant = sender_of(f.id()) == Some(Node::Plant);
+            let sender = MessageId::sender_of_raw(f.id());
+            let from_plant = sender == Some(Node::Plant);
             let due = match tick {
                 None => true,
                 Some(t) if t > k.saturating_add(HOLD_LIMIT_TICKS) => true,
-                Some(t) if sender_of(f.id()).is_none() => t <= k,
+                Some(t) if sender.is_none() => t <= k,
                 Some(t) => {
                     if from_plant {
                         t <= k
@@ -366,7 +334,7 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
                 keep.push_back((tick, f));
                 continue;
             }
-            if f.id() == sensor_id(self.node)
+            if is_sensor_of(self.node, f.id())
                 && let Ok(Message::Sensor(_, s)) = Message::decode(&f)
                 && s.header.tick == k
             {
@@ -495,6 +463,19 @@ mod tests {
             }
             other => panic!("{other:?}"),
         }
+    }
+
+    #[test]
+    fn the_acceptance_filter_is_the_protocols_receivers_and_unknown_ids_pass() {
+        for node in [Node::Rcc, Node::Cpu] {
+            assert!(!accepts(node, MessageId::ActuatorRcc.raw()));
+            assert!(!accepts(node, MessageId::ActuatorCpu.raw()));
+            assert!(accepts(node, MessageId::SupervisorCommand.raw()));
+            assert!(accepts(node, 0x7FF), "unknown: the decoder counts it");
+        }
+        assert!(accepts(Node::Rcc, MessageId::HolePose.raw()));
+        assert!(!accepts(Node::Cpu, MessageId::HolePose.raw()));
+        assert!(!accepts(Node::Rcc, MessageId::TelemetryCpu.raw()));
     }
 
     #[test]

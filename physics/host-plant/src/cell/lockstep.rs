@@ -258,7 +258,7 @@ pub fn run<P: PlantModel, B: BusPort, A: AgentSide>(
                 }
             };
             let Some(frame) = frame else { break };
-            let from = hal_sim::host::sender_of(frame.id());
+            let from = MessageId::sender_of_raw(frame.id());
             let msg = rec.frame(k, frame);
             if let (Some(m), Some(n @ (Node::Rcc | Node::Cpu))) = (&msg, from) {
                 let t = m.header().tick;
