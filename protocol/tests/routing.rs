@@ -75,7 +75,12 @@ fn each_nodes_ids_name_it_in_the_table_with_the_right_wire_type() {
     for l in lookups() {
         for node in Node::ALL {
             let Some(id) = (l.of)(*node) else { continue };
-            assert_eq!(owner(id, l.node_sends), Some(*node), "{} of {node:?}", l.name);
+            assert_eq!(
+                owner(id, l.node_sends),
+                Some(*node),
+                "{} of {node:?}",
+                l.name
+            );
             if l.name == "cooperation" {
                 let s = id.layout().signals;
                 assert!(s == HolePose::SIGNALS || s == PegState::SIGNALS, "{id:?}");
