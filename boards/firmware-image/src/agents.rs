@@ -3,8 +3,8 @@
 
 use agent_core::{Agent, TickInput};
 use core::hint::black_box;
-use firmware_cpu::{CpuAgent, CpuConfig};
-use firmware_rcc::{RccAgent, RccConfig};
+use firmware_cpu::{CpuAgent, CpuAgentConfig};
+use firmware_rcc::{RccAgent, RccAgentConfig};
 use protocol::Frame;
 
 /// The agents, built once from black-boxed configurations.
@@ -16,8 +16,8 @@ pub struct Agents {
 impl Agents {
     pub fn new() -> Self {
         Self {
-            rcc: RccAgent::new(black_box(RccConfig::default())),
-            cpu: CpuAgent::new(black_box(CpuConfig::default())),
+            rcc: RccAgent::new(black_box(RccAgentConfig::default())),
+            cpu: CpuAgent::new(black_box(CpuAgentConfig::default())),
         }
     }
 }

@@ -41,6 +41,17 @@ pub fn critical_damping(k: f32, m: f32, zeta: f32) -> f32 {
     2.0 * zeta * libm::sqrtf((k * m).max(0.0))
 }
 
+/// Encoder and screw scaling of a machine's three actuators (all alike).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActuatorEncoders {
+    /// Screw lead \[µm\] (5 mm).
+    pub lead_um: u32,
+    /// Encoder counts per revolution as a power of two (2^14).
+    pub counts_per_rev_log2: u8,
+    /// Actuator position at count 0 \[m\] (the 3-RCC: a limb length; the 3-CPU: a slide position).
+    pub zero_m: f32,
+}
+
 /// Velocity/acceleration limits of a set-point trajectory (m/s, m/s² or rad/s, rad/s²).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MotionLimits {

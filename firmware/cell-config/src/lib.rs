@@ -7,8 +7,8 @@
 #![no_std]
 
 use agent_core::config::{ActivationParams, TaskGains, critical_damping};
-use firmware_cpu::CpuConfig;
-use firmware_rcc::RccConfig;
+use firmware_cpu::CpuAgentConfig;
+use firmware_rcc::RccAgentConfig;
 use protocol::ActivationKind;
 
 /// The scenario's optional gain overrides (absent = the agent's default), in the agents' units.
@@ -75,9 +75,9 @@ pub struct CellConfig {
 
 /// Both agents' configurations for the cell: firmware defaults with the run's period,
 /// watchdog, activation, task, frame periods and gain overrides.
-pub fn agent_configs(c: &CellConfig) -> (RccConfig, CpuConfig) {
-    let mut rcc = RccConfig::default();
-    let mut cpu = CpuConfig::default();
+pub fn agent_configs(c: &CellConfig) -> (RccAgentConfig, CpuAgentConfig) {
+    let mut rcc = RccAgentConfig::default();
+    let mut cpu = CpuAgentConfig::default();
     let activation = ActivationParams {
         kind: c.activation,
         switch_distance_m: c.switch_distance_m,
@@ -154,8 +154,8 @@ mod tests {
     fn the_run_parameters_reach_both_agents_and_the_gains_stay_default() {
         let c = base();
         let (rcc, cpu) = agent_configs(&c);
-        assert_eq!(rcc.gains, RccConfig::default().gains);
-        assert_eq!(cpu.gains, CpuConfig::default().gains);
+        assert_eq!(rcc.gains, RccAgentConfig::default().gains);
+        assert_eq!(cpu.gains, CpuAgentConfig::default().gains);
         for (task, sup) in [(&rcc.task, &rcc.supervision), (&cpu.task, &cpu.supervision)] {
             assert_eq!(task.activation.kind, ActivationKind::Cosine);
             assert_eq!(task.activation.switch_distance_m, 0.012);
@@ -185,7 +185,7 @@ mod tests {
             cpu_impedance: Some(45.0),
         };
         let (rcc, cpu) = agent_configs(&c);
-        let (d_rcc, d_cpu) = (RccConfig::default(), CpuConfig::default());
+        let (d_rcc, d_cpu) = (RccAgentConfig::default(), CpuAgentConfig::default());
         assert_eq!(rcc.gains.pid.kp, [4.0e4; 3]);
         assert_eq!(rcc.gains.pid.kd, [1.3e3; 3]);
         assert_eq!(rcc.gains.pid.ki, [2.0e5; 3]);

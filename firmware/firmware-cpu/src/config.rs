@@ -1,6 +1,6 @@
 //! The 3-CPU agent's configuration: every gain and limit with its unit and a documented default
 //! for the reference cell (shared/spec/mechanics.md §2, §4–5). The HIL overrides fields from the
-//! scenario: `CpuConfig { supervision: .., ..CpuConfig::default() }`.
+//! scenario: `CpuAgentConfig { supervision: .., ..CpuAgentConfig::default() }`.
 //!
 //! Why the default gains are what they are:
 //! - Reflected inertia. Each slide actuator reflects ≈ 33 kg; at home J_s = d·(permutation), so
@@ -14,29 +14,20 @@
 
 use crate::kinematics::CpuGeometry;
 use agent_core::config::{
-    ActivationParams, DriveConfig, MotionLimits, SupervisionConfig, TaskGains, critical_damping,
+    ActivationParams, ActuatorEncoders, DriveConfig, MotionLimits, SupervisionConfig, TaskGains,
+    critical_damping,
 };
 use agent_core::friction::FrictionComp;
 use agent_core::law::LawGains;
-use agent_core::shell::TaskParams;
-
-/// Encoder and screw scaling of the slide actuators.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct EncoderConfig {
-    /// Screw lead \[µm\] (5 mm).
-    pub lead_um: u32,
-    /// Encoder counts per revolution as a power of two (2^14).
-    pub counts_per_rev_log2: u8,
-    /// Slide position at count 0 \[m\] (home, a = c = 0.15 m).
-    pub a_zero_m: f32,
-}
+use agent_core::supervision::TaskParams;
 
 /// Everything the 3-CPU agent needs.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CpuConfig {
+pub struct CpuAgentConfig {
     /// Nominal geometry (the true calibration errors are unknown to the agent).
     pub geometry: CpuGeometry,
-    pub encoder: EncoderConfig,
+    /// Slide encoders: `zero_m` is the slide position at count 0 (home, a = c = 0.15 m).
+    pub encoder: ActuatorEncoders,
     pub supervision: SupervisionConfig,
     pub drive: DriveConfig,
     /// Activation etc. (the scenario's `ScenarioParams` overrides them).
@@ -71,7 +62,7 @@ pub struct CpuConfig {
 /// Gravity \[m/s²\].
 pub const G: f32 = 9.81;
 
-impl Default for CpuConfig {
+impl Default for CpuAgentConfig {
     fn default() -> Self {
         let geometry = CpuGeometry::REFERENCE;
         let reflected_mass_kg = 33.0;
@@ -84,10 +75,10 @@ impl Default for CpuConfig {
         impedance.kd[2] = critical_damping(30.0, inertia, zeta);
         Self {
             geometry,
-            encoder: EncoderConfig {
+            encoder: ActuatorEncoders {
                 lead_um: 5000,
                 counts_per_rev_log2: 14,
-                a_zero_m: geometry.c,
+                zero_m: geometry.c,
             },
             supervision: SupervisionConfig::default(),
             drive: DriveConfig::default(),
@@ -120,7 +111,7 @@ impl Default for CpuConfig {
     }
 }
 
-impl CpuConfig {
+impl CpuAgentConfig {
     /// True if every parameter is usable.
     pub fn is_valid(&self) -> bool {
         let pos = |v: f32| v.is_finite() && v > 0.0;
@@ -138,6 +129,6 @@ impl CpuConfig {
             && pos(self.velocity_cutoff_hz)
             && self.friction.is_valid()
             && pos(self.velocity_limit_rad_s)
-            && self.encoder.a_zero_m.is_finite()
+            && self.encoder.zero_m.is_finite()
     }
 }

@@ -5,12 +5,12 @@
 //! transitions and the wrist's fault paths.
 #![allow(clippy::field_reassign_with_default)] // tests tweak one field of the default config
 
-use agent_core::{Agent, TickInput, TickOutput};
-use firmware_cpu::{CpuAgent, CpuConfig};
+use agent_core::{Agent, TickOutput};
+use agent_harness::{ScriptedPeer, ToyPlant};
+use firmware_cpu::{CpuAgent, CpuAgentConfig};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use protocol::{
-    AgentState, Command, FaultReason, Frame, Header, Message, Node, PegState, Phase,
-    SensorReadings, SupervisorCommand,
+    AgentState, Command, FaultReason, Header, HolePose, Message, Node, PegState, Phase,
 };
 
 const C: f64 = 0.15;
@@ -60,6 +60,12 @@ impl Wrist {
             w: Vector3::zeros(),
         }
     }
+    fn axis(&self) -> Vector3<f64> {
+        self.r.column(2).into_owned()
+    }
+}
+
+impl ToyPlant for Wrist {
     fn counts(&self) -> [i32; 3] {
         slides(&self.r).map(|a| ((a - C) / COUNT).floor() as i32)
     }
@@ -77,137 +83,44 @@ impl Wrist {
             self.r = Rotation3::new(self.w * 1e-4).into_inner() * self.r;
         }
     }
-    fn axis(&self) -> Vector3<f64> {
-        self.r.column(2).into_owned()
+}
+
+/// The scripted translator: its state and mutual distance.
+struct Translator {
+    state: AgentState,
+    distance: f32,
+}
+
+impl ScriptedPeer for Translator {
+    fn message(&self, header: Header) -> Message {
+        Message::PegState(PegState {
+            header,
+            tip: [0.0, 0.0, self.distance],
+            distance_z: self.distance,
+            state: self.state,
+            phase: Phase::Approach,
+        })
     }
 }
 
-struct Cell {
-    agent: CpuAgent,
-    wrist: Wrist,
-    k: u32,
-    alive: u8,
-    peer_silent: bool,
-    peer_state: AgentState,
-    peer_distance: f32,
-    extra: Vec<Frame>,
-    last: TickOutput,
-    last_hole: Option<protocol::HolePose>,
+type Cell = agent_harness::Cell<CpuAgent, Wrist, Translator>;
+
+fn cell(mut cfg: CpuAgentConfig, rpy: [f64; 3]) -> Cell {
+    // The toy plant has no drive friction: no compensation either.
+    cfg.friction.coulomb_n = 0.0;
+    cfg.friction.viscous_n_s_per_m = 0.0;
+    let translator = Translator {
+        state: AgentState::GrossMotion,
+        distance: 0.05,
+    };
+    Cell::new(Node::Cpu, CpuAgent::new(cfg), Wrist::at(rpy), translator)
 }
 
-impl Cell {
-    fn new(mut cfg: CpuConfig, rpy: [f64; 3]) -> Self {
-        // The toy plant has no drive friction: no compensation either.
-        cfg.friction.coulomb_n = 0.0;
-        cfg.friction.viscous_n_s_per_m = 0.0;
-        Self {
-            agent: CpuAgent::new(cfg),
-            wrist: Wrist::at(rpy),
-            k: 0,
-            alive: 0,
-            peer_silent: false,
-            peer_state: AgentState::GrossMotion,
-            peer_distance: 0.05,
-            extra: Vec::new(),
-            last: TickOutput::disabled(),
-            last_hole: None,
-        }
-    }
-    fn frames(&mut self) -> Vec<Frame> {
-        let mut rx = std::mem::take(&mut self.extra);
-        self.alive = self.alive.wrapping_add(1);
-        let h = Header {
-            tick: self.k,
-            alive: self.alive,
-        };
-        rx.push(
-            Message::Sensor(
-                Node::Cpu,
-                SensorReadings {
-                    header: h,
-                    counts: self.wrist.counts(),
-                    drive_fault: false,
-                },
-            )
-            .encode()
-            .unwrap(),
-        );
-        if !self.peer_silent && self.k > 0 {
-            let h = Header {
-                tick: self.k - 1,
-                alive: self.alive,
-            };
-            rx.push(
-                Message::PegState(PegState {
-                    header: h,
-                    tip: [0.0, 0.0, self.peer_distance],
-                    distance_z: self.peer_distance,
-                    state: self.peer_state,
-                    phase: Phase::Approach,
-                })
-                .encode()
-                .unwrap(),
-            );
-        }
-        rx
-    }
-    fn tick(&mut self) -> TickOutput {
-        let rx = self.frames();
-        let out = self.agent.tick(&TickInput {
-            now_us: u64::from(self.k) * 1000,
-            counts: self.wrist.counts(),
-            rx: &rx,
-        });
-        for d in out.duty {
-            assert!(d.is_finite() && (-1.0..=1.0).contains(&d));
-        }
-        for f in out.tx.iter() {
-            if let Ok(Message::HolePose(h)) = Message::decode(f) {
-                self.last_hole = Some(h);
-            }
-        }
-        self.wrist.step(&out);
-        self.k += 1;
-        self.last = out.clone();
-        out
-    }
-    /// One tick with the wrist held where it is (no integration).
-    fn tick_held(&mut self) -> TickOutput {
-        let rx = self.frames();
-        let out = self.agent.tick(&TickInput {
-            now_us: u64::from(self.k) * 1000,
-            counts: self.wrist.counts(),
-            rx: &rx,
-        });
-        self.k += 1;
-        out
-    }
-    fn command(&mut self, c: Command) {
-        self.extra.push(
-            Message::SupervisorCommand(SupervisorCommand {
-                header: Header {
-                    tick: self.k,
-                    alive: 0,
-                },
-                command: c,
-            })
-            .encode()
-            .unwrap(),
-        );
-    }
-    fn run(&mut self, n: u32) {
-        for _ in 0..n {
-            self.tick();
-        }
-    }
-    fn run_until(&mut self, n: u32, pred: impl Fn(&Cell) -> bool) -> Option<u32> {
-        for i in 0..n {
-            self.tick();
-            if pred(self) {
-                return Some(i + 1);
-            }
-        }
-        None
+/// The last hole pose the wrist sent.
+fn last_hole(c: &Cell) -> Option<HolePose> {
+    match c.coop {
+        Some(Message::HolePose(h)) => Some(h),
+        _ => None,
     }
 }
 
@@ -219,12 +132,12 @@ const TILT: [f64; 3] = [0.08, -0.05, 0.03];
 
 #[test]
 fn zero_error_gives_gravity_compensation_only() {
-    let mut c = Cell::new(CpuConfig::default(), TILT);
+    let mut c = cell(CpuAgentConfig::default(), TILT);
     c.run(3);
     c.command(Command::Arm);
     let out = c.tick_held();
     assert_eq!(c.agent.state(), AgentState::Ready);
-    let fa = statics(&c.wrist.r, &(-gravity_torque(&c.wrist.r)));
+    let fa = statics(&c.plant.r, &(-gravity_torque(&c.plant.r)));
     for i in 0..3 {
         let want = fa[i] / PEAK;
         assert!(
@@ -238,24 +151,24 @@ fn zero_error_gives_gravity_compensation_only() {
 
 #[test]
 fn a_held_orientation_error_gives_the_stiffness_through_the_jacobian() {
-    let mut cfg = CpuConfig::default();
+    let mut cfg = CpuAgentConfig::default();
     cfg.gains.pid.ki = [0.0; 3];
-    let mut c = Cell::new(cfg, TILT);
+    let mut c = cell(cfg, TILT);
     c.run(3);
     c.command(Command::Arm);
     c.tick_held();
-    let r0 = c.wrist.r;
+    let r0 = c.plant.r;
     // Rotate by 0.01 rad about a fixed-frame axis, slowly, then hold still.
     let phi = Vector3::new(0.006, -0.008, 0.0);
     let mut out = TickOutput::disabled();
     for k in 0..400 {
         let s = (k as f64 / 100.0).min(1.0);
-        c.wrist.r = Rotation3::new(phi * s).into_inner() * r0;
+        c.plant.r = Rotation3::new(phi * s).into_inner() * r0;
         out = c.tick_held();
     }
     // Gross gains are isotropic (500 N·m/rad): τ = −K φ, plus gravity compensation.
-    let tau = -phi * 500.0 - gravity_torque(&c.wrist.r);
-    let fa = statics(&c.wrist.r, &tau);
+    let tau = -phi * 500.0 - gravity_torque(&c.plant.r);
+    let fa = statics(&c.plant.r, &tau);
     for i in 0..3 {
         let want = fa[i] / PEAK;
         assert!(
@@ -268,21 +181,21 @@ fn a_held_orientation_error_gives_the_stiffness_through_the_jacobian() {
 
 #[test]
 fn aligns_the_hole_axis_and_reports_the_mouth() {
-    let mut c = Cell::new(CpuConfig::default(), TILT);
+    let mut c = cell(CpuAgentConfig::default(), TILT);
     c.run(3);
     c.command(Command::Arm);
     c.run(2);
     c.command(Command::Start);
-    let t = c.run_until(5000, |c| c.last_hole.is_some_and(|h| h.aligned));
+    let t = c.run_until(5000, |c| last_hole(c).is_some_and(|h| h.aligned));
     assert!(
         t.is_some(),
         "never aligned; state {:?} fault {:?}",
         c.agent.state(),
         c.agent.fault()
     );
-    let axis = c.wrist.axis();
+    let axis = c.plant.axis();
     assert!((axis - Vector3::z()).norm() < 1.2e-3, "true axis {axis:?}");
-    let h = c.last_hole.unwrap();
+    let h = last_hole(&c).unwrap();
     assert!((Vector3::new(h.axis[0], h.axis[1], h.axis[2]).cast::<f64>() - axis).norm() < 1e-4);
     assert_eq!(h.mouth, [0.0; 3]);
     assert_eq!(h.state, AgentState::GrossMotion);
@@ -292,21 +205,21 @@ fn aligns_the_hole_axis_and_reports_the_mouth() {
 
 #[test]
 fn fine_motion_is_compliant_in_pitch_and_yaw_and_free_in_roll() {
-    let mut cfg = CpuConfig::default();
+    let mut cfg = CpuAgentConfig::default();
     cfg.gains.pid.ki = [0.0; 3];
-    let mut c = Cell::new(cfg, [0.0; 3]);
+    let mut c = cell(cfg, [0.0; 3]);
     c.run(3);
     c.command(Command::Arm);
     c.run(2);
     c.command(Command::Start);
-    c.run_until(3000, |c| c.last_hole.is_some_and(|h| h.aligned))
+    c.run_until(3000, |c| last_hole(c).is_some_and(|h| h.aligned))
         .unwrap();
-    c.peer_state = AgentState::FineMotion;
-    c.peer_distance = -0.002;
+    c.peer.state = AgentState::FineMotion;
+    c.peer.distance = -0.002;
     c.run(3);
     assert_eq!(c.agent.state(), AgentState::FineMotion);
     assert_eq!(c.agent.activation(), 1.0);
-    let r0 = c.agent.setpoint().cast::<f64>();
+    let r0 = c.agent.machine().setpoint(c.agent.tracker()).cast::<f64>();
     for (phi, k) in [
         (Vector3::new(0.01, 0.0, 0.0), 30.0),
         (Vector3::new(0.0, 0.0, 0.01), 0.0),
@@ -314,11 +227,11 @@ fn fine_motion_is_compliant_in_pitch_and_yaw_and_free_in_roll() {
         let mut out = TickOutput::disabled();
         for n in 0..400 {
             let s = (n as f64 / 100.0).min(1.0);
-            c.wrist.r = Rotation3::new(phi * s).into_inner() * r0;
+            c.plant.r = Rotation3::new(phi * s).into_inner() * r0;
             out = c.tick_held();
         }
-        let tau = -phi * k - gravity_torque(&c.wrist.r);
-        let fa = statics(&c.wrist.r, &tau);
+        let tau = -phi * k - gravity_torque(&c.plant.r);
+        let fa = statics(&c.plant.r, &tau);
         for i in 0..3 {
             let want = fa[i] / PEAK;
             assert!(
@@ -332,22 +245,22 @@ fn fine_motion_is_compliant_in_pitch_and_yaw_and_free_in_roll() {
 
 #[test]
 fn follows_the_translator_to_inserted_and_holds_on_its_fault() {
-    let mut c = Cell::new(CpuConfig::default(), TILT);
+    let mut c = cell(CpuAgentConfig::default(), TILT);
     c.run(3);
     c.command(Command::Arm);
     c.run(2);
     c.command(Command::Start);
-    c.run_until(3000, |c| c.last_hole.is_some_and(|h| h.aligned))
+    c.run_until(3000, |c| last_hole(c).is_some_and(|h| h.aligned))
         .unwrap();
-    c.peer_state = AgentState::FineMotion;
-    c.peer_distance = 0.0;
+    c.peer.state = AgentState::FineMotion;
+    c.peer.distance = 0.0;
     c.run(2);
     assert_eq!(c.agent.state(), AgentState::FineMotion);
-    c.peer_state = AgentState::Inserted;
+    c.peer.state = AgentState::Inserted;
     c.run(2);
     assert_eq!(c.agent.state(), AgentState::Inserted);
     assert_eq!(c.agent.phase(), Phase::Seated);
-    c.peer_state = AgentState::Fault;
+    c.peer.state = AgentState::Fault;
     c.run(2);
     assert_eq!(c.agent.state(), AgentState::Ready);
     assert!(c.last.enable);
@@ -355,7 +268,7 @@ fn follows_the_translator_to_inserted_and_holds_on_its_fault() {
 
 #[test]
 fn peer_silence_in_motion_trips() {
-    let mut c = Cell::new(CpuConfig::default(), TILT);
+    let mut c = cell(CpuAgentConfig::default(), TILT);
     c.run(3);
     c.command(Command::Arm);
     c.run(2);
@@ -371,23 +284,23 @@ fn peer_silence_in_motion_trips() {
 #[test]
 fn orientation_outside_the_workspace_is_a_fault() {
     // 35° about z: slides inside their stroke, orientation outside the 30° ball.
-    let mut c = Cell::new(CpuConfig::default(), [0.0, 0.0, 35f64.to_radians()]);
+    let mut c = cell(CpuAgentConfig::default(), [0.0, 0.0, 35f64.to_radians()]);
     c.run(2);
     assert_eq!(c.agent.state(), AgentState::Fault);
     assert_eq!(c.agent.fault(), FaultReason::Unreachable);
     // 40° about x: slide 2 beyond its 0.21 m stroke.
-    let mut c = Cell::new(CpuConfig::default(), [40f64.to_radians(), 0.0, 0.0]);
+    let mut c = cell(CpuAgentConfig::default(), [40f64.to_radians(), 0.0, 0.0]);
     c.run(2);
     assert_eq!(c.agent.fault(), FaultReason::StrokeLimit);
 }
 
 #[test]
 fn velocity_limit_is_a_fault() {
-    let mut c = Cell::new(CpuConfig::default(), TILT);
+    let mut c = cell(CpuAgentConfig::default(), TILT);
     c.run(3);
     c.command(Command::Arm);
     c.run(2);
-    c.wrist.w = Vector3::new(0.0, 1.5, 0.0);
+    c.plant.w = Vector3::new(0.0, 1.5, 0.0);
     c.run_until(20, |c| c.agent.state() == AgentState::Fault)
         .unwrap();
     assert_eq!(c.agent.fault(), FaultReason::VelocityLimit);
@@ -395,8 +308,8 @@ fn velocity_limit_is_a_fault() {
 
 #[test]
 fn invalid_configuration_is_a_bad_parameter_fault() {
-    let mut cfg = CpuConfig::default();
+    let mut cfg = CpuAgentConfig::default();
     cfg.peg_axis = [0.0; 3];
-    let c = Cell::new(cfg, TILT);
+    let c = cell(cfg, TILT);
     assert_eq!(c.agent.fault(), FaultReason::BadParameter);
 }

@@ -1,6 +1,6 @@
 //! The 3-RCC agent's configuration: every gain and limit with its unit and a documented default
 //! for the reference cell (shared/spec/mechanics.md §4–5). The HIL overrides fields from the
-//! scenario: `RccConfig { drive: .., ..RccConfig::default() }`.
+//! scenario: `RccAgentConfig { drive: .., ..RccAgentConfig::default() }`.
 //!
 //! Why the default gains are what they are:
 //! - Reflected masses. Each ball-screw actuator reflects ≈ 33 kg onto its limb axis (rotor and
@@ -19,23 +19,12 @@
 
 use crate::kinematics::{self, RccGeometry};
 use agent_core::config::{
-    ActivationParams, DriveConfig, MotionLimits, SupervisionConfig, TaskGains,
+    ActivationParams, ActuatorEncoders, DriveConfig, MotionLimits, SupervisionConfig, TaskGains,
 };
 use agent_core::friction::FrictionComp;
 use agent_core::law::LawGains;
-use agent_core::shell::TaskParams;
+use agent_core::supervision::TaskParams;
 use nalgebra::Vector3;
-
-/// Encoder and screw scaling of the limb actuators.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct EncoderConfig {
-    /// Screw lead \[µm\] (5 mm).
-    pub lead_um: u32,
-    /// Encoder counts per revolution as a power of two (2^14).
-    pub counts_per_rev_log2: u8,
-    /// Limb length at count 0 \[m\] (the stroke start, 0.25 m).
-    pub d_zero_m: f32,
-}
 
 /// When the insertion is complete, and when it is stuck.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -62,10 +51,11 @@ pub struct EndDetection {
 
 /// Everything the 3-RCC agent needs.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RccConfig {
+pub struct RccAgentConfig {
     /// Nominal geometry (the true calibration errors are unknown to the agent).
     pub geometry: RccGeometry,
-    pub encoder: EncoderConfig,
+    /// Limb encoders: `zero_m` is the limb length at count 0 (the stroke start, 0.25 m).
+    pub encoder: ActuatorEncoders,
     pub supervision: SupervisionConfig,
     pub drive: DriveConfig,
     /// Activation, insertion force and depth (the scenario's `ScenarioParams` overrides them).
@@ -137,7 +127,7 @@ pub fn task_mass(g: &RccGeometry, p: &Vector3<f32>, m_act: f32, m_platform: f32)
     }
 }
 
-impl Default for RccConfig {
+impl Default for RccAgentConfig {
     fn default() -> Self {
         let geometry = RccGeometry::REFERENCE;
         let moving_mass_kg = 3.0;
@@ -150,10 +140,10 @@ impl Default for RccConfig {
             TaskGains::with_damping_ratio([5.0e4, 5.0e4, 1.0e3], [5.0e5, 5.0e5, 0.0], m_eq, zeta);
         Self {
             geometry,
-            encoder: EncoderConfig {
+            encoder: ActuatorEncoders {
                 lead_um: 5000,
                 counts_per_rev_log2: 14,
-                d_zero_m: 0.25,
+                zero_m: 0.25,
             },
             supervision: SupervisionConfig::default(),
             drive: DriveConfig::default(),
@@ -209,7 +199,7 @@ impl Default for RccConfig {
     }
 }
 
-impl RccConfig {
+impl RccAgentConfig {
     /// True if every parameter is usable (finite, positive where it must be).
     pub fn is_valid(&self) -> bool {
         let pos = |v: f32| v.is_finite() && v > 0.0;
@@ -240,6 +230,6 @@ impl RccConfig {
             && e.jam_force_factor <= 5.0
             && e.settle_ticks > 0
             && e.stall_ticks > 0
-            && self.encoder.d_zero_m.is_finite()
+            && self.encoder.zero_m.is_finite()
     }
 }

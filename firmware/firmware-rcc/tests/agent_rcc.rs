@@ -7,12 +7,13 @@
 #![allow(clippy::field_reassign_with_default)] // tests tweak one field of the default config
 
 use agent_core::config::SafeStop;
-use agent_core::{Agent, TickInput, TickOutput};
-use firmware_rcc::{RccAgent, RccConfig};
+use agent_core::{Agent, TickOutput};
+use agent_harness::{ScriptedPeer, ToyPlant};
+use firmware_rcc::{RccAgent, RccAgentConfig};
 use nalgebra::{Matrix3, Vector3};
 use protocol::{
-    ActivationKind, AgentState, Command, EmergencyStop, FaultReason, Frame, Header, HolePose,
-    Message, Node, ScenarioParams, SensorReadings, SupervisorCommand,
+    ActivationKind, AgentState, Command, EmergencyStop, FaultReason, Header, HolePose, Message,
+    Node, ScenarioParams,
 };
 
 const E: f64 = 0.20;
@@ -66,12 +67,15 @@ impl Plant {
             face: None,
         }
     }
+    fn tip_w(&self) -> Vector3<f64> {
+        Vector3::new(self.p.x, -self.p.y, H - self.p.z - L)
+    }
+}
+
+impl ToyPlant for Plant {
     fn counts(&self) -> [i32; 3] {
         let (d, _) = ik(&self.p);
         d.map(|d| ((d - D0) / COUNT).floor() as i32)
-    }
-    fn tip_w(&self) -> Vector3<f64> {
-        Vector3::new(self.p.x, -self.p.y, H - self.p.z - L)
     }
     fn step(&mut self, out: &TickOutput) {
         if !out.enable {
@@ -103,157 +107,44 @@ impl Plant {
     }
 }
 
-/// Frames from the plant, the supervisor and the scripted wrist.
-struct Bus {
-    alive_sensor: u8,
-    alive_hole: u8,
-    alive_cmd: u8,
+/// The scripted wrist: its hole pose (axis along z_W), state and alignment.
+struct Wrist {
+    mouth: [f32; 3],
+    state: AgentState,
+    aligned: bool,
 }
 
-impl Bus {
-    fn new() -> Self {
-        Self {
-            alive_sensor: 0,
-            alive_hole: 0,
-            alive_cmd: 0,
-        }
-    }
-    fn sensor(&mut self, tick: u32, counts: [i32; 3], drive_fault: bool) -> Frame {
-        self.alive_sensor = self.alive_sensor.wrapping_add(1);
-        Message::Sensor(
-            Node::Rcc,
-            SensorReadings {
-                header: Header {
-                    tick,
-                    alive: self.alive_sensor,
-                },
-                counts,
-                drive_fault,
-            },
-        )
-        .encode()
-        .unwrap()
-    }
-    fn hole(&mut self, tick: u32, mouth: [f32; 3], state: AgentState, aligned: bool) -> Frame {
-        self.alive_hole = self.alive_hole.wrapping_add(1);
+impl ScriptedPeer for Wrist {
+    fn message(&self, header: Header) -> Message {
         Message::HolePose(HolePose {
-            header: Header {
-                tick,
-                alive: self.alive_hole,
-            },
-            mouth,
+            header,
+            mouth: self.mouth,
             axis: [0.0, 0.0, 1.0],
-            state,
-            aligned,
+            state: self.state,
+            aligned: self.aligned,
         })
-        .encode()
-        .unwrap()
-    }
-    fn cmd(&mut self, tick: u32, command: Command) -> Frame {
-        self.alive_cmd = self.alive_cmd.wrapping_add(1);
-        Message::SupervisorCommand(SupervisorCommand {
-            header: Header {
-                tick,
-                alive: self.alive_cmd,
-            },
-            command,
-        })
-        .encode()
-        .unwrap()
     }
 }
 
 /// The cell around the agent: plant, bus, scripted wrist; one `tick` per control period.
-struct Cell {
-    agent: RccAgent,
-    plant: Plant,
-    bus: Bus,
-    k: u32,
-    plant_silent: bool,
-    wrist_silent: bool,
-    wrist_state: AgentState,
-    aligned: bool,
-    mouth: [f32; 3],
-    extra: Vec<Frame>,
-    last: TickOutput,
-    states: Vec<AgentState>,
+type Cell = agent_harness::Cell<RccAgent, Plant, Wrist>;
+
+fn cell(mut config: RccAgentConfig, p: [f64; 3]) -> Cell {
+    // The toy plant has no drive friction: no compensation either.
+    config.friction.coulomb_n = 0.0;
+    config.friction.viscous_n_s_per_m = 0.0;
+    let wrist = Wrist {
+        mouth: [0.0; 3],
+        state: AgentState::GrossMotion,
+        aligned: true,
+    };
+    Cell::new(Node::Rcc, RccAgent::new(config), Plant::at(p), wrist)
 }
 
-impl Cell {
-    fn new(mut config: RccConfig, p: [f64; 3]) -> Self {
-        // The toy plant has no drive friction: no compensation either.
-        config.friction.coulomb_n = 0.0;
-        config.friction.viscous_n_s_per_m = 0.0;
-        Self {
-            agent: RccAgent::new(config),
-            plant: Plant::at(p),
-            bus: Bus::new(),
-            k: 0,
-            plant_silent: false,
-            wrist_silent: false,
-            wrist_state: AgentState::GrossMotion,
-            aligned: true,
-            mouth: [0.0; 3],
-            extra: Vec::new(),
-            last: TickOutput::disabled(),
-            states: Vec::new(),
-        }
-    }
-    fn tick(&mut self) -> &TickOutput {
-        let mut rx = std::mem::take(&mut self.extra);
-        if !self.plant_silent {
-            rx.push(self.bus.sensor(self.k, self.plant.counts(), false));
-        }
-        if !self.wrist_silent && self.k > 0 {
-            rx.push(
-                self.bus
-                    .hole(self.k - 1, self.mouth, self.wrist_state, self.aligned),
-            );
-        }
-        let out = self.agent.tick(&TickInput {
-            now_us: u64::from(self.k) * 1000,
-            counts: self.plant.counts(),
-            rx: &rx,
-        });
-        for d in out.duty {
-            assert!(d.is_finite() && (-1.0..=1.0).contains(&d), "duty {d}");
-        }
-        self.plant.step(&out);
-        self.k += 1;
-        let s = self.agent.state();
-        if self.states.last() != Some(&s) {
-            self.states.push(s);
-        }
-        self.last = out;
-        &self.last
-    }
-    fn command(&mut self, c: Command) {
-        let f = self.bus.cmd(self.k, c);
-        self.extra.push(f);
-    }
-    fn run(&mut self, n: u32) {
-        for _ in 0..n {
-            self.tick();
-        }
-    }
-    /// Ticks until `pred` holds (at most `n`); returns the ticks taken.
-    fn run_until(&mut self, n: u32, pred: impl Fn(&Cell) -> bool) -> Option<u32> {
-        for i in 0..n {
-            self.tick();
-            if pred(self) {
-                return Some(i + 1);
-            }
-        }
-        None
-    }
-    fn armed(config: RccConfig, p: [f64; 3]) -> Self {
-        let mut c = Cell::new(config, p);
-        c.run(3);
-        c.command(Command::Arm);
-        c.tick();
-        assert_eq!(c.agent.state(), AgentState::Ready);
-        c
-    }
+fn armed(config: RccAgentConfig, p: [f64; 3]) -> Cell {
+    let mut c = cell(config, p);
+    c.arm();
+    c
 }
 
 /// Actuator forces for a base-frame platform force, from the f64 statics f_a = J_t⁻ᵀ F.
@@ -266,9 +157,9 @@ const HOME: [f64; 3] = [0.0, 0.0, 0.25];
 
 #[test]
 fn zero_error_gives_gravity_compensation_only() {
-    let mut cfg = RccConfig::default();
+    let mut cfg = RccAgentConfig::default();
     cfg.moving_mass_kg = M_P as f32;
-    let mut c = Cell::new(cfg, HOME);
+    let mut c = cell(cfg, HOME);
     c.run(3);
     c.command(Command::Arm);
     // The plant is held still (no integration) so the error stays exactly zero.
@@ -276,11 +167,7 @@ fn zero_error_gives_gravity_compensation_only() {
         c.extra.pop().unwrap(),
         c.bus.sensor(c.k, c.plant.counts(), false),
     ];
-    let out = c.agent.tick(&TickInput {
-        now_us: u64::from(c.k) * 1000,
-        counts: c.plant.counts(),
-        rx: &rx,
-    });
+    let out = c.tick_on(&rx);
     assert_eq!(c.agent.state(), AgentState::Ready);
     assert!(out.enable);
     // The platform is held up: a force of m g along −z_base (= +z_W).
@@ -298,14 +185,15 @@ fn zero_error_gives_gravity_compensation_only() {
 #[test]
 fn a_held_lateral_error_gives_the_stiffness_through_the_jacobian() {
     // No integral action, so the steady force is K_P · e exactly.
-    let mut cfg = RccConfig::default();
+    let mut cfg = RccAgentConfig::default();
     cfg.gains.pid.ki = [0.0; 3];
     cfg.moving_mass_kg = M_P as f32;
-    let mut c = Cell::armed(cfg, HOME);
+    let mut c = armed(cfg, HOME);
     let p0 = c.plant.p;
     // Displace the (kinematically driven) platform by 1 mm along x_W and hold it there long
     // enough for the velocity estimate to die out.
     let dx = 1.0e-3;
+    c.peer.state = AgentState::Ready;
     let mut out = TickOutput::disabled();
     for k in 0..400 {
         let s = (k as f64 / 100.0).min(1.0);
@@ -313,14 +201,9 @@ fn a_held_lateral_error_gives_the_stiffness_through_the_jacobian() {
         c.plant.v = Vector3::zeros();
         let rx = [
             c.bus.sensor(c.k, c.plant.counts(), false),
-            c.bus.hole(c.k, [0.0; 3], AgentState::Ready, true),
+            c.peer_frame(c.k),
         ];
-        out = c.agent.tick(&TickInput {
-            now_us: u64::from(c.k) * 1000,
-            counts: c.plant.counts(),
-            rx: &rx,
-        });
-        c.k += 1;
+        out = c.tick_on(&rx);
     }
     assert_eq!(c.agent.state(), AgentState::Ready);
     // Restoring force −K_P·dx along x_W (= x_base) plus gravity, through f64 statics. The
@@ -340,10 +223,10 @@ fn a_held_lateral_error_gives_the_stiffness_through_the_jacobian() {
 
 #[test]
 fn free_space_run_goes_through_every_state_and_stops_at_depth() {
-    let cfg = RccConfig::default();
+    let cfg = RccAgentConfig::default();
     let depth = cfg.task.insertion_depth_m as f64;
-    let mut c = Cell::armed(cfg, HOME);
-    c.mouth = [0.0005, -0.0003, 0.0];
+    let mut c = armed(cfg, HOME);
+    c.peer.mouth = [0.0005, -0.0003, 0.0];
     c.command(Command::Start);
     let t = c.run_until(20_000, |c| c.agent.state() == AgentState::Inserted);
     assert!(
@@ -380,7 +263,7 @@ fn free_space_run_goes_through_every_state_and_stops_at_depth() {
 
 #[test]
 fn smooth_activation_from_scenario_params_is_used() {
-    let mut c = Cell::armed(RccConfig::default(), HOME);
+    let mut c = armed(RccAgentConfig::default(), HOME);
     let p = ScenarioParams {
         header: Header {
             tick: c.k,
@@ -395,15 +278,18 @@ fn smooth_activation_from_scenario_params_is_used() {
     };
     c.extra.push(Message::ScenarioParams(p).encode().unwrap());
     c.tick();
-    assert_eq!(c.agent.shell().task.activation.switch_distance_m, 0.012);
-    assert_eq!(c.agent.shell().cfg.watchdog_ticks, 30);
+    assert_eq!(
+        c.agent.supervision().task().activation.switch_distance_m,
+        0.012
+    );
+    assert_eq!(c.agent.supervision().watchdog_ticks(), 30);
     c.command(Command::Start);
     // Enters fine motion at the switch distance with f still 0, blends to 1 a width lower.
     c.run_until(20_000, |c| c.agent.state() == AgentState::FineMotion)
         .unwrap();
-    assert!(c.agent.distance() <= 0.012 && c.agent.distance() > 0.011);
+    assert!(c.agent.machine().distance() <= 0.012 && c.agent.machine().distance() > 0.011);
     assert!(c.agent.activation() < 0.05);
-    c.run_until(20_000, |c| c.agent.distance() < 0.0079)
+    c.run_until(20_000, |c| c.agent.machine().distance() < 0.0079)
         .unwrap();
     assert!((c.agent.activation() - 1.0).abs() < 1e-6);
     c.run_until(20_000, |c| c.agent.state() == AgentState::Inserted)
@@ -413,7 +299,7 @@ fn smooth_activation_from_scenario_params_is_used() {
 
 #[test]
 fn peg_on_the_face_ends_with_hole_not_found() {
-    let mut c = Cell::armed(RccConfig::default(), HOME);
+    let mut c = armed(RccAgentConfig::default(), HOME);
     c.plant.face = Some(0.0);
     c.command(Command::Start);
     let t = c.run_until(30_000, |c| c.agent.state() == AgentState::Fault);
@@ -427,7 +313,7 @@ fn peg_on_the_face_ends_with_hole_not_found() {
 
 #[test]
 fn plant_silence_trips_within_the_watchdog_and_disables_at_once() {
-    let mut c = Cell::armed(RccConfig::default(), HOME);
+    let mut c = armed(RccAgentConfig::default(), HOME);
     c.command(Command::Start);
     c.run(50);
     c.plant_silent = true;
@@ -443,19 +329,19 @@ fn plant_silence_trips_within_the_watchdog_and_disables_at_once() {
 
 #[test]
 fn peer_silence_trips_in_motion_only() {
-    let mut c = Cell::armed(RccConfig::default(), HOME);
-    c.wrist_silent = true;
+    let mut c = armed(RccAgentConfig::default(), HOME);
+    c.peer_silent = true;
     c.run(100);
     assert_eq!(
         c.agent.state(),
         AgentState::Ready,
         "peer silence is not a fault while ready"
     );
-    c.wrist_silent = false;
+    c.peer_silent = false;
     c.run(2);
     c.command(Command::Start);
     c.run(10);
-    c.wrist_silent = true;
+    c.peer_silent = true;
     c.run_until(100, |c| c.agent.state() == AgentState::Fault)
         .unwrap();
     assert_eq!(c.agent.fault(), FaultReason::PeerSilent);
@@ -463,13 +349,13 @@ fn peer_silence_trips_in_motion_only() {
 
 #[test]
 fn start_is_refused_without_the_peer() {
-    let mut c = Cell::armed(RccConfig::default(), HOME);
-    c.wrist_silent = true;
+    let mut c = armed(RccAgentConfig::default(), HOME);
+    c.peer_silent = true;
     c.run(50);
     c.command(Command::Start);
     c.tick();
     assert_eq!(c.agent.state(), AgentState::Ready, "{:?}", c.agent.fault());
-    assert!(c.agent.shell().rejected > 0);
+    assert!(c.agent.supervision().rejected() > 0);
 }
 
 #[test]
@@ -478,7 +364,7 @@ fn repeated_and_stale_sensor_frames_trip() {
         (false, FaultReason::RepeatedFrame),
         (true, FaultReason::StaleFrame),
     ] {
-        let mut c = Cell::armed(RccConfig::default(), HOME);
+        let mut c = armed(RccAgentConfig::default(), HOME);
         c.plant_silent = true;
         let k0 = c.k - 1;
         for i in 0..3 {
@@ -495,7 +381,7 @@ fn repeated_and_stale_sensor_frames_trip() {
 
 #[test]
 fn arm_is_refused_without_sensor_frames() {
-    let mut c = Cell::new(RccConfig::default(), HOME);
+    let mut c = cell(RccAgentConfig::default(), HOME);
     c.plant_silent = true;
     c.run(3);
     c.command(Command::Arm);
@@ -505,7 +391,7 @@ fn arm_is_refused_without_sensor_frames() {
 
 #[test]
 fn emergency_stop_disables_on_the_same_tick() {
-    let mut c = Cell::armed(RccConfig::default(), HOME);
+    let mut c = armed(RccAgentConfig::default(), HOME);
     c.command(Command::Start);
     c.run(20);
     let f = Message::EmergencyStop(EmergencyStop {
@@ -527,7 +413,7 @@ fn emergency_stop_disables_on_the_same_tick() {
 
 #[test]
 fn drive_fault_flag_trips() {
-    let mut c = Cell::armed(RccConfig::default(), HOME);
+    let mut c = armed(RccAgentConfig::default(), HOME);
     c.plant_silent = true;
     let f = c.bus.sensor(c.k, c.plant.counts(), true);
     c.extra.push(f);
@@ -537,7 +423,7 @@ fn drive_fault_flag_trips() {
 
 #[test]
 fn reset_clears_a_fault_once_its_cause_is_gone() {
-    let mut c = Cell::armed(RccConfig::default(), HOME);
+    let mut c = armed(RccAgentConfig::default(), HOME);
     c.plant_silent = true;
     c.run(30);
     assert_eq!(c.agent.fault(), FaultReason::PlantSilent);
@@ -560,9 +446,9 @@ fn reset_clears_a_fault_once_its_cause_is_gone() {
 
 #[test]
 fn invalid_configuration_is_a_permanent_bad_parameter_fault() {
-    let mut cfg = RccConfig::default();
+    let mut cfg = RccAgentConfig::default();
     cfg.gains.impedance.kp[2] = f32::NAN;
-    let mut c = Cell::new(cfg, HOME);
+    let mut c = cell(cfg, HOME);
     c.run(3);
     assert_eq!(c.agent.fault(), FaultReason::BadParameter);
     c.command(Command::Reset);
@@ -573,7 +459,7 @@ fn invalid_configuration_is_a_permanent_bad_parameter_fault() {
 
 #[test]
 fn invalid_scenario_params_are_refused_with_bad_parameter() {
-    let mut c = Cell::armed(RccConfig::default(), HOME);
+    let mut c = armed(RccAgentConfig::default(), HOME);
     let p = ScenarioParams {
         header: Header {
             tick: c.k,
@@ -590,7 +476,7 @@ fn invalid_scenario_params_are_refused_with_bad_parameter() {
     c.tick();
     assert_eq!(c.agent.fault(), FaultReason::BadParameter);
     assert_eq!(
-        c.agent.shell().task.insertion_force_n,
+        c.agent.supervision().task().insertion_force_n,
         10.0,
         "kept the old parameters"
     );
@@ -599,14 +485,14 @@ fn invalid_scenario_params_are_refused_with_bad_parameter() {
 #[test]
 fn stroke_limit_is_a_fault() {
     // Platform so low that the limbs exceed their 0.50 m stroke.
-    let mut c = Cell::new(RccConfig::default(), [0.0, 0.0, 0.47]);
+    let mut c = cell(RccAgentConfig::default(), [0.0, 0.0, 0.47]);
     c.run(2);
     assert_eq!(c.agent.fault(), FaultReason::StrokeLimit);
 }
 
 #[test]
 fn velocity_limit_is_a_fault() {
-    let mut c = Cell::armed(RccConfig::default(), HOME);
+    let mut c = armed(RccAgentConfig::default(), HOME);
     c.plant.v = Vector3::new(0.0, 0.0, 0.4);
     c.run_until(20, |c| c.agent.state() == AgentState::Fault)
         .unwrap();
@@ -615,11 +501,11 @@ fn velocity_limit_is_a_fault() {
 
 #[test]
 fn sustained_force_saturation_is_a_fault() {
-    let mut cfg = RccConfig::default();
+    let mut cfg = RccAgentConfig::default();
     // Below what holding the platform needs: clamped every tick.
     cfg.drive.force_limit_n = 5.0;
     cfg.drive.force_saturation_ticks = 10;
-    let mut c = Cell::armed(cfg, HOME);
+    let mut c = armed(cfg, HOME);
     c.run_until(50, |c| c.agent.state() == AgentState::Fault)
         .unwrap();
     assert_eq!(c.agent.fault(), FaultReason::ForceLimit);
@@ -628,8 +514,8 @@ fn sustained_force_saturation_is_a_fault() {
 
 #[test]
 fn unreachable_hole_is_refused_before_moving() {
-    let mut c = Cell::armed(RccConfig::default(), HOME);
-    c.mouth = [0.5, 0.0, 0.0];
+    let mut c = armed(RccAgentConfig::default(), HOME);
+    c.peer.mouth = [0.5, 0.0, 0.0];
     c.run(2);
     c.command(Command::Start);
     c.run(3);
@@ -639,10 +525,10 @@ fn unreachable_hole_is_refused_before_moving() {
 
 #[test]
 fn gross_motion_times_out_if_the_wrist_never_aligns() {
-    let mut cfg = RccConfig::default();
+    let mut cfg = RccAgentConfig::default();
     cfg.gross_timeout_ticks = 3000;
-    let mut c = Cell::armed(cfg, HOME);
-    c.aligned = false;
+    let mut c = armed(cfg, HOME);
+    c.peer.aligned = false;
     c.command(Command::Start);
     c.run_until(4000, |c| c.agent.state() == AgentState::Fault)
         .unwrap();
@@ -657,10 +543,10 @@ fn gross_motion_times_out_if_the_wrist_never_aligns() {
 
 #[test]
 fn peer_fault_and_stop_command_hold_the_pose() {
-    let mut c = Cell::armed(RccConfig::default(), HOME);
+    let mut c = armed(RccAgentConfig::default(), HOME);
     c.command(Command::Start);
     c.run(300);
-    c.wrist_state = AgentState::Fault;
+    c.peer.state = AgentState::Fault;
     c.run(2);
     assert_eq!(c.agent.state(), AgentState::Ready);
     let here = c.plant.tip_w();
@@ -672,7 +558,7 @@ fn peer_fault_and_stop_command_hold_the_pose() {
     );
     assert!(c.last.enable);
 
-    let mut c = Cell::armed(RccConfig::default(), HOME);
+    let mut c = armed(RccAgentConfig::default(), HOME);
     c.command(Command::Start);
     c.run(300);
     c.command(Command::Stop);
@@ -682,12 +568,12 @@ fn peer_fault_and_stop_command_hold_the_pose() {
 
 #[test]
 fn hold_safe_stop_keeps_the_drives_holding() {
-    let mut cfg = RccConfig::default();
+    let mut cfg = RccAgentConfig::default();
     cfg.supervision.safe_stop = SafeStop::Hold;
-    let mut c = Cell::armed(cfg, HOME);
+    let mut c = armed(cfg, HOME);
     c.command(Command::Start);
     c.run(200);
-    c.wrist_silent = true;
+    c.peer_silent = true;
     c.run_until(100, |c| c.agent.state() == AgentState::Fault)
         .unwrap();
     assert_eq!(c.agent.fault(), FaultReason::PeerSilent);
@@ -700,7 +586,7 @@ fn hold_safe_stop_keeps_the_drives_holding() {
 
 #[test]
 fn frames_sent_every_tick_are_well_formed() {
-    let mut c = Cell::armed(RccConfig::default(), HOME);
+    let mut c = armed(RccAgentConfig::default(), HOME);
     c.command(Command::Start);
     let mut peg = 0;
     let mut status = 0;
@@ -731,19 +617,19 @@ fn a_gravity_model_error_learned_in_gross_motion_is_kept_in_fine_motion() {
     // The agent believes 2 kg; the plant carries 3 kg: ≈ 9.8 N of model error, which the z
     // integrator learns in gross motion. At the (step) switch K_I drops to 0 but the learned
     // force stays, so the compliant z axis (1000 N/m) does not sag by ~10 mm.
-    let mut cfg = RccConfig::default();
+    let mut cfg = RccAgentConfig::default();
     cfg.moving_mass_kg = 2.0;
-    let mut c = Cell::armed(cfg, HOME);
+    let mut c = armed(cfg, HOME);
     c.command(Command::Start);
     c.run_until(20_000, |c| c.agent.state() == AgentState::FineMotion)
         .unwrap();
-    let sp = c.agent.setpoint();
+    let sp = c.agent.tracker().pos;
     let tip = c.plant.tip_w();
     // Tracking error along z at the switch, then 50 ms later: both well under the 9.8 mm a lost
     // bias would cause.
     assert!((tip.z - sp.z as f64).abs() < 1e-3, "{} vs {}", tip.z, sp.z);
     c.run(50);
-    let sp = c.agent.setpoint();
+    let sp = c.agent.tracker().pos;
     assert!((c.plant.tip_w().z - sp.z as f64).abs() < 2e-3);
     c.run_until(20_000, |c| c.agent.state() == AgentState::Inserted)
         .unwrap();
@@ -751,9 +637,9 @@ fn a_gravity_model_error_learned_in_gross_motion_is_kept_in_fine_motion() {
 
 #[test]
 fn stuck_inside_the_bore_pushes_up_to_twice_the_force_then_declares_a_jam() {
-    let cfg = RccConfig::default();
+    let cfg = RccAgentConfig::default();
     let stall = cfg.end.stall_ticks as usize;
-    let mut c = Cell::armed(cfg, HOME);
+    let mut c = armed(cfg, HOME);
     let face = -0.005;
     c.plant.face = Some(face);
     c.command(Command::Start);

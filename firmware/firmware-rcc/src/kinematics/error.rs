@@ -40,3 +40,22 @@ impl fmt::Display for KinError {
         }
     }
 }
+
+/// The reason the status frame reports for a kinematics refusal.
+impl From<KinError> for protocol::FaultReason {
+    fn from(e: KinError) -> Self {
+        use protocol::FaultReason as F;
+        match e {
+            KinError::NonFinite => F::NonFinite,
+            KinError::StrokeLimit { .. } | KinError::JointLimit { .. } => F::StrokeLimit,
+            KinError::Singular | KinError::NotConverged => F::Singularity,
+            KinError::OutsideWorkspace | KinError::NoSolution => F::Unreachable,
+        }
+    }
+}
+
+impl agent_core::machine::KinematicsError for KinError {
+    fn is_not_converged(&self) -> bool {
+        *self == KinError::NotConverged
+    }
+}

@@ -4,8 +4,8 @@
 use super::error::CellError;
 use super::lockstep::AgentSide;
 use agent_core::io::Agent;
-use firmware_cpu::{CpuAgent, CpuConfig};
-use firmware_rcc::{RccAgent, RccConfig};
+use firmware_cpu::{CpuAgent, CpuAgentConfig};
+use firmware_rcc::{RccAgent, RccAgentConfig};
 use hal_sim::{AgentHost, FaultInjection, InProcessBus, InProcessPort};
 use protocol::Node;
 use std::time::Duration;
@@ -26,8 +26,8 @@ pub struct InProcessAgents<R = RccAgent, C = CpuAgent> {
 impl InProcessAgents {
     /// Builds the bus (with `faults`), attaches the plant's port first, then the two agents.
     pub fn new(
-        rcc: RccConfig,
-        cpu: CpuConfig,
+        rcc: RccAgentConfig,
+        cpu: CpuAgentConfig,
         period_us: u32,
         faults: FaultInjection,
     ) -> (Self, InProcessPort) {

@@ -6,8 +6,8 @@ use super::plant_model::{Contact, DriveCmd, PlantModel, PlantSample, SensorSampl
 use crate::scenario::{Activation, Scenario};
 use crate::{ContactState, DriveCommands, Plant};
 use cell_config::{CellConfig, GainOverrides};
-use firmware_cpu::CpuConfig;
-use firmware_rcc::RccConfig;
+use firmware_cpu::CpuAgentConfig;
+use firmware_rcc::RccAgentConfig;
 use protocol::{ActivationKind, Header, ScenarioParams};
 
 /// Telemetry every this many ticks in the HIL.
@@ -86,7 +86,7 @@ pub fn cell_config(sc: &Scenario, p: &ScenarioParams) -> CellConfig {
 }
 
 /// The agents' configurations (the shared no_std builder, [`cell_config::agent_configs`]).
-pub fn agent_configs(sc: &Scenario, params: &ScenarioParams) -> (RccConfig, CpuConfig) {
+pub fn agent_configs(sc: &Scenario, params: &ScenarioParams) -> (RccAgentConfig, CpuAgentConfig) {
     cell_config::agent_configs(&cell_config(sc, params))
 }
 

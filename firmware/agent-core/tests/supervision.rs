@@ -3,7 +3,7 @@
 
 use agent_core::config::{ActivationParams, DriveConfig, SupervisionConfig};
 use agent_core::inbox::Inbox;
-use agent_core::shell::{Shell, TaskParams};
+use agent_core::supervision::{Supervision, TaskParams};
 use agent_core::{TickInput, TickOutput};
 use nalgebra::Vector3;
 use protocol::{
@@ -19,13 +19,13 @@ fn task() -> TaskParams {
     }
 }
 
-fn shell() -> Shell {
+fn supervision() -> Supervision {
     let drive = DriveConfig {
         peak_force_n: 2000.0,
         force_limit_n: 1000.0,
         force_saturation_ticks: 3,
     };
-    Shell::new(Node::Rcc, SupervisionConfig::default(), drive, task(), true)
+    Supervision::new(Node::Rcc, SupervisionConfig::default(), drive, task(), true)
 }
 
 fn sensor(tick: u32) -> Frame {
@@ -53,7 +53,7 @@ fn cmd(c: Command) -> Frame {
     .unwrap()
 }
 
-fn begin(s: &mut Shell, k: u32, rx: &[Frame]) {
+fn begin(s: &mut Supervision, k: u32, rx: &[Frame]) {
     let input = TickInput {
         now_us: u64::from(k) * 1000,
         counts: [0; 3],
@@ -65,7 +65,7 @@ fn begin(s: &mut Shell, k: u32, rx: &[Frame]) {
 
 #[test]
 fn duties_scale_clamp_and_trip_on_sustained_saturation() {
-    let mut s = shell();
+    let mut s = supervision();
     let (d, sat) = s.duties(&Vector3::new(500.0, -200.0, 0.0));
     assert_eq!(d, [0.25, -0.1, 0.0]);
     assert_eq!(sat, [0; 3]);
@@ -73,29 +73,29 @@ fn duties_scale_clamp_and_trip_on_sustained_saturation() {
         let (d, sat) = s.duties(&Vector3::new(5000.0, -5000.0, 10.0));
         assert_eq!(d, [0.5, -0.5, 0.005]);
         assert_eq!(sat, [1, -1, 0]);
-        let tripped = s.sup.state() == AgentState::Fault;
+        let tripped = s.state() == AgentState::Fault;
         assert_eq!(tripped, n == 3, "tick {n}");
     }
-    assert_eq!(s.sup.fault(), FaultReason::ForceLimit);
+    assert_eq!(s.fault(), FaultReason::ForceLimit);
 }
 
 #[test]
 fn saturation_counter_restarts_when_a_tick_is_unclamped() {
-    let mut s = shell();
+    let mut s = supervision();
     for _ in 0..10 {
         s.duties(&Vector3::new(5000.0, 0.0, 0.0));
         s.duties(&Vector3::new(5000.0, 0.0, 0.0));
         s.duties(&Vector3::new(5.0, 0.0, 0.0));
     }
-    assert_ne!(s.sup.state(), AgentState::Fault);
+    assert_ne!(s.state(), AgentState::Fault);
 }
 
 #[test]
 fn non_finite_force_gives_zero_duty_and_a_fault() {
-    let mut s = shell();
+    let mut s = supervision();
     let (d, _) = s.duties(&Vector3::new(1.0, f32::NAN, 1.0));
     assert_eq!(d, [0.0; 3]);
-    assert_eq!(s.sup.fault(), FaultReason::NonFinite);
+    assert_eq!(s.fault(), FaultReason::NonFinite);
 }
 
 #[test]
@@ -105,18 +105,18 @@ fn invalid_drive_config_is_bad_parameter() {
         force_limit_n: 200.0,
         force_saturation_ticks: 1,
     };
-    let s = Shell::new(Node::Rcc, SupervisionConfig::default(), drive, task(), true);
-    assert_eq!(s.sup.fault(), FaultReason::BadParameter);
+    let s = Supervision::new(Node::Rcc, SupervisionConfig::default(), drive, task(), true);
+    assert_eq!(s.fault(), FaultReason::BadParameter);
     assert!(s.config_fault());
 }
 
 #[test]
 fn parameters_are_refused_under_way() {
-    let mut s = shell();
+    let mut s = supervision();
     begin(&mut s, 0, &[sensor(0)]);
     begin(&mut s, 1, &[sensor(1), cmd(Command::Arm)]);
     begin(&mut s, 2, &[sensor(2), cmd(Command::Start)]);
-    assert_eq!(s.sup.state(), AgentState::GrossMotion);
+    assert_eq!(s.state(), AgentState::GrossMotion);
     let p = ScenarioParams {
         header: Header::default(),
         switch_distance_m: 0.02,
@@ -126,25 +126,25 @@ fn parameters_are_refused_under_way() {
         activation: ActivationKind::Step,
         watchdog_ticks: 20,
     };
-    let rejected = s.rejected;
+    let rejected = s.rejected();
     begin(
         &mut s,
         3,
         &[sensor(3), Message::ScenarioParams(p).encode().unwrap()],
     );
-    assert_eq!(s.rejected, rejected + 1);
-    assert_eq!(s.task, task());
-    assert_eq!(s.sup.state(), AgentState::GrossMotion);
+    assert_eq!(s.rejected(), rejected + 1);
+    assert_eq!(*s.task(), task());
+    assert_eq!(s.state(), AgentState::GrossMotion);
 }
 
 #[test]
 fn outgoing_tick_follows_the_plant_and_counters_reach_the_status() {
-    let mut s = shell();
+    let mut s = supervision();
     begin(&mut s, 0, &[sensor(7)]);
-    assert_eq!(s.tick, 7);
+    assert_eq!(s.tick(), 7);
     // No sensor frame: the clock's own estimate.
     begin(&mut s, 9, &[]);
-    assert_eq!(s.tick, 9);
+    assert_eq!(s.tick(), 9);
     // A gap (8..10 lost), then a repeat, then garbage.
     begin(&mut s, 11, &[sensor(11)]);
     begin(&mut s, 12, &[sensor(11), Frame::new(0x7FF, &[1]).unwrap()]);
@@ -163,5 +163,5 @@ fn outgoing_tick_follows_the_plant_and_counters_reach_the_status() {
     );
     // Telemetry never carries a NaN or an activation outside [0, 1]; it always encodes.
     assert!(tx.iter().all(|f| Message::decode(f).is_ok()));
-    assert_eq!(s.tx.dropped, 0);
+    assert_eq!(s.tx_dropped(), 0);
 }

@@ -1,4 +1,4 @@
-//! The supervisory state machine both agents run:
+//! The agent's mode machine (the `AgentState` it reports), the same for both agents:
 //!
 //! ```text
 //!  Idle --Arm--> Ready --Start--> GrossMotion --switch distance--> FineMotion --done--> Inserted
@@ -7,8 +7,9 @@
 //!   +--Reset (cause gone)-- Fault <-- any fault, from any state (first reason kept)
 //! ```
 //!
-//! The transitions out of gross/fine motion are decided by the agents (distance, completion);
-//! this type only enforces which transitions exist and keeps the reason code.
+//! The transitions out of gross/fine motion are decided by the agents' planners (distance,
+//! completion); this type only enforces which transitions exist and keeps the reason code. (The
+//! cell's supervisor, which sends the commands, is on the plant's side of the bus.)
 
 use protocol::{AgentState, Command, FaultReason};
 
@@ -23,13 +24,13 @@ pub enum Refused {
 
 /// State, reason and a change flag for the status frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct Supervisor {
+pub struct ModeMachine {
     state: AgentState,
     fault: FaultReason,
     changed: bool,
 }
 
-impl Supervisor {
+impl ModeMachine {
     pub fn state(&self) -> AgentState {
         self.state
     }

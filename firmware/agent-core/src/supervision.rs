@@ -1,12 +1,12 @@
-//! What both agents do around their control law each tick, written once: watchdogs on the
-//! plant's and the peer's streams, supervisor commands, scenario parameters, emergency stop,
+//! The agent's supervision, the same for both machines: watchdogs on the plant's and the peer's
+//! streams, the cell supervisor's commands, scenario parameters, emergency stop, the mode machine,
 //! force → duty scaling with the force limit, and the status / heartbeat / telemetry frames.
-//! The agents own the kinematics and the control; the shell owns supervision and I/O shaping.
+//! The agent loop ([`crate::agent_loop`]) runs the kinematics and the control around it.
 
-use crate::config::{ActivationParams, DriveConfig, SupervisionConfig};
+use crate::config::{ActivationParams, DriveConfig, SafeStop, SupervisionConfig};
 use crate::inbox::Inbox;
 use crate::io::{MAX_TX_FRAMES, TickInput};
-use crate::supervisor::Supervisor;
+use crate::mode::ModeMachine;
 use crate::tx::TxCounters;
 use crate::watchdog::{Freshness, StreamMonitor};
 use nalgebra::Vector3;
@@ -74,24 +74,30 @@ pub struct Events {
     pub refused: bool,
 }
 
-/// The per-tick supervision both agents share.
+/// The per-tick supervision both agents share. Its state is read through methods; it changes only
+/// through the tick's steps ([`Supervision::begin`], the transitions, [`Supervision::duties`],
+/// [`Supervision::finish`]).
 #[derive(Debug, Clone)]
-pub struct Shell {
-    pub node: Node,
-    pub sup: Supervisor,
-    pub cfg: SupervisionConfig,
-    pub drive: DriveConfig,
+pub struct Supervision {
+    node: Node,
+    mode: ModeMachine,
+    cfg: SupervisionConfig,
+    drive: DriveConfig,
     /// Task parameters in effect (config defaults, then the scenario's).
-    pub task: TaskParams,
-    pub sensor: StreamMonitor,
-    pub peer: StreamMonitor,
-    pub tx: TxCounters,
+    task: TaskParams,
+    sensor: StreamMonitor,
+    peer: StreamMonitor,
+    tx: TxCounters,
+    /// This node's periodic frames (`None`: the node has no such stream).
+    status_id: Option<MessageId>,
+    heartbeat_id: MessageId,
+    telemetry_id: Option<MessageId>,
     /// Frames rejected (undecodable, out of range, refused parameters or commands), saturating.
-    pub rejected: u16,
+    rejected: u16,
     /// Tick stamped on outgoing frames: the plant's tick of the sensor frame being answered.
-    pub tick: u32,
-    /// Phase estimate (set by the agent).
-    pub phase: Phase,
+    tick: u32,
+    /// Phase estimate (set by the agent loop).
+    phase: Phase,
     /// Latest sensor frame reported a drive fault.
     sensor_drive_fault: bool,
     sat_run: u16,
@@ -99,7 +105,7 @@ pub struct Shell {
     last_sensor_kind: Freshness,
 }
 
-impl Shell {
+impl Supervision {
     pub fn new(
         node: Node,
         cfg: SupervisionConfig,
@@ -107,20 +113,26 @@ impl Shell {
         task: TaskParams,
         config_valid: bool,
     ) -> Self {
-        let mut sup = Supervisor::default();
-        let ok = config_valid && cfg.is_valid() && drive.is_valid() && task.is_valid();
+        let mut mode = ModeMachine::default();
+        let status_id = node.status_id();
+        let telemetry_id = node.telemetry_id();
+        let is_agent = status_id.is_some() && telemetry_id.is_some();
+        let ok = config_valid && is_agent && cfg.is_valid() && drive.is_valid() && task.is_valid();
         if !ok {
-            sup.trip(FaultReason::BadParameter);
+            mode.trip(FaultReason::BadParameter);
         }
         Self {
             node,
-            sup,
+            mode,
             cfg,
             drive,
             task,
             sensor: StreamMonitor::default(),
             peer: StreamMonitor::default(),
             tx: TxCounters::default(),
+            status_id,
+            heartbeat_id: node.heartbeat_id(),
+            telemetry_id,
             rejected: 0,
             tick: 0,
             phase: Phase::None,
@@ -133,11 +145,95 @@ impl Shell {
 
     /// True if the configuration itself is bad (a fault no reset clears).
     pub fn config_fault(&self) -> bool {
-        self.sup.state() == AgentState::Fault && self.sup.fault() == FaultReason::BadParameter
+        self.mode.state() == AgentState::Fault && self.mode.fault() == FaultReason::BadParameter
     }
 
-    fn watchdog_ticks(&self) -> u8 {
+    /// The mode (supervisory state).
+    pub fn state(&self) -> AgentState {
+        self.mode.state()
+    }
+
+    /// Why the agent is in fault (`None` when healthy).
+    pub fn fault(&self) -> FaultReason {
+        self.mode.fault()
+    }
+
+    /// True in the modes where the drives are energised under control.
+    pub fn drives_active(&self) -> bool {
+        self.mode.drives_active()
+    }
+
+    /// Enters fault (the first reason is kept until a reset).
+    pub fn trip(&mut self, reason: FaultReason) {
+        self.mode.trip(reason);
+    }
+
+    /// Gross → fine motion. False if not in gross motion.
+    pub fn to_fine(&mut self) -> bool {
+        self.mode.to_fine()
+    }
+
+    /// Fine motion → inserted. False if not in fine motion.
+    pub fn to_inserted(&mut self) -> bool {
+        self.mode.to_inserted()
+    }
+
+    /// Any motion mode → ready (a controlled stop not asked for by the supervisor).
+    pub fn hold(&mut self) -> bool {
+        self.mode.hold()
+    }
+
+    /// What the drives do in fault.
+    pub fn safe_stop(&self) -> SafeStop {
+        self.cfg.safe_stop
+    }
+
+    /// The watchdog limit in effect \[ticks\] (the config's, then the scenario's).
+    pub fn watchdog_ticks(&self) -> u8 {
         self.cfg.watchdog_ticks
+    }
+
+    /// Task parameters in effect (the config's defaults, then the scenario's).
+    pub fn task(&self) -> &TaskParams {
+        &self.task
+    }
+
+    /// Frames rejected so far (undecodable, refused parameters or commands), saturating.
+    pub fn rejected(&self) -> u16 {
+        self.rejected
+    }
+
+    /// Frames that could not be sent (did not encode or fit the tick's queue), saturating.
+    pub fn tx_dropped(&self) -> u16 {
+        self.tx.dropped
+    }
+
+    /// The tick stamped on outgoing frames: the plant's tick of the sensor frame being answered.
+    pub fn tick(&self) -> u32 {
+        self.tick
+    }
+
+    /// The phase estimate reported in the status frame.
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+
+    /// Sets the phase estimate reported from now on.
+    pub fn set_phase(&mut self, phase: Phase) {
+        self.phase = phase;
+    }
+
+    /// Stamps and queues one of this node's own frames: `build` gets the header (this tick, the
+    /// ID's next alive count) and returns the message.
+    pub fn send(
+        &mut self,
+        tx: &mut heapless::Vec<Frame, MAX_TX_FRAMES>,
+        id: MessageId,
+        build: impl FnOnce(Header) -> Message,
+    ) {
+        let h = self.tx.header(id, self.tick);
+        let m = build(h);
+        self.tx.push(tx, &m);
     }
 
     /// The plant's stream is alive and in sequence.
@@ -159,7 +255,7 @@ impl Shell {
     /// `peer` is the header of the peer's cooperation frame received this tick, if any.
     pub fn begin(&mut self, input: &TickInput<'_>, inbox: &Inbox, peer: Option<Header>) -> Events {
         let now = input.now_us;
-        let prev = self.sup.state();
+        let prev = self.mode.state();
         let mut ev = Events {
             prev,
             refused: false,
@@ -188,13 +284,13 @@ impl Shell {
         }
 
         if inbox.estop.is_some() {
-            self.sup.trip(FaultReason::EmergencyStop);
+            self.mode.trip(FaultReason::EmergencyStop);
         }
 
         if let Some(p) = inbox.params {
             let task = self.task.with_scenario(&p);
             let motion = matches!(
-                self.sup.state(),
+                self.mode.state(),
                 AgentState::GrossMotion | AgentState::FineMotion
             );
             if motion {
@@ -205,7 +301,7 @@ impl Shell {
                 self.cfg.watchdog_ticks = p.watchdog_ticks;
             } else {
                 self.rejected = self.rejected.saturating_add(1);
-                self.sup.trip(FaultReason::BadParameter);
+                self.mode.trip(FaultReason::BadParameter);
             }
         }
 
@@ -218,7 +314,7 @@ impl Shell {
                 }
                 Command::Stop => true,
             };
-            if self.sup.command(*c, ready).is_err() {
+            if self.mode.command(*c, ready).is_err() {
                 ev.refused = true;
                 self.rejected = self.rejected.saturating_add(1);
             }
@@ -231,23 +327,23 @@ impl Shell {
     /// The watchdog checks for the current state (after the commands).
     fn supervise(&mut self, now: u64) {
         use AgentState as S;
-        let state = self.sup.state();
+        let state = self.mode.state();
         if matches!(state, S::Idle | S::Fault) {
             return;
         }
         if self.sensor_drive_fault {
-            self.sup.trip(FaultReason::DriveFault);
+            self.mode.trip(FaultReason::DriveFault);
             return;
         }
         if !self
             .sensor
             .alive(now, self.cfg.period_us, self.watchdog_ticks())
         {
-            self.sup.trip(FaultReason::PlantSilent);
+            self.mode.trip(FaultReason::PlantSilent);
             return;
         }
         if self.sensor.bad_run >= self.cfg.max_stale_ticks {
-            self.sup.trip(match self.last_sensor_kind {
+            self.mode.trip(match self.last_sensor_kind {
                 Freshness::Stale => FaultReason::StaleFrame,
                 _ => FaultReason::RepeatedFrame,
             });
@@ -258,9 +354,9 @@ impl Shell {
                 .peer
                 .alive(now, self.cfg.period_us, self.watchdog_ticks())
             {
-                self.sup.trip(FaultReason::PeerSilent);
+                self.mode.trip(FaultReason::PeerSilent);
             } else if self.peer.bad_run >= self.cfg.max_stale_ticks {
-                self.sup.trip(FaultReason::StaleFrame);
+                self.mode.trip(FaultReason::StaleFrame);
             }
         }
     }
@@ -273,7 +369,7 @@ impl Shell {
         let mut duty = [0.0f32; 3];
         let mut sat = [0i8; 3];
         if !forces.iter().all(|f| f.is_finite()) {
-            self.sup.trip(FaultReason::NonFinite);
+            self.mode.trip(FaultReason::NonFinite);
             return (duty, sat);
         }
         let lim = self.drive.force_limit_n;
@@ -289,7 +385,7 @@ impl Shell {
         if any {
             self.sat_run = self.sat_run.saturating_add(1);
             if self.sat_run >= self.drive.force_saturation_ticks.max(1) {
-                self.sup.trip(FaultReason::ForceLimit);
+                self.mode.trip(FaultReason::ForceLimit);
             }
         } else {
             self.sat_run = 0;
@@ -297,34 +393,13 @@ impl Shell {
         (duty, sat)
     }
 
-    fn status_id(&self) -> MessageId {
-        match self.node {
-            Node::Cpu => MessageId::StatusCpu,
-            _ => MessageId::StatusRcc,
-        }
-    }
-
-    fn heartbeat_id(&self) -> MessageId {
-        match self.node {
-            Node::Cpu => MessageId::HeartbeatCpu,
-            _ => MessageId::HeartbeatRcc,
-        }
-    }
-
-    fn telemetry_id(&self) -> MessageId {
-        match self.node {
-            Node::Cpu => MessageId::TelemetryCpu,
-            _ => MessageId::TelemetryRcc,
-        }
-    }
-
     /// The status frame as it would be sent now.
     pub fn status(&self, header: Header) -> AgentStatus {
         AgentStatus {
             header,
-            state: self.sup.state(),
+            state: self.mode.state(),
             phase: self.phase,
-            fault: self.sup.fault(),
+            fault: self.mode.fault(),
             missed_frames: self
                 .sensor
                 .missed
@@ -345,7 +420,7 @@ impl Shell {
         effort: &Vector3<f32>,
         activation: f32,
     ) {
-        let changed = self.sup.take_changed();
+        let changed = self.mode.take_changed();
         // Each periodic stream of each agent has its own phase in its period (in tenths of it),
         // so they do not pile up on one tick: with the cell's periods (telemetry 20, status and
         // heartbeat 50) the telemetry falls on ticks ≡ 0 / 10 (mod 20), status and heartbeats on
@@ -359,23 +434,27 @@ impl Shell {
             let n = u32::from(n);
             n > 0 && self.ticks % n == (n * tenths / 10) % n
         };
-        if changed || every(self.cfg.status_every, p_status) {
-            let h = self.tx.header(self.status_id(), self.tick);
+        if let Some(id) = self.status_id
+            && (changed || every(self.cfg.status_every, p_status))
+        {
+            let h = self.tx.header(id, self.tick);
             let m = Message::Status(self.node, self.status(h));
             self.tx.push(tx, &m);
         }
         if every(self.cfg.heartbeat_every, p_heartbeat) {
-            let h = self.tx.header(self.heartbeat_id(), self.tick);
+            let h = self.tx.header(self.heartbeat_id, self.tick);
             let m = Message::Heartbeat(
                 self.node,
                 Heartbeat {
                     header: h,
-                    state: self.sup.state(),
+                    state: self.mode.state(),
                 },
             );
             self.tx.push(tx, &m);
         }
-        if every(self.cfg.telemetry_every, p_telemetry) {
+        if let Some(id) = self.telemetry_id
+            && every(self.cfg.telemetry_every, p_telemetry)
+        {
             let finite = |v: &Vector3<f32>| -> [f32; 3] {
                 let mut a = [0.0; 3];
                 for (o, x) in a.iter_mut().zip(v.iter()) {
@@ -388,7 +467,7 @@ impl Shell {
             } else {
                 0.0
             };
-            let h = self.tx.header(self.telemetry_id(), self.tick);
+            let h = self.tx.header(id, self.tick);
             let m = Message::Telemetry(
                 self.node,
                 Telemetry {

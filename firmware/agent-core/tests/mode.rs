@@ -1,10 +1,10 @@
-//! Every transition of the supervisory state machine, and every refusal.
+//! Every transition of the agent's mode machine, and every refusal.
 
-use agent_core::supervisor::{Refused, Supervisor};
+use agent_core::mode::{ModeMachine, Refused};
 use protocol::{AgentState as S, Command as C, FaultReason as F};
 
-fn at(state: S) -> Supervisor {
-    let mut s = Supervisor::default();
+fn at(state: S) -> ModeMachine {
+    let mut s = ModeMachine::default();
     match state {
         S::Idle => {}
         S::Ready => {
@@ -117,7 +117,7 @@ fn automatic_transitions_only_from_their_state() {
 
 #[test]
 fn change_flag_is_reported_once() {
-    let mut s = Supervisor::default();
+    let mut s = ModeMachine::default();
     assert!(!s.take_changed());
     s.command(C::Arm, true).unwrap();
     assert!(s.take_changed());

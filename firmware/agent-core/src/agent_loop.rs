@@ -1,0 +1,378 @@
+//! The agent loop, written once for both machines: one [`Agent::tick`] per control period,
+//!
+//! parse → measure → trips → latches → plan → law → efforts → duties → hold in fault → frames,
+//!
+//! around a [`Machine`] that supplies its kinematics, task frame, planners and cooperation
+//! frames. The loop owns the supervision, the set-point tracker, the control law with its
+//! integral and saturation memory, the velocity filter and the activation.
+//!
+//! Latching (holding the pose where the machine is, with the integral cleared): on entering a
+//! mode by a command, a trip or the peer; when a planner completes the insertion; on any fault,
+//! whichever step of the tick raised it. The pose held is this tick's measurement, or the last
+//! one if this tick's failed; with no measurement ever, nothing is latched and a fault cannot
+//! hold (it disables).
+
+use crate::config::SafeStop;
+use crate::filter::DiffFilter;
+use crate::friction::FrictionComp;
+use crate::inbox::Inbox;
+use crate::io::{Agent, TickInput, TickOutput};
+use crate::law::{Law, LawGains, LawInput, actuator_efforts};
+use crate::machine::{Axes, ForceMap, KinematicsError, Machine, PeerFrame, Plan, PlanContext};
+use crate::supervision::Supervision;
+use crate::trajectory::Tracker;
+use crate::units::CountScale;
+use nalgebra::Vector3;
+use protocol::{AgentState, FaultReason, Phase};
+
+/// One agent: a machine in the shared loop.
+pub struct AgentLoop<M: Machine> {
+    machine: M,
+    supervision: Supervision,
+    scale: Option<CountScale>,
+    /// Control period \[s\].
+    dt: f32,
+    velocity_limit: f32,
+    gains: LawGains,
+    friction: FrictionComp,
+    law: Law,
+    tracker: Tracker,
+    velocity: DiffFilter,
+    /// Last good pose: the warm start, and what a latch holds when this tick's measurement failed.
+    pose: Option<M::Pose>,
+    /// The last tick's measurement succeeded (so `pose` is one period old).
+    continuous: bool,
+    /// A pose has been latched since the last latch without one.
+    latched: bool,
+    /// Per actuator: the sign of last tick's clamped command (0: not clamped).
+    saturated: [i8; 3],
+    activation: f32,
+    ticks_in_state: u32,
+    ticks_in_motion: u32,
+    /// The peer's latest cooperation frame.
+    peer: Option<M::Peer>,
+}
+
+impl<M: Machine> AgentLoop<M> {
+    /// A new agent in `Idle`; an invalid configuration starts it in `Fault(BadParameter)`,
+    /// which no reset clears.
+    pub fn new(config: M::Config) -> Self {
+        let machine = M::new(config);
+        let c = machine.loop_config();
+        let e = c.encoder;
+        let scale = CountScale::new(e.lead_um, e.counts_per_rev_log2, e.zero_m).ok();
+        let valid = c.valid && scale.is_some();
+        let supervision = Supervision::new(M::NODE, c.supervision, c.drive, c.task, valid);
+        let dt = c.supervision.dt();
+        Self {
+            machine,
+            supervision,
+            scale,
+            dt,
+            velocity_limit: c.velocity_limit,
+            gains: c.gains,
+            friction: c.friction,
+            law: Law::default(),
+            tracker: Tracker::at(Vector3::zeros()),
+            velocity: DiffFilter::new(c.velocity_cutoff_hz, dt),
+            pose: None,
+            continuous: false,
+            latched: false,
+            saturated: [0; 3],
+            activation: 0.0,
+            ticks_in_state: 0,
+            ticks_in_motion: 0,
+            peer: None,
+        }
+    }
+
+    /// The machine (its configuration and planner state).
+    pub fn machine(&self) -> &M {
+        &self.machine
+    }
+
+    /// The supervision (mode, watchdog counters, task parameters in effect).
+    pub fn supervision(&self) -> &Supervision {
+        &self.supervision
+    }
+
+    /// The set-point (the machine's coordinates).
+    pub fn tracker(&self) -> &Tracker {
+        &self.tracker
+    }
+
+    /// The activation f of the last tick.
+    pub fn activation(&self) -> f32 {
+        self.activation
+    }
+
+    /// The last good measured pose.
+    pub fn pose(&self) -> Option<M::Pose> {
+        self.pose
+    }
+
+    /// Actuator positions → pose (warm start from the last pose, from scratch when that does not
+    /// converge) and filtered rate. A refusal trips and restarts the velocity estimate.
+    fn measure(&mut self, counts: &[i32; 3]) -> Option<(M::Pose, Vector3<f32>)> {
+        match self.forward(counts) {
+            Ok(p) => {
+                let rate = match self.pose {
+                    Some(prev) if self.continuous && self.dt > 0.0 => {
+                        let raw = self.machine.raw_rate(&p, &prev, self.dt);
+                        self.velocity.update_rate(&raw)
+                    }
+                    _ => self.velocity.vel,
+                };
+                self.pose = Some(p);
+                self.continuous = true;
+                Some((p, rate))
+            }
+            Err(reason) => {
+                self.supervision.trip(reason);
+                self.velocity.reset();
+                self.continuous = false;
+                None
+            }
+        }
+    }
+
+    fn forward(&self, counts: &[i32; 3]) -> Result<M::Pose, FaultReason> {
+        let scale = self.scale.ok_or(FaultReason::BadParameter)?;
+        let q = counts.map(|c| scale.position_m(c));
+        let m = &self.machine;
+        match self.pose {
+            Some(guess) => match m.forward_warm(&q, &guess) {
+                Err(e) if e.is_not_converged() => m.forward(&q),
+                r => r,
+            },
+            None => m.forward(&q),
+        }
+        .map_err(Into::into)
+    }
+
+    /// Trips on a measured speed above the limit or a non-finite one (drives active only).
+    fn check_rate(&mut self, rate: &Vector3<f32>) {
+        if !self.supervision.drives_active() {
+            return;
+        }
+        if rate.norm() > self.velocity_limit {
+            self.supervision.trip(FaultReason::VelocityLimit);
+        }
+        if !rate.iter().all(|x| x.is_finite()) {
+            self.supervision.trip(FaultReason::NonFinite);
+        }
+    }
+
+    /// Holds the last good pose, at rest, with the integral cleared.
+    fn latch(&mut self) {
+        match self.pose {
+            Some(p) => {
+                self.tracker = Tracker::at(self.machine.latch(&p));
+                self.latched = true;
+            }
+            None => self.latched = false,
+        }
+        self.law.reset();
+    }
+
+    /// Entry actions of a mode entered by a command, a trip or the peer.
+    fn enter(&mut self, state: AgentState) {
+        self.latch();
+        self.activation = 0.0;
+        self.ticks_in_state = 0;
+        self.ticks_in_motion = 0;
+        self.machine.enter(state);
+    }
+
+    /// The planner of the current mode.
+    fn plan(&mut self, pose: Option<&M::Pose>, rate: &Vector3<f32>) -> Plan {
+        let state = self.supervision.state();
+        let pose = match (state, pose) {
+            (AgentState::GrossMotion | AgentState::FineMotion, Some(p)) => p,
+            (AgentState::Inserted, _) => {
+                return Plan {
+                    freeze_integral: true,
+                    ..Plan::default()
+                };
+            }
+            _ => {
+                self.activation = 0.0;
+                return Plan::default();
+            }
+        };
+        self.ticks_in_state = self.ticks_in_state.saturating_add(1);
+        self.ticks_in_motion = self.ticks_in_motion.saturating_add(1);
+        let mut ctx = PlanContext {
+            pose,
+            rate,
+            peer: self.peer.as_ref(),
+            dt: self.dt,
+            supervision: &mut self.supervision,
+            tracker: &mut self.tracker,
+            activation: &mut self.activation,
+            ticks_in_state: &mut self.ticks_in_state,
+            ticks_in_motion: self.ticks_in_motion,
+        };
+        if state == AgentState::GrossMotion {
+            self.machine.gross(&mut ctx)
+        } else {
+            self.machine.fine(&mut ctx)
+        }
+    }
+
+    /// The law's wrench through Jᵀ plus gravity: actuator forces, the task error and the map.
+    fn efforts(
+        &mut self,
+        pose: &M::Pose,
+        rate: &Vector3<f32>,
+        plan: &Plan,
+        axes: Axes,
+    ) -> Result<(Vector3<f32>, Vector3<f32>, ForceMap), FaultReason> {
+        let (e, e_dot) = self.machine.task_error(pose, rate, &self.tracker, axes);
+        let input = LawInput {
+            e,
+            e_dot,
+            f: self.activation,
+            feedforward: plan.feedforward,
+            freeze_integral: plan.freeze_integral,
+            saturated: self.saturated,
+        };
+        let wrench = self.law.wrench(&self.gains, &input, self.dt);
+        let map = self.machine.force_map(pose, axes)?;
+        let fa = actuator_efforts(&map.gravity, &map.wrench_to_forces, &wrench);
+        if fa.iter().all(|x| x.is_finite()) && e.iter().all(|x| x.is_finite()) {
+            Ok((fa, e, map))
+        } else {
+            Err(FaultReason::NonFinite)
+        }
+    }
+
+    /// Law, efforts (with the friction feed-forward) and duties for this tick, or the drives off.
+    /// Returns the output and the task error and efforts for the telemetry.
+    fn drive(
+        &mut self,
+        pose: Option<&M::Pose>,
+        rate: &Vector3<f32>,
+        mut plan: Plan,
+    ) -> (TickOutput, Vector3<f32>, Vector3<f32>) {
+        let mut out = TickOutput::disabled();
+        let mut error = Vector3::zeros();
+        let mut effort = Vector3::zeros();
+        let state = self.supervision.state();
+        let hold_in_fault = state == AgentState::Fault
+            && self.supervision.safe_stop() == SafeStop::Hold
+            && !self.supervision.config_fault()
+            && self.latched;
+        let Some(pose) = pose.filter(|_| self.supervision.drives_active() || hold_in_fault) else {
+            return (out, error, effort);
+        };
+        if state == AgentState::Fault {
+            self.activation = 0.0;
+            plan.freeze_integral = true;
+        }
+        match self.efforts(pose, rate, &plan, Axes::of(state)) {
+            Ok((fa, e, map)) => {
+                // Drive friction compensation (and dither in fine motion, if configured), fed
+                // forward on the set-point's actuator velocities: smooth, noise free, and
+                // non-zero when the drives must break away from rest.
+                let fc = &self.friction;
+                let dither = fc.dither_n > 0.0
+                    && (!fc.dither_fine_only || self.supervision.state() == AgentState::FineMotion);
+                let q_ref = self.machine.setpoint_actuator_velocity(&map, &self.tracker);
+                let fa = fa + fc.forces(&q_ref, self.supervision.tick(), dither);
+                let (duty, sat) = self.supervision.duties(&fa);
+                self.saturated = sat;
+                effort = fa;
+                error = e;
+                // A fault raised while computing (force limit, non-finite) disables.
+                if self.supervision.state() != AgentState::Fault || hold_in_fault {
+                    out.duty = duty;
+                    out.enable = true;
+                }
+            }
+            Err(reason) => self.supervision.trip(reason),
+        }
+        (out, error, effort)
+    }
+}
+
+impl<M: Machine> Agent for AgentLoop<M> {
+    fn tick(&mut self, input: &TickInput<'_>) -> TickOutput {
+        // Parse.
+        let inbox = Inbox::parse(M::NODE, input.rx);
+        let arrived = M::Peer::take(&inbox);
+        if arrived.is_some() {
+            self.peer = arrived;
+        }
+        let prev = self
+            .supervision
+            .begin(input, &inbox, arrived.map(|p| p.header()))
+            .prev;
+
+        // Measure.
+        let (pose, rate) = match self.measure(&input.counts) {
+            Some((p, v)) => (Some(p), v),
+            None => (None, Vector3::zeros()),
+        };
+        let state = self.supervision.state();
+        self.machine
+            .observe(self.pose.as_ref(), state, self.peer.as_ref());
+
+        // Trips; the peer stopped: hold where we are.
+        self.check_rate(&rate);
+        if self.peer.is_some_and(|p| p.state() == AgentState::Fault) {
+            self.supervision.hold();
+        }
+
+        // Latch on entering a mode.
+        let entered = self.supervision.state();
+        if entered != prev {
+            self.enter(entered);
+        }
+
+        // Plan; latch what the planner entered (inserted, or a fault it raised).
+        let plan = self.plan(pose.as_ref(), &rate);
+        let planned = self.supervision.state();
+        if planned != entered && planned != AgentState::FineMotion {
+            self.latch();
+        }
+        let phase = self
+            .machine
+            .phase(planned, self.activation, self.peer.as_ref());
+        self.supervision.set_phase(phase);
+
+        // Law, efforts, duties; hold in fault.
+        let (mut out, error, effort) = self.drive(pose.as_ref(), &rate, plan);
+        if !out.enable {
+            out.duty = [0.0; 3];
+        }
+        // A fault raised by the output step itself: hold from the next tick where it happened.
+        if planned != AgentState::Fault && self.supervision.state() == AgentState::Fault {
+            self.latch();
+        }
+
+        // Frames.
+        if let (Some(p), Some(id)) = (pose, M::NODE.cooperation_id()) {
+            let (state, phase) = (self.supervision.state(), self.supervision.phase());
+            let machine = &mut self.machine;
+            self.supervision.send(&mut out.tx, id, |h| {
+                machine.cooperation(h, &p, &rate, state, phase)
+            });
+        }
+        self.supervision
+            .finish(&mut out.tx, &error, &effort, self.activation);
+        out
+    }
+
+    fn state(&self) -> AgentState {
+        self.supervision.state()
+    }
+
+    fn phase(&self) -> Phase {
+        self.supervision.phase()
+    }
+
+    fn fault(&self) -> FaultReason {
+        self.supervision.fault()
+    }
+}

@@ -1,0 +1,172 @@
+//! The translator's planners. Gross motion: a smooth set-point to the pre-mate point above the
+//! hole mouth the wrist reports (Cartesian PID with gravity compensation, f = 0), then a descent
+//! along the hole axis down to the switch distance. Fine motion: the shared law blends into
+//! impedance — stiff x, y with integral action, compliant z with a programmed insertion force —
+//! until the depth is reached and the peg has settled; a peg that stops on the hole's face ends in
+//! `Fault(HoleNotFound)` instead of pushing on, one stuck inside the bore is pushed harder, then
+//! declared jammed (`Timeout`).
+
+use crate::agent::RccMachine;
+use agent_core::machine::{Plan, PlanContext};
+use agent_core::trajectory::Tracker;
+use protocol::FaultReason;
+
+/// Where in the approach/insertion the translator is (within gross and fine motion).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RccStage {
+    /// To the point `approach_height` above the mouth.
+    PreMate,
+    /// Down the hole axis to the switch distance.
+    Descend,
+    /// Fine motion: inserting with the programmed force.
+    Insert,
+    /// Depth reached: holding still until settled.
+    Stopping,
+}
+
+impl RccMachine {
+    /// Gross motion: pre-mate point, then down the axis; switches to fine motion at the switch
+    /// distance. Both ends of the path must be inside the safe set before the platform moves.
+    pub(crate) fn plan_gross(&mut self, ctx: &mut PlanContext<'_, Self>) -> Plan {
+        let c = &self.config;
+        let tip = ctx.pose().tip;
+        let axis = self.frame.axis();
+        let sw = ctx.task().activation.switch_distance_m;
+        let depth = ctx.task().insertion_depth_m;
+        let h = c.approach_height_m.max(sw + 0.005);
+        let aligned = ctx.peer().is_some_and(|h| h.aligned);
+        let premate = self.frame.mouth + axis * h;
+        let bottom = self.frame.mouth - axis * depth;
+        for goal in [premate, bottom] {
+            if let Err(e) =
+                crate::kinematics::check_workspace(&c.geometry, &self.platform_of(&goal))
+            {
+                ctx.trip(match FaultReason::from(e) {
+                    FaultReason::NonFinite => FaultReason::NonFinite,
+                    _ => FaultReason::Unreachable,
+                });
+                return Plan::default();
+            }
+        }
+        let dt = ctx.dt();
+        match self.stage {
+            RccStage::PreMate => {
+                let arrived = ctx.tracker_mut().step(&premate, &c.gross_limits, dt);
+                let near = (tip - premate).norm() <= c.premate_tolerance_m;
+                if arrived && near && ctx.rate().norm() <= c.premate_speed_m_s && aligned {
+                    self.stage = RccStage::Descend;
+                }
+            }
+            _ => {
+                let goal = self.frame.mouth - axis * depth;
+                ctx.tracker_mut().step(&goal, &c.approach_limits, dt);
+                if self.distance <= sw && ctx.to_fine() {
+                    self.stage = RccStage::Insert;
+                    self.best_distance = self.distance;
+                    self.stall = 0;
+                    self.boost = 1.0;
+                }
+            }
+        }
+        if ctx.ticks_in_state() > self.config.gross_timeout_ticks {
+            ctx.trip(FaultReason::Timeout);
+        }
+        Plan::default()
+    }
+
+    /// Fine motion: the activation follows the mutual distance; inside the hole the wall, not the
+    /// set-point, decides the lateral position (the integral is frozen).
+    pub(crate) fn plan_fine(&mut self, ctx: &mut PlanContext<'_, Self>) -> Plan {
+        let ticks = ctx.ticks_in_state();
+        ctx.raise_activation(self.distance);
+        self.insert(ctx);
+        if ticks > self.config.fine_timeout_ticks {
+            ctx.trip(FaultReason::Timeout);
+        }
+        Plan {
+            freeze_integral: self.distance < 0.0,
+            ..Plan::default()
+        }
+    }
+
+    /// Insertion with the force clamp, end detection, stall detection.
+    fn insert(&mut self, ctx: &mut PlanContext<'_, Self>) {
+        let c = self.config;
+        let tip = ctx.pose().tip;
+        let axis = self.frame.axis();
+        let dt = ctx.dt();
+        let (kp, _, _) = c.gains.at(ctx.activation());
+        let kz = kp[2];
+        let force = ctx.task().insertion_force_n * self.boost;
+        let depth = ctx.task().insertion_depth_m;
+        let push_offset = if kz > 0.0 { force / kz } else { 0.0 };
+        if self.stage == RccStage::Stopping {
+            ctx.tracker_mut().step(&self.hold, &c.insertion_limits, dt);
+            if libm::fabsf(ctx.rate().dot(&axis)) <= c.end.settle_speed_m_s {
+                self.settle = self.settle.saturating_add(1);
+            } else {
+                self.settle = 0;
+            }
+            // Settled: the loop holds the pose measured now.
+            if self.settle >= c.end.settle_ticks {
+                ctx.to_inserted();
+            }
+            self.pushing = false;
+            return;
+        }
+        self.stage = RccStage::Insert;
+        let goal = self.frame.mouth - axis * (depth + push_offset);
+        let near_mouth = self.distance < c.contact_zone_m && self.distance > -c.end.entry_depth_m;
+        let lim = if near_mouth {
+            &c.contact_limits
+        } else {
+            &c.insertion_limits
+        };
+        let sp = ctx.tracker_mut();
+        sp.step(&goal, lim, dt);
+        // Programmed force: the reference never leads the tip by more than F/K_z.
+        let s = (sp.pos - tip).dot(&axis);
+        self.pushing = false;
+        // While the force is being raised against a jam the reference is held exactly
+        // F/K_z below the tip (force control), not left to catch up at insertion speed.
+        if kz > 0.0 && (s < -push_offset || self.boost > 1.0) {
+            sp.pos += axis * (-push_offset - s);
+            let va = sp.vel.dot(&axis);
+            sp.vel -= axis * va;
+            self.pushing = true;
+        }
+        if -self.distance >= depth - c.end.depth_tolerance_m {
+            // Depth reached: controlled stop where the tip is.
+            self.stage = RccStage::Stopping;
+            self.hold = tip;
+            *ctx.tracker_mut() = Tracker::at(tip);
+            self.settle = 0;
+            self.pushing = false;
+            return;
+        }
+        if self.distance < self.best_distance - c.end.progress_min_m {
+            self.best_distance = self.distance;
+            self.stall = 0;
+        } else if self.pushing {
+            self.stall = self.stall.saturating_add(1);
+        }
+        let on_face = self.distance > -c.end.entry_depth_m;
+        if on_face {
+            // On the face a harder push only loads the face: hole not found.
+            if self.stall >= c.end.stall_ticks {
+                ctx.trip(FaultReason::HoleNotFound);
+            }
+        } else {
+            // Stuck inside the bore (two-point contact against drive friction in the
+            // wrist): raise the force linearly to `jam_force_factor`× over one stall
+            // period (the contact moments grow with it and realign the hole), then give
+            // up after a second period at full force: a jam.
+            let ramp = f32::from(self.stall) / f32::from(c.end.stall_ticks.max(1));
+            let target = 1.0 + (c.end.jam_force_factor - 1.0) * ramp.min(1.0);
+            self.boost = self.boost.max(target);
+            if u32::from(self.stall) >= 2 * u32::from(c.end.stall_ticks) {
+                ctx.trip(FaultReason::Timeout);
+            }
+        }
+    }
+}
