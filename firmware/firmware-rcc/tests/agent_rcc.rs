@@ -584,6 +584,86 @@ fn hold_safe_stop_keeps_the_drives_holding() {
     assert!(c.last.enable);
 }
 
+/// Hold safe stop: the pose held is where the fault happened, also when the output step itself
+/// raised it (here: sustained force saturation while the platform is pushed away).
+#[test]
+fn a_force_limit_fault_in_hold_safe_stop_holds_where_it_tripped() {
+    let mut cfg = RccAgentConfig::default();
+    cfg.supervision.safe_stop = SafeStop::Hold;
+    cfg.drive.force_limit_n = 200.0;
+    cfg.drive.force_saturation_ticks = 20;
+    let mut c = armed(cfg, HOME);
+    let home = c.plant.tip_w();
+    // Push the platform along x at 20 mm/s (held kinematically) until the agent's restoring
+    // force saturates for long enough.
+    let t = (0..2000).find(|_| {
+        c.plant.p.x += 2.0e-5;
+        c.plant.v = Vector3::zeros();
+        c.tick_held();
+        c.agent.state() == AgentState::Fault
+    });
+    assert!(t.is_some(), "no fault; {:?}", c.agent.fault());
+    assert_eq!(c.agent.fault(), FaultReason::ForceLimit);
+    let at_fault = c.plant.tip_w();
+    assert!(
+        (at_fault - home).norm() > 2e-3,
+        "pushed {:?}",
+        at_fault - home
+    );
+    // Released: it holds where it tripped, not where it was before.
+    c.run(1000);
+    assert!(c.last.enable);
+    assert!(
+        (c.plant.tip_w() - at_fault).norm() < 5e-4,
+        "moved {:?}",
+        c.plant.tip_w() - at_fault
+    );
+}
+
+/// Hold safe stop after a failed measurement: the pose held is the last one measured, not the
+/// set-point held before the motion started.
+#[test]
+fn a_failed_measurement_in_hold_safe_stop_holds_the_last_measured_pose() {
+    let mut cfg = RccAgentConfig::default();
+    cfg.supervision.safe_stop = SafeStop::Hold;
+    let mut c = armed(cfg, HOME);
+    let home = c.plant.tip_w();
+    c.command(Command::Start);
+    c.run(1500);
+    assert_eq!(c.agent.state(), AgentState::GrossMotion);
+    let before = c.plant.tip_w();
+    assert!((before - home).norm() > 5e-3, "moved {:?}", before - home);
+    // One tick with the limbs beyond their stroke, then back.
+    let p = c.plant.p;
+    c.plant.p = Vector3::new(0.0, 0.0, 0.47);
+    c.tick_held();
+    assert_eq!(c.agent.fault(), FaultReason::StrokeLimit);
+    c.plant.p = p;
+    c.plant.v = Vector3::zeros();
+    c.run(1000);
+    assert!(c.last.enable);
+    assert!(
+        (c.plant.tip_w() - before).norm() < 1e-3,
+        "moved {:?}",
+        c.plant.tip_w() - before
+    );
+}
+
+/// Hold safe stop with no pose ever measured: nothing to hold, so the fault disables.
+#[test]
+fn a_fault_before_any_measurement_disables_even_with_hold_safe_stop() {
+    let mut cfg = RccAgentConfig::default();
+    cfg.supervision.safe_stop = SafeStop::Hold;
+    // The limbs beyond their stroke from the first tick.
+    let mut c = cell(cfg, [0.0, 0.0, 0.47]);
+    c.run(3);
+    assert_eq!(c.agent.fault(), FaultReason::StrokeLimit);
+    c.plant.p = Vector3::from(HOME);
+    c.run(10);
+    assert_eq!(c.agent.state(), AgentState::Fault);
+    assert!(!c.last.enable && c.last.duty == [0.0; 3]);
+}
+
 #[test]
 fn frames_sent_every_tick_are_well_formed() {
     let mut c = armed(RccAgentConfig::default(), HOME);
