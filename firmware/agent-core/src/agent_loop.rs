@@ -2,8 +2,8 @@
 //!
 //! parse → measure → trips → latches → plan → law → efforts → duties → hold in fault → frames,
 //!
-//! around a [`Machine`] that supplies its kinematics, task frame, planners and cooperation
-//! frames. The loop owns the supervision, the set-point tracker, the control law with its
+//! around a [`Machine`](crate::machine::Machine) that supplies its kinematics, task frame and cooperation frames, and its
+//! [`Planner`]. The loop owns the supervision, the set-point tracker, the control law with its
 //! integral and saturation memory, the velocity filter and the activation.
 //!
 //! Latching (holding the pose where the machine is, with the integral cleared): on entering a
@@ -18,7 +18,7 @@ use crate::friction::FrictionComp;
 use crate::inbox::Inbox;
 use crate::io::{Agent, TickInput, TickOutput};
 use crate::law::{Law, LawGains, LawInput, actuator_efforts};
-use crate::machine::{Axes, ForceMap, KinematicsError, Machine, PeerFrame, Plan, PlanContext};
+use crate::machine::{Axes, ForceMap, KinematicsError, PeerFrame, Plan, PlanContext, Planner};
 use crate::supervision::Supervision;
 use crate::trajectory::Tracker;
 use crate::units::CountScale;
@@ -26,7 +26,7 @@ use nalgebra::Vector3;
 use protocol::{AgentState, FaultReason, Phase};
 
 /// One agent: a machine in the shared loop.
-pub struct AgentLoop<M: Machine> {
+pub struct AgentLoop<M: Planner> {
     machine: M,
     supervision: Supervision,
     scale: Option<CountScale>,
@@ -53,15 +53,15 @@ pub struct AgentLoop<M: Machine> {
     peer: Option<M::Peer>,
 }
 
-impl<M: Machine> AgentLoop<M> {
+impl<M: Planner> AgentLoop<M> {
     /// A new agent in `Idle`; an invalid configuration starts it in `Fault(BadParameter)`,
     /// which no reset clears.
     pub fn new(config: M::Config) -> Self {
         let machine = M::new(config);
-        let c = machine.loop_config();
+        let c = *machine.control();
         let e = c.encoder;
         let scale = CountScale::new(e.lead_um, e.counts_per_rev_log2, e.zero_m).ok();
-        let valid = c.valid && scale.is_some();
+        let valid = machine.config_valid() && scale.is_some();
         let supervision = Supervision::new(M::NODE, c.supervision, c.drive, c.task, valid);
         let dt = c.supervision.dt();
         Self {
@@ -296,7 +296,7 @@ impl<M: Machine> AgentLoop<M> {
     }
 }
 
-impl<M: Machine> Agent for AgentLoop<M> {
+impl<M: Planner> Agent for AgentLoop<M> {
     fn tick(&mut self, input: &TickInput<'_>) -> TickOutput {
         // Parse.
         let inbox = Inbox::parse(M::NODE, input.rx);

@@ -1,6 +1,9 @@
 //! Configuration types shared by both agents. Every gain and limit is a parameter with a
 //! documented unit; each agent's `config` module gives the reference cell's defaults and why.
 
+use crate::friction::FrictionComp;
+use crate::law::LawGains;
+use crate::supervision::TaskParams;
 use protocol::ActivationKind;
 
 /// Diagonal task-space gains for one control mode, per task axis (x, y, z of the task frame).
@@ -50,6 +53,17 @@ pub struct ActuatorEncoders {
     pub counts_per_rev_log2: u8,
     /// Actuator position at count 0 \[m\] (the 3-RCC: a limb length; the 3-CPU: a slide position).
     pub zero_m: f32,
+}
+
+impl ActuatorEncoders {
+    /// The reference actuators: 5 mm lead, 2^14 counts/rev, position `zero_m` at count 0.
+    pub fn reference(zero_m: f32) -> Self {
+        Self {
+            lead_um: 5000,
+            counts_per_rev_log2: 14,
+            zero_m,
+        }
+    }
 }
 
 /// Velocity/acceleration limits of a set-point trajectory (m/s, m/s² or rad/s, rad/s²).
@@ -182,5 +196,54 @@ impl DriveConfig {
             && self.force_limit_n.is_finite()
             && self.force_limit_n > 0.0
             && self.force_limit_n <= self.peak_force_n
+    }
+}
+
+/// The agent loop's part of a machine's configuration: what every agent is configured with,
+/// whichever machine.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoopConfig {
+    pub encoder: ActuatorEncoders,
+    pub supervision: SupervisionConfig,
+    pub drive: DriveConfig,
+    /// Activation, insertion force and depth (the scenario's `ScenarioParams` overrides them).
+    pub task: TaskParams,
+    /// PID (gross) and impedance (fine) gains in the machine's task frame.
+    pub gains: LawGains,
+    /// Velocity filter cut-off \[Hz\].
+    pub velocity_cutoff_hz: f32,
+    /// A measured speed above this is a `VelocityLimit` fault \[m/s or rad/s: the machine's
+    /// velocity coordinates\].
+    pub velocity_limit: f32,
+    /// Drive friction compensation (nominal drive friction; optional dither).
+    pub friction: FrictionComp,
+}
+
+impl LoopConfig {
+    /// The reference cell's loop parameters with the machine's `encoder`, `gains` and
+    /// `velocity_limit`: 1 kHz supervision, the reference drives and task, a 100 Hz velocity
+    /// filter, the reference drives' friction.
+    pub fn reference(encoder: ActuatorEncoders, gains: LawGains, velocity_limit: f32) -> Self {
+        Self {
+            encoder,
+            supervision: SupervisionConfig::default(),
+            drive: DriveConfig::default(),
+            task: TaskParams::default(),
+            gains,
+            velocity_cutoff_hz: 100.0,
+            velocity_limit,
+            friction: FrictionComp::default(),
+        }
+    }
+
+    /// True if the gains, filter, limit, friction and encoder zero are usable (supervision,
+    /// drive and task are checked by the supervision).
+    pub fn is_valid(&self) -> bool {
+        let pos = |v: f32| v.is_finite() && v > 0.0;
+        self.gains.is_valid()
+            && pos(self.velocity_cutoff_hz)
+            && self.friction.is_valid()
+            && pos(self.velocity_limit)
+            && self.encoder.zero_m.is_finite()
     }
 }

@@ -1,7 +1,7 @@
-//! What differs between the two machines, as the one trait the agent loop
-//! ([`crate::agent_loop::AgentLoop`]) is generic over: the kinematics (pose from actuator
-//! positions, the task frame, Jᵀ and gravity), the gross and fine planners, and the cooperation
-//! frames. Everything else of a tick — supervision, trips, latches, the law, efforts, duties,
+//! What differs between the two machines, as the traits the agent loop
+//! ([`crate::agent_loop::AgentLoop`]) is generic over: [`Machine`] — the kinematics (pose from
+//! actuator positions, the task frame, Jᵀ and gravity) and the cooperation frames — and
+//! [`Planner`] — the gross and fine planners. Everything else of a tick — supervision, trips, latches, the law, efforts, duties,
 //! the frames' shaping — is the loop's, written once.
 //!
 //! The planners get a [`PlanContext`]: the measured pose and rate, the peer's latest frame, the
@@ -11,10 +11,8 @@
 //! changes, an admittance set-point, contact observers); those become fields of [`Plan`] and
 //! methods of [`PlanContext`], so existing planners keep compiling.
 
-use crate::config::{ActuatorEncoders, DriveConfig, SupervisionConfig};
-use crate::friction::FrictionComp;
+use crate::config::LoopConfig;
 use crate::inbox::Inbox;
-use crate::law::LawGains;
 use crate::supervision::{Supervision, TaskParams};
 use crate::trajectory::Tracker;
 use nalgebra::{Matrix3, Vector3};
@@ -58,27 +56,6 @@ impl PeerFrame for PegState {
     fn state(&self) -> AgentState {
         self.state
     }
-}
-
-/// What the loop takes from a machine's configuration when it is built.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LoopConfig {
-    pub supervision: SupervisionConfig,
-    pub drive: DriveConfig,
-    /// Activation, insertion force and depth (the scenario's `ScenarioParams` overrides them).
-    pub task: TaskParams,
-    /// PID (gross) and impedance (fine) gains in the task frame.
-    pub gains: LawGains,
-    pub encoder: ActuatorEncoders,
-    /// Velocity filter cut-off \[Hz\].
-    pub velocity_cutoff_hz: f32,
-    /// A measured speed above this is a `VelocityLimit` fault \[m/s or rad/s\].
-    pub velocity_limit: f32,
-    /// Drive friction compensation.
-    pub friction: FrictionComp,
-    /// The machine's own parameters are usable (an invalid configuration is a permanent
-    /// `BadParameter` fault).
-    pub valid: bool,
 }
 
 /// The axes the law acts along this tick.
@@ -234,7 +211,8 @@ impl<M: Machine> PlanContext<'_, M> {
     }
 }
 
-/// What a machine's agent adds to the agent loop.
+/// What a machine's agent adds to the agent loop: its kinematics, task frame and cooperation
+/// frames. How it moves through the task is its [`Planner`].
 pub trait Machine: Sized {
     /// The node the agent is on the bus.
     const NODE: Node;
@@ -247,11 +225,14 @@ pub trait Machine: Sized {
     /// The peer's cooperation frame it takes.
     type Peer: PeerFrame;
 
-    /// The machine for `config` (validity is reported through [`Machine::loop_config`]).
+    /// The machine for `config` (validity is reported through [`Machine::config_valid`]).
     fn new(config: Self::Config) -> Self;
 
-    /// What the loop takes from the configuration.
-    fn loop_config(&self) -> LoopConfig;
+    /// The loop's part of the configuration.
+    fn control(&self) -> &LoopConfig;
+
+    /// The whole configuration is usable (an invalid one is a permanent `BadParameter` fault).
+    fn config_valid(&self) -> bool;
 
     /// Forward kinematics from actuator positions \[m\], solved from scratch.
     fn forward(&self, q: &[f32; 3]) -> Result<Self::Pose, Self::KinError>;
@@ -273,20 +254,8 @@ pub trait Machine: Sized {
     ) {
     }
 
-    /// A mode was entered by a command, a trip or the peer (not by a planner). Default: nothing.
-    fn enter(&mut self, _state: AgentState) {}
-
     /// Holds the machine at `pose`: returns the tracker position that does.
     fn latch(&mut self, pose: &Self::Pose) -> Vector3<f32>;
-
-    /// One tick of gross motion.
-    fn gross(&mut self, ctx: &mut PlanContext<'_, Self>) -> Plan;
-
-    /// One tick of fine motion.
-    fn fine(&mut self, ctx: &mut PlanContext<'_, Self>) -> Plan;
-
-    /// The assembly phase as this agent estimates it.
-    fn phase(&self, state: AgentState, activation: f32, peer: Option<&Self::Peer>) -> Phase;
 
     /// The control error e = x − x_d and its rate, in the task frame of `axes`.
     fn task_error(
@@ -312,4 +281,20 @@ pub trait Machine: Sized {
         state: AgentState,
         phase: Phase,
     ) -> Message;
+}
+
+/// How a machine moves through the task: its planners, one per motion mode, and its phase
+/// estimate.
+pub trait Planner: Machine {
+    /// A mode was entered by a command, a trip or the peer (not by a planner). Default: nothing.
+    fn enter(&mut self, _state: AgentState) {}
+
+    /// One tick of gross motion.
+    fn gross(&mut self, ctx: &mut PlanContext<'_, Self>) -> Plan;
+
+    /// One tick of fine motion.
+    fn fine(&mut self, ctx: &mut PlanContext<'_, Self>) -> Plan;
+
+    /// The assembly phase as this agent estimates it.
+    fn phase(&self, state: AgentState, activation: f32, peer: Option<&Self::Peer>) -> Phase;
 }

@@ -37,6 +37,17 @@ pub struct TaskParams {
     pub insertion_depth_m: f32,
 }
 
+impl Default for TaskParams {
+    /// The reference cell's task: the default activation, 10 N to 20 mm.
+    fn default() -> Self {
+        Self {
+            activation: ActivationParams::default(),
+            insertion_force_n: 10.0,
+            insertion_depth_m: 0.02,
+        }
+    }
+}
+
 impl TaskParams {
     pub fn is_valid(&self) -> bool {
         use param_limits::*;

@@ -91,6 +91,24 @@ impl Bus {
     }
 }
 
+/// Asserts that each duty is the actuator force `want_n[i]` over the drive's `peak_n`, to within
+/// `tol(wanted duty)`; `what` names the case in the message.
+pub fn assert_duties(
+    out: &TickOutput,
+    want_n: [f64; 3],
+    peak_n: f64,
+    tol: impl Fn(f64) -> f64,
+    what: &str,
+) {
+    for (i, (duty, f)) in out.duty.iter().zip(want_n).enumerate() {
+        let want = f / peak_n;
+        assert!(
+            (f64::from(*duty) - want).abs() < tol(want),
+            "{what} actuator {i}: {duty} vs {want}"
+        );
+    }
+}
+
 /// The cell around one agent: its toy plant, the scripted peer and the bus.
 pub struct Cell<A, P, S> {
     pub agent: A,

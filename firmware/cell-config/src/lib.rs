@@ -84,8 +84,8 @@ pub fn agent_configs(c: &CellConfig) -> (RccAgentConfig, CpuAgentConfig) {
         blend_width_m: c.blend_width_m,
     };
     for (task, sup) in [
-        (&mut rcc.task, &mut rcc.supervision),
-        (&mut cpu.task, &mut cpu.supervision),
+        (&mut rcc.control.task, &mut rcc.control.supervision),
+        (&mut cpu.control.task, &mut cpu.control.supervision),
     ] {
         task.activation = activation;
         task.insertion_force_n = c.insertion_force_n;
@@ -97,12 +97,12 @@ pub fn agent_configs(c: &CellConfig) -> (RccAgentConfig, CpuAgentConfig) {
         sup.heartbeat_every = c.heartbeat_every;
     }
     let g = &c.gains;
-    set_all(&mut rcc.gains.pid.kp, g.rcc_kp);
-    set_all(&mut rcc.gains.pid.kd, g.rcc_kd);
-    set_all(&mut rcc.gains.pid.ki, g.rcc_ki);
+    set_all(&mut rcc.control.gains.pid.kp, g.rcc_kp);
+    set_all(&mut rcc.control.gains.pid.kd, g.rcc_kd);
+    set_all(&mut rcc.control.gains.pid.ki, g.rcc_ki);
     if let Some(k) = g.impedance_xy {
-        rcc.gains.impedance.kp[0] = k;
-        rcc.gains.impedance.kp[1] = k;
+        rcc.control.gains.impedance.kp[0] = k;
+        rcc.control.gains.impedance.kp[1] = k;
     }
     if let Some(zeta) = g.impedance_damping_ratio {
         let m = firmware_rcc::config::task_mass(
@@ -111,15 +111,15 @@ pub fn agent_configs(c: &CellConfig) -> (RccAgentConfig, CpuAgentConfig) {
             rcc.reflected_mass_kg,
             rcc.moving_mass_kg,
         );
-        let imp: TaskGains = rcc.gains.impedance;
-        for ((kd, kp), m) in rcc.gains.impedance.kd.iter_mut().zip(imp.kp).zip(m) {
+        let imp: TaskGains = rcc.control.gains.impedance;
+        for ((kd, kp), m) in rcc.control.gains.impedance.kd.iter_mut().zip(imp.kp).zip(m) {
             *kd = critical_damping(kp, m, zeta);
         }
     }
-    set_all(&mut cpu.gains.pid.kp, g.cpu_kp);
-    set_all(&mut cpu.gains.pid.kd, g.cpu_kd);
+    set_all(&mut cpu.control.gains.pid.kp, g.cpu_kp);
+    set_all(&mut cpu.control.gains.pid.kd, g.cpu_kd);
     if let Some(k) = g.cpu_impedance {
-        cpu.gains.impedance.kp = [k; 3];
+        cpu.control.gains.impedance.kp = [k; 3];
     }
     (rcc, cpu)
 }
@@ -154,9 +154,12 @@ mod tests {
     fn the_run_parameters_reach_both_agents_and_the_gains_stay_default() {
         let c = base();
         let (rcc, cpu) = agent_configs(&c);
-        assert_eq!(rcc.gains, RccAgentConfig::default().gains);
-        assert_eq!(cpu.gains, CpuAgentConfig::default().gains);
-        for (task, sup) in [(&rcc.task, &rcc.supervision), (&cpu.task, &cpu.supervision)] {
+        assert_eq!(rcc.control.gains, RccAgentConfig::default().control.gains);
+        assert_eq!(cpu.control.gains, CpuAgentConfig::default().control.gains);
+        for (task, sup) in [
+            (&rcc.control.task, &rcc.control.supervision),
+            (&cpu.control.task, &cpu.control.supervision),
+        ] {
             assert_eq!(task.activation.kind, ActivationKind::Cosine);
             assert_eq!(task.activation.switch_distance_m, 0.012);
             assert_eq!(task.activation.blend_width_m, 0.003);
@@ -186,12 +189,12 @@ mod tests {
         };
         let (rcc, cpu) = agent_configs(&c);
         let (d_rcc, d_cpu) = (RccAgentConfig::default(), CpuAgentConfig::default());
-        assert_eq!(rcc.gains.pid.kp, [4.0e4; 3]);
-        assert_eq!(rcc.gains.pid.kd, [1.3e3; 3]);
-        assert_eq!(rcc.gains.pid.ki, [2.0e5; 3]);
+        assert_eq!(rcc.control.gains.pid.kp, [4.0e4; 3]);
+        assert_eq!(rcc.control.gains.pid.kd, [1.3e3; 3]);
+        assert_eq!(rcc.control.gains.pid.ki, [2.0e5; 3]);
         // lateral only: the axial impedance is the insertion's, not the scenario's
-        let k = rcc.gains.impedance.kp;
-        assert_eq!(k, [3.3e4, 3.3e4, d_rcc.gains.impedance.kp[2]]);
+        let k = rcc.control.gains.impedance.kp;
+        assert_eq!(k, [3.3e4, 3.3e4, d_rcc.control.gains.impedance.kp[2]]);
         // critical damping × ζ on the task-space mass at the working pose: c = 2ζ√(k m)
         let m = firmware_rcc::config::task_mass(
             &rcc.geometry,
@@ -201,17 +204,20 @@ mod tests {
         );
         for i in 0..3 {
             let want = 2.0 * 0.8 * (f64::from(k[i]) * f64::from(m[i])).sqrt();
-            let got = f64::from(rcc.gains.impedance.kd[i]);
+            let got = f64::from(rcc.control.gains.impedance.kd[i]);
             assert!(
                 (got - want).abs() <= 1e-6 * want,
                 "axis {i}: {got} vs {want}"
             );
         }
-        assert_eq!(cpu.gains.pid.kp, [900.0; 3]);
-        assert_eq!(cpu.gains.pid.kd, [12.5; 3]);
-        assert_eq!(cpu.gains.pid.ki, d_cpu.gains.pid.ki);
-        assert_eq!(cpu.gains.impedance.kp, [45.0; 3]);
-        assert_eq!(cpu.gains.impedance.kd, d_cpu.gains.impedance.kd);
+        assert_eq!(cpu.control.gains.pid.kp, [900.0; 3]);
+        assert_eq!(cpu.control.gains.pid.kd, [12.5; 3]);
+        assert_eq!(cpu.control.gains.pid.ki, d_cpu.control.gains.pid.ki);
+        assert_eq!(cpu.control.gains.impedance.kp, [45.0; 3]);
+        assert_eq!(
+            cpu.control.gains.impedance.kd,
+            d_cpu.control.gains.impedance.kd
+        );
     }
 
     #[test]

@@ -10,7 +10,8 @@
 use crate::config::{CpuAgentConfig, G};
 use crate::kinematics::{self, KinError};
 use agent_core::AgentLoop;
-use agent_core::machine::{Axes, ForceMap, LoopConfig, Machine, Plan, PlanContext};
+use agent_core::config::LoopConfig;
+use agent_core::machine::{Axes, ForceMap, Machine};
 use agent_core::trajectory::Tracker;
 use nalgebra::{Matrix3, Vector3};
 use protocol::{AgentState, FaultReason, Header, HolePose, Message, Node, PegState, Phase};
@@ -96,19 +97,12 @@ impl Machine for CpuMachine {
         }
     }
 
-    fn loop_config(&self) -> LoopConfig {
-        let c = &self.config;
-        LoopConfig {
-            supervision: c.supervision,
-            drive: c.drive,
-            task: c.task,
-            gains: c.gains,
-            encoder: c.encoder,
-            velocity_cutoff_hz: c.velocity_cutoff_hz,
-            velocity_limit: c.velocity_limit_rad_s,
-            friction: c.friction,
-            valid: c.is_valid(),
-        }
+    fn control(&self) -> &LoopConfig {
+        &self.config.control
+    }
+
+    fn config_valid(&self) -> bool {
+        self.config.is_valid()
     }
 
     fn forward(&self, a: &[f32; 3]) -> Result<Matrix3<f32>, KinError> {
@@ -126,23 +120,6 @@ impl Machine for CpuMachine {
     fn latch(&mut self, r: &Matrix3<f32>) -> Vector3<f32> {
         self.start = *r;
         Vector3::zeros()
-    }
-
-    fn gross(&mut self, ctx: &mut PlanContext<'_, Self>) -> Plan {
-        self.plan_gross(ctx)
-    }
-
-    fn fine(&mut self, ctx: &mut PlanContext<'_, Self>) -> Plan {
-        self.plan_fine(ctx)
-    }
-
-    fn phase(&self, state: AgentState, _activation: f32, peg: Option<&PegState>) -> Phase {
-        match state {
-            AgentState::GrossMotion => Phase::Approach,
-            AgentState::FineMotion => peg.map(|p| p.phase).unwrap_or(Phase::Switch),
-            AgentState::Inserted => Phase::Seated,
-            AgentState::Idle | AgentState::Ready | AgentState::Fault => Phase::None,
-        }
     }
 
     fn task_error(

@@ -1,6 +1,6 @@
 //! The 3-CPU agent's configuration: every gain and limit with its unit and a documented default
 //! for the reference cell (shared/spec/mechanics.md §2, §4–5). The HIL overrides fields from the
-//! scenario: `CpuAgentConfig { supervision: .., ..CpuAgentConfig::default() }`.
+//! scenario: `CpuAgentConfig { payload_mass_kg: .., ..CpuAgentConfig::default() }`.
 //!
 //! Why the default gains are what they are:
 //! - Reflected inertia. Each slide actuator reflects ≈ 33 kg; at home J_s = d·(permutation), so
@@ -13,27 +13,18 @@
 //!   (round parts): zero stiffness, damping only so it cannot drift.
 
 use crate::kinematics::CpuGeometry;
-use agent_core::config::{
-    ActivationParams, ActuatorEncoders, DriveConfig, MotionLimits, SupervisionConfig, TaskGains,
-    critical_damping,
-};
-use agent_core::friction::FrictionComp;
+use agent_core::config::{ActuatorEncoders, LoopConfig, MotionLimits, TaskGains, critical_damping};
 use agent_core::law::LawGains;
-use agent_core::supervision::TaskParams;
 
 /// Everything the 3-CPU agent needs.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CpuAgentConfig {
     /// Nominal geometry (the true calibration errors are unknown to the agent).
     pub geometry: CpuGeometry,
-    /// Slide encoders: `zero_m` is the slide position at count 0 (home, a = c = 0.15 m).
-    pub encoder: ActuatorEncoders,
-    pub supervision: SupervisionConfig,
-    pub drive: DriveConfig,
-    /// Activation etc. (the scenario's `ScenarioParams` overrides them).
-    pub task: TaskParams,
-    /// PID (gross) and impedance (fine) gains in the platform frame (u, v pitch/yaw; w roll).
-    pub gains: LawGains,
+    /// The loop's parameters. Encoders: `zero_m` is the slide position at count 0 (home,
+    /// a = c = 0.15 m); gains in the platform frame (u, v pitch/yaw; w roll); the velocity limit
+    /// is on the angular speed \[rad/s\].
+    pub control: LoopConfig,
     /// Set-point limits of the alignment rotation \[rad/s, rad/s²\].
     pub gross_limits: MotionLimits,
     /// The peg's nominal axis in W (pointing from the platform to the tip: down).
@@ -49,12 +40,6 @@ pub struct CpuAgentConfig {
     pub payload_com_m: [f32; 3],
     /// Inertia each actuator reflects onto its slide axis \[kg\].
     pub reflected_mass_kg: f32,
-    /// Velocity filter cut-off \[Hz\].
-    pub velocity_cutoff_hz: f32,
-    /// Drive friction compensation (nominal drive friction; optional dither).
-    pub friction: FrictionComp,
-    /// Angular speed above this is a `VelocityLimit` fault \[rad/s\].
-    pub velocity_limit_rad_s: f32,
     /// Gross + fine motion longer than this is a `Timeout` \[ticks\].
     pub timeout_ticks: u32,
 }
@@ -75,23 +60,15 @@ impl Default for CpuAgentConfig {
         impedance.kd[2] = critical_damping(30.0, inertia, zeta);
         Self {
             geometry,
-            encoder: ActuatorEncoders {
-                lead_um: 5000,
-                counts_per_rev_log2: 14,
-                zero_m: geometry.c,
-            },
-            supervision: SupervisionConfig::default(),
-            drive: DriveConfig::default(),
-            task: TaskParams {
-                activation: ActivationParams::default(),
-                insertion_force_n: 10.0,
-                insertion_depth_m: 0.02,
-            },
-            gains: LawGains {
-                pid,
-                impedance,
-                integral_limit: [2.0; 3],
-            },
+            control: LoopConfig::reference(
+                ActuatorEncoders::reference(geometry.c),
+                LawGains {
+                    pid,
+                    impedance,
+                    integral_limit: [2.0; 3],
+                },
+                1.0,
+            ),
             gross_limits: MotionLimits {
                 v_max: 0.2,
                 a_max: 1.0,
@@ -103,9 +80,6 @@ impl Default for CpuAgentConfig {
             payload_mass_kg: 1.0,
             payload_com_m: [0.0, 0.0, -0.02],
             reflected_mass_kg,
-            velocity_cutoff_hz: 100.0,
-            friction: FrictionComp::default(),
-            velocity_limit_rad_s: 1.0,
             timeout_ticks: 60_000,
         }
     }
@@ -116,7 +90,7 @@ impl CpuAgentConfig {
     pub fn is_valid(&self) -> bool {
         let pos = |v: f32| v.is_finite() && v > 0.0;
         let n2: f32 = self.peg_axis.iter().map(|x| x * x).sum();
-        self.gains.is_valid()
+        self.control.is_valid()
             && self.gross_limits.is_valid()
             && self.peg_axis.iter().all(|x| x.is_finite())
             && n2 > 0.25
@@ -126,9 +100,5 @@ impl CpuAgentConfig {
             && self.payload_mass_kg.is_finite()
             && self.payload_mass_kg >= 0.0
             && self.payload_com_m.iter().all(|x| x.is_finite())
-            && pos(self.velocity_cutoff_hz)
-            && self.friction.is_valid()
-            && pos(self.velocity_limit_rad_s)
-            && self.encoder.zero_m.is_finite()
     }
 }

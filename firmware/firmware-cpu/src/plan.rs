@@ -6,12 +6,12 @@
 
 use crate::agent::CpuMachine;
 use crate::kinematics;
-use agent_core::machine::{Plan, PlanContext};
-use protocol::{AgentState, FaultReason};
+use agent_core::machine::{Plan, PlanContext, Planner};
+use protocol::{AgentState, FaultReason, PegState, Phase};
 
-impl CpuMachine {
+impl Planner for CpuMachine {
     /// Gross motion: align; fine motion as soon as the translator is in it.
-    pub(crate) fn plan_gross(&mut self, ctx: &mut PlanContext<'_, Self>) -> Plan {
+    fn gross(&mut self, ctx: &mut PlanContext<'_, Self>) -> Plan {
         self.align(ctx);
         let peer_fine = ctx
             .peer()
@@ -29,13 +29,24 @@ impl CpuMachine {
     }
 
     /// Fine motion: keep aligning (compliantly), follow the translator's distance and state.
-    pub(crate) fn plan_fine(&mut self, ctx: &mut PlanContext<'_, Self>) -> Plan {
+    fn fine(&mut self, ctx: &mut PlanContext<'_, Self>) -> Plan {
         self.align(ctx);
         let plan = self.follow(ctx);
         self.check_timeout(ctx);
         plan
     }
 
+    fn phase(&self, state: AgentState, _activation: f32, peg: Option<&PegState>) -> Phase {
+        match state {
+            AgentState::GrossMotion => Phase::Approach,
+            AgentState::FineMotion => peg.map(|p| p.phase).unwrap_or(Phase::Switch),
+            AgentState::Inserted => Phase::Seated,
+            AgentState::Idle | AgentState::Ready | AgentState::Fault => Phase::None,
+        }
+    }
+}
+
+impl CpuMachine {
     /// Steps the set-point toward the aligned orientation.
     fn align(&self, ctx: &mut PlanContext<'_, Self>) {
         let goal = kinematics::orientation_error(&self.target, &self.start);

@@ -6,7 +6,7 @@
 #![allow(clippy::field_reassign_with_default)] // tests tweak one field of the default config
 
 use agent_core::{Agent, TickOutput};
-use agent_harness::{ScriptedPeer, ToyPlant};
+use agent_harness::{ScriptedPeer, ToyPlant, assert_duties};
 use firmware_cpu::{CpuAgent, CpuAgentConfig};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use protocol::{
@@ -107,13 +107,21 @@ type Cell = agent_harness::Cell<CpuAgent, Wrist, Translator>;
 
 fn cell(mut cfg: CpuAgentConfig, rpy: [f64; 3]) -> Cell {
     // The toy plant has no drive friction: no compensation either.
-    cfg.friction.coulomb_n = 0.0;
-    cfg.friction.viscous_n_s_per_m = 0.0;
+    cfg.control.friction.coulomb_n = 0.0;
+    cfg.control.friction.viscous_n_s_per_m = 0.0;
     let translator = Translator {
         state: AgentState::GrossMotion,
         distance: 0.05,
     };
     Cell::new(Node::Cpu, CpuAgent::new(cfg), Wrist::at(rpy), translator)
+}
+
+/// Arms and starts the wrist (ready after three sensor frames, started two ticks later).
+fn start(c: &mut Cell) {
+    c.run(3);
+    c.command(Command::Arm);
+    c.run(2);
+    c.command(Command::Start);
 }
 
 /// The last hole pose the wrist sent.
@@ -138,21 +146,14 @@ fn zero_error_gives_gravity_compensation_only() {
     let out = c.tick_held();
     assert_eq!(c.agent.state(), AgentState::Ready);
     let fa = statics(&c.plant.r, &(-gravity_torque(&c.plant.r)));
-    for i in 0..3 {
-        let want = fa[i] / PEAK;
-        assert!(
-            (out.duty[i] as f64 - want).abs() < 1e-6,
-            "actuator {i}: {} vs {want}",
-            out.duty[i]
-        );
-    }
+    assert_duties(&out, fa.into(), PEAK, |_| 1e-6, "");
     assert!(fa.norm() > 0.1, "the case must have a gravity torque");
 }
 
 #[test]
 fn a_held_orientation_error_gives_the_stiffness_through_the_jacobian() {
     let mut cfg = CpuAgentConfig::default();
-    cfg.gains.pid.ki = [0.0; 3];
+    cfg.control.gains.pid.ki = [0.0; 3];
     let mut c = cell(cfg, TILT);
     c.run(3);
     c.command(Command::Arm);
@@ -169,23 +170,13 @@ fn a_held_orientation_error_gives_the_stiffness_through_the_jacobian() {
     // Gross gains are isotropic (500 N·m/rad): τ = −K φ, plus gravity compensation.
     let tau = -phi * 500.0 - gravity_torque(&c.plant.r);
     let fa = statics(&c.plant.r, &tau);
-    for i in 0..3 {
-        let want = fa[i] / PEAK;
-        assert!(
-            (out.duty[i] as f64 - want).abs() < 2e-3 * want.abs().max(1e-3),
-            "actuator {i}: {} vs {want}",
-            out.duty[i]
-        );
-    }
+    assert_duties(&out, fa.into(), PEAK, |w| 2e-3 * w.abs().max(1e-3), "");
 }
 
 #[test]
 fn aligns_the_hole_axis_and_reports_the_mouth() {
     let mut c = cell(CpuAgentConfig::default(), TILT);
-    c.run(3);
-    c.command(Command::Arm);
-    c.run(2);
-    c.command(Command::Start);
+    start(&mut c);
     let t = c.run_until(5000, |c| last_hole(c).is_some_and(|h| h.aligned));
     assert!(
         t.is_some(),
@@ -206,12 +197,9 @@ fn aligns_the_hole_axis_and_reports_the_mouth() {
 #[test]
 fn fine_motion_is_compliant_in_pitch_and_yaw_and_free_in_roll() {
     let mut cfg = CpuAgentConfig::default();
-    cfg.gains.pid.ki = [0.0; 3];
+    cfg.control.gains.pid.ki = [0.0; 3];
     let mut c = cell(cfg, [0.0; 3]);
-    c.run(3);
-    c.command(Command::Arm);
-    c.run(2);
-    c.command(Command::Start);
+    start(&mut c);
     c.run_until(3000, |c| last_hole(c).is_some_and(|h| h.aligned))
         .unwrap();
     c.peer.state = AgentState::FineMotion;
@@ -232,24 +220,20 @@ fn fine_motion_is_compliant_in_pitch_and_yaw_and_free_in_roll() {
         }
         let tau = -phi * k - gravity_torque(&c.plant.r);
         let fa = statics(&c.plant.r, &tau);
-        for i in 0..3 {
-            let want = fa[i] / PEAK;
-            assert!(
-                (out.duty[i] as f64 - want).abs() < 1e-3 * want.abs().max(1e-3),
-                "k={k} actuator {i}: {} vs {want}",
-                out.duty[i]
-            );
-        }
+        assert_duties(
+            &out,
+            fa.into(),
+            PEAK,
+            |w| 1e-3 * w.abs().max(1e-3),
+            &format!("k={k}"),
+        );
     }
 }
 
 #[test]
 fn follows_the_translator_to_inserted_and_holds_on_its_fault() {
     let mut c = cell(CpuAgentConfig::default(), TILT);
-    c.run(3);
-    c.command(Command::Arm);
-    c.run(2);
-    c.command(Command::Start);
+    start(&mut c);
     c.run_until(3000, |c| last_hole(c).is_some_and(|h| h.aligned))
         .unwrap();
     c.peer.state = AgentState::FineMotion;
@@ -269,10 +253,7 @@ fn follows_the_translator_to_inserted_and_holds_on_its_fault() {
 #[test]
 fn peer_silence_in_motion_trips() {
     let mut c = cell(CpuAgentConfig::default(), TILT);
-    c.run(3);
-    c.command(Command::Arm);
-    c.run(2);
-    c.command(Command::Start);
+    start(&mut c);
     c.run(50);
     c.peer_silent = true;
     c.run_until(100, |c| c.agent.state() == AgentState::Fault)

@@ -12,7 +12,8 @@ use crate::kinematics::{self, KinError};
 use crate::plan::RccStage;
 use crate::task_frame::TaskFrame;
 use agent_core::AgentLoop;
-use agent_core::machine::{Axes, ForceMap, LoopConfig, Machine, Plan, PlanContext};
+use agent_core::config::LoopConfig;
+use agent_core::machine::{Axes, ForceMap, Machine};
 use agent_core::trajectory::Tracker;
 use nalgebra::{Matrix3, Vector3};
 use protocol::{AgentState, FaultReason, Header, HolePose, Message, Node, PegState, Phase};
@@ -126,19 +127,12 @@ impl Machine for RccMachine {
         }
     }
 
-    fn loop_config(&self) -> LoopConfig {
-        let c = &self.config;
-        LoopConfig {
-            supervision: c.supervision,
-            drive: c.drive,
-            task: c.task,
-            gains: c.gains,
-            encoder: c.encoder,
-            velocity_cutoff_hz: c.velocity_cutoff_hz,
-            velocity_limit: c.velocity_limit_m_s,
-            friction: c.friction,
-            valid: c.is_valid(),
-        }
+    fn control(&self) -> &LoopConfig {
+        &self.config.control
+    }
+
+    fn config_valid(&self) -> bool {
+        self.config.is_valid()
     }
 
     fn forward(&self, d: &[f32; 3]) -> Result<RccPose, KinError> {
@@ -167,44 +161,9 @@ impl Machine for RccMachine {
         }
     }
 
-    fn enter(&mut self, state: AgentState) {
-        if state == AgentState::GrossMotion {
-            self.stage = RccStage::PreMate;
-        }
-    }
-
     fn latch(&mut self, pose: &RccPose) -> Vector3<f32> {
         self.hold = pose.tip;
         pose.tip
-    }
-
-    fn gross(&mut self, ctx: &mut PlanContext<'_, Self>) -> Plan {
-        self.plan_gross(ctx)
-    }
-
-    fn fine(&mut self, ctx: &mut PlanContext<'_, Self>) -> Plan {
-        self.plan_fine(ctx)
-    }
-
-    fn phase(&self, state: AgentState, activation: f32, _hole: Option<&HolePose>) -> Phase {
-        match state {
-            AgentState::GrossMotion => Phase::Approach,
-            AgentState::FineMotion => {
-                if activation < 1.0 {
-                    Phase::Switch
-                } else if -self.distance >= self.config.end.entry_depth_m {
-                    // Inside the bore: contacts there are not observable without a force
-                    // sensor; the plant's ContactState has the truth.
-                    Phase::LineContact
-                } else if self.pushing {
-                    Phase::ChamferCrossing
-                } else {
-                    Phase::Approach
-                }
-            }
-            AgentState::Inserted => Phase::Seated,
-            AgentState::Idle | AgentState::Ready | AgentState::Fault => Phase::None,
-        }
     }
 
     fn task_error(

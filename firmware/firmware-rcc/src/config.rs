@@ -1,6 +1,6 @@
 //! The 3-RCC agent's configuration: every gain and limit with its unit and a documented default
 //! for the reference cell (shared/spec/mechanics.md §4–5). The HIL overrides fields from the
-//! scenario: `RccAgentConfig { drive: .., ..RccAgentConfig::default() }`.
+//! scenario: `RccAgentConfig { moving_mass_kg: .., ..RccAgentConfig::default() }`.
 //!
 //! Why the default gains are what they are:
 //! - Reflected masses. Each ball-screw actuator reflects ≈ 33 kg onto its limb axis (rotor and
@@ -18,12 +18,8 @@
 //!   only ±1 N (Franka's examples use 150–200 N/m on much lighter arms).
 
 use crate::kinematics::{self, RccGeometry};
-use agent_core::config::{
-    ActivationParams, ActuatorEncoders, DriveConfig, MotionLimits, SupervisionConfig, TaskGains,
-};
-use agent_core::friction::FrictionComp;
+use agent_core::config::{ActuatorEncoders, LoopConfig, MotionLimits, TaskGains};
 use agent_core::law::LawGains;
-use agent_core::supervision::TaskParams;
 use nalgebra::Vector3;
 
 /// When the insertion is complete, and when it is stuck.
@@ -54,14 +50,10 @@ pub struct EndDetection {
 pub struct RccAgentConfig {
     /// Nominal geometry (the true calibration errors are unknown to the agent).
     pub geometry: RccGeometry,
-    /// Limb encoders: `zero_m` is the limb length at count 0 (the stroke start, 0.25 m).
-    pub encoder: ActuatorEncoders,
-    pub supervision: SupervisionConfig,
-    pub drive: DriveConfig,
-    /// Activation, insertion force and depth (the scenario's `ScenarioParams` overrides them).
-    pub task: TaskParams,
-    /// PID (gross) and impedance (fine) gains in the task frame (x, y lateral, z hole axis).
-    pub gains: LawGains,
+    /// The loop's parameters. Encoders: `zero_m` is the limb length at count 0 (the stroke
+    /// start, 0.25 m); gains in the task frame (x, y lateral, z hole axis); the velocity limit
+    /// is on the tip speed \[m/s\].
+    pub control: LoopConfig,
     /// Set-point limits in gross motion \[m/s, m/s²\].
     pub gross_limits: MotionLimits,
     /// Set-point limits of the descent from the pre-mate point to the switch distance.
@@ -91,12 +83,6 @@ pub struct RccAgentConfig {
     pub moving_mass_kg: f32,
     /// Inertia each actuator reflects onto its limb axis \[kg\].
     pub reflected_mass_kg: f32,
-    /// Velocity filter cut-off \[Hz\].
-    pub velocity_cutoff_hz: f32,
-    /// Drive friction compensation (nominal drive friction; optional dither).
-    pub friction: FrictionComp,
-    /// Tip speed above this is a `VelocityLimit` fault \[m/s\].
-    pub velocity_limit_m_s: f32,
     pub end: EndDetection,
     /// Gross motion longer than this is a `Timeout` \[ticks\].
     pub gross_timeout_ticks: u32,
@@ -140,23 +126,15 @@ impl Default for RccAgentConfig {
             TaskGains::with_damping_ratio([5.0e4, 5.0e4, 1.0e3], [5.0e5, 5.0e5, 0.0], m_eq, zeta);
         Self {
             geometry,
-            encoder: ActuatorEncoders {
-                lead_um: 5000,
-                counts_per_rev_log2: 14,
-                zero_m: 0.25,
-            },
-            supervision: SupervisionConfig::default(),
-            drive: DriveConfig::default(),
-            task: TaskParams {
-                activation: ActivationParams::default(),
-                insertion_force_n: 10.0,
-                insertion_depth_m: 0.02,
-            },
-            gains: LawGains {
-                pid,
-                impedance,
-                integral_limit: [20.0, 20.0, 50.0],
-            },
+            control: LoopConfig::reference(
+                ActuatorEncoders::reference(0.25),
+                LawGains {
+                    pid,
+                    impedance,
+                    integral_limit: [20.0, 20.0, 50.0],
+                },
+                0.25,
+            ),
             gross_limits: MotionLimits {
                 v_max: 0.05,
                 a_max: 0.2,
@@ -181,9 +159,6 @@ impl Default for RccAgentConfig {
             peg_length_m: 0.08,
             moving_mass_kg,
             reflected_mass_kg,
-            velocity_cutoff_hz: 100.0,
-            friction: FrictionComp::default(),
-            velocity_limit_m_s: 0.25,
             end: EndDetection {
                 depth_tolerance_m: 5.0e-4,
                 settle_speed_m_s: 1.0e-3,
@@ -204,7 +179,7 @@ impl RccAgentConfig {
     pub fn is_valid(&self) -> bool {
         let pos = |v: f32| v.is_finite() && v > 0.0;
         let e = &self.end;
-        self.gains.is_valid()
+        self.control.is_valid()
             && self.gross_limits.is_valid()
             && self.approach_limits.is_valid()
             && self.insertion_limits.is_valid()
@@ -218,9 +193,6 @@ impl RccAgentConfig {
             && self.peg_length_m.is_finite()
             && self.moving_mass_kg.is_finite()
             && self.moving_mass_kg >= 0.0
-            && pos(self.velocity_cutoff_hz)
-            && self.friction.is_valid()
-            && pos(self.velocity_limit_m_s)
             && pos(e.depth_tolerance_m)
             && pos(e.settle_speed_m_s)
             && pos(e.progress_min_m)
@@ -230,6 +202,5 @@ impl RccAgentConfig {
             && e.jam_force_factor <= 5.0
             && e.settle_ticks > 0
             && e.stall_ticks > 0
-            && self.encoder.zero_m.is_finite()
     }
 }

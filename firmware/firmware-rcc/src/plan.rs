@@ -7,9 +7,9 @@
 //! declared jammed (`Timeout`).
 
 use crate::agent::RccMachine;
-use agent_core::machine::{Plan, PlanContext};
+use agent_core::machine::{Plan, PlanContext, Planner};
 use agent_core::trajectory::Tracker;
-use protocol::FaultReason;
+use protocol::{AgentState, FaultReason, HolePose, Phase};
 
 /// Where in the approach/insertion the translator is (within gross and fine motion).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -24,10 +24,16 @@ pub enum RccStage {
     Stopping,
 }
 
-impl RccMachine {
+impl Planner for RccMachine {
+    fn enter(&mut self, state: AgentState) {
+        if state == AgentState::GrossMotion {
+            self.stage = RccStage::PreMate;
+        }
+    }
+
     /// Gross motion: pre-mate point, then down the axis; switches to fine motion at the switch
     /// distance. Both ends of the path must be inside the safe set before the platform moves.
-    pub(crate) fn plan_gross(&mut self, ctx: &mut PlanContext<'_, Self>) -> Plan {
+    fn gross(&mut self, ctx: &mut PlanContext<'_, Self>) -> Plan {
         let c = &self.config;
         let tip = ctx.pose().tip;
         let axis = self.frame.axis();
@@ -76,7 +82,7 @@ impl RccMachine {
 
     /// Fine motion: the activation follows the mutual distance; inside the hole the wall, not the
     /// set-point, decides the lateral position (the integral is frozen).
-    pub(crate) fn plan_fine(&mut self, ctx: &mut PlanContext<'_, Self>) -> Plan {
+    fn fine(&mut self, ctx: &mut PlanContext<'_, Self>) -> Plan {
         let ticks = ctx.ticks_in_state();
         ctx.raise_activation(self.distance);
         self.insert(ctx);
@@ -89,13 +95,36 @@ impl RccMachine {
         }
     }
 
+    fn phase(&self, state: AgentState, activation: f32, _hole: Option<&HolePose>) -> Phase {
+        match state {
+            AgentState::GrossMotion => Phase::Approach,
+            AgentState::FineMotion => {
+                if activation < 1.0 {
+                    Phase::Switch
+                } else if -self.distance >= self.config.end.entry_depth_m {
+                    // Inside the bore: contacts there are not observable without a force
+                    // sensor; the plant's ContactState has the truth.
+                    Phase::LineContact
+                } else if self.pushing {
+                    Phase::ChamferCrossing
+                } else {
+                    Phase::Approach
+                }
+            }
+            AgentState::Inserted => Phase::Seated,
+            AgentState::Idle | AgentState::Ready | AgentState::Fault => Phase::None,
+        }
+    }
+}
+
+impl RccMachine {
     /// Insertion with the force clamp, end detection, stall detection.
     fn insert(&mut self, ctx: &mut PlanContext<'_, Self>) {
         let c = self.config;
         let tip = ctx.pose().tip;
         let axis = self.frame.axis();
         let dt = ctx.dt();
-        let (kp, _, _) = c.gains.at(ctx.activation());
+        let (kp, _, _) = c.control.gains.at(ctx.activation());
         let kz = kp[2];
         let force = ctx.task().insertion_force_n * self.boost;
         let depth = ctx.task().insertion_depth_m;

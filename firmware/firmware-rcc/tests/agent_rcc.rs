@@ -8,7 +8,7 @@
 
 use agent_core::config::SafeStop;
 use agent_core::{Agent, TickOutput};
-use agent_harness::{ScriptedPeer, ToyPlant};
+use agent_harness::{ScriptedPeer, ToyPlant, assert_duties};
 use firmware_rcc::{RccAgent, RccAgentConfig};
 use nalgebra::{Matrix3, Vector3};
 use protocol::{
@@ -131,8 +131,8 @@ type Cell = agent_harness::Cell<RccAgent, Plant, Wrist>;
 
 fn cell(mut config: RccAgentConfig, p: [f64; 3]) -> Cell {
     // The toy plant has no drive friction: no compensation either.
-    config.friction.coulomb_n = 0.0;
-    config.friction.viscous_n_s_per_m = 0.0;
+    config.control.friction.coulomb_n = 0.0;
+    config.control.friction.viscous_n_s_per_m = 0.0;
     let wrist = Wrist {
         mouth: [0.0; 3],
         state: AgentState::GrossMotion,
@@ -172,21 +172,14 @@ fn zero_error_gives_gravity_compensation_only() {
     assert!(out.enable);
     // The platform is held up: a force of m g along −z_base (= +z_W).
     let fa = statics(&c.plant.p, &Vector3::new(0.0, 0.0, -M_P * 9.81));
-    for i in 0..3 {
-        let want = fa[i] / PEAK;
-        assert!(
-            (out.duty[i] as f64 - want).abs() < 2e-6,
-            "actuator {i}: {} vs {want}",
-            out.duty[i]
-        );
-    }
+    assert_duties(&out, fa.into(), PEAK, |_| 2e-6, "");
 }
 
 #[test]
 fn a_held_lateral_error_gives_the_stiffness_through_the_jacobian() {
     // No integral action, so the steady force is K_P · e exactly.
     let mut cfg = RccAgentConfig::default();
-    cfg.gains.pid.ki = [0.0; 3];
+    cfg.control.gains.pid.ki = [0.0; 3];
     cfg.moving_mass_kg = M_P as f32;
     let mut c = armed(cfg, HOME);
     let p0 = c.plant.p;
@@ -211,20 +204,13 @@ fn a_held_lateral_error_gives_the_stiffness_through_the_jacobian() {
     let k = 5.0e4;
     let f = Vector3::new(-k * dx, 0.0, -M_P * 9.81);
     let fa = statics(&c.plant.p, &f);
-    for i in 0..3 {
-        let want = fa[i] / PEAK;
-        assert!(
-            (out.duty[i] as f64 - want).abs() < 1e-3 * want.abs().max(1e-2),
-            "actuator {i}: {} vs {want}",
-            out.duty[i]
-        );
-    }
+    assert_duties(&out, fa.into(), PEAK, |w| 1e-3 * w.abs().max(1e-2), "");
 }
 
 #[test]
 fn free_space_run_goes_through_every_state_and_stops_at_depth() {
     let cfg = RccAgentConfig::default();
-    let depth = cfg.task.insertion_depth_m as f64;
+    let depth = cfg.control.task.insertion_depth_m as f64;
     let mut c = armed(cfg, HOME);
     c.peer.mouth = [0.0005, -0.0003, 0.0];
     c.command(Command::Start);
@@ -447,7 +433,7 @@ fn reset_clears_a_fault_once_its_cause_is_gone() {
 #[test]
 fn invalid_configuration_is_a_permanent_bad_parameter_fault() {
     let mut cfg = RccAgentConfig::default();
-    cfg.gains.impedance.kp[2] = f32::NAN;
+    cfg.control.gains.impedance.kp[2] = f32::NAN;
     let mut c = cell(cfg, HOME);
     c.run(3);
     assert_eq!(c.agent.fault(), FaultReason::BadParameter);
@@ -503,8 +489,8 @@ fn velocity_limit_is_a_fault() {
 fn sustained_force_saturation_is_a_fault() {
     let mut cfg = RccAgentConfig::default();
     // Below what holding the platform needs: clamped every tick.
-    cfg.drive.force_limit_n = 5.0;
-    cfg.drive.force_saturation_ticks = 10;
+    cfg.control.drive.force_limit_n = 5.0;
+    cfg.control.drive.force_saturation_ticks = 10;
     let mut c = armed(cfg, HOME);
     c.run_until(50, |c| c.agent.state() == AgentState::Fault)
         .unwrap();
@@ -569,7 +555,7 @@ fn peer_fault_and_stop_command_hold_the_pose() {
 #[test]
 fn hold_safe_stop_keeps_the_drives_holding() {
     let mut cfg = RccAgentConfig::default();
-    cfg.supervision.safe_stop = SafeStop::Hold;
+    cfg.control.supervision.safe_stop = SafeStop::Hold;
     let mut c = armed(cfg, HOME);
     c.command(Command::Start);
     c.run(200);
@@ -589,9 +575,9 @@ fn hold_safe_stop_keeps_the_drives_holding() {
 #[test]
 fn a_force_limit_fault_in_hold_safe_stop_holds_where_it_tripped() {
     let mut cfg = RccAgentConfig::default();
-    cfg.supervision.safe_stop = SafeStop::Hold;
-    cfg.drive.force_limit_n = 200.0;
-    cfg.drive.force_saturation_ticks = 20;
+    cfg.control.supervision.safe_stop = SafeStop::Hold;
+    cfg.control.drive.force_limit_n = 200.0;
+    cfg.control.drive.force_saturation_ticks = 20;
     let mut c = armed(cfg, HOME);
     let home = c.plant.tip_w();
     // Push the platform along x at 20 mm/s (held kinematically) until the agent's restoring
@@ -625,7 +611,7 @@ fn a_force_limit_fault_in_hold_safe_stop_holds_where_it_tripped() {
 #[test]
 fn a_failed_measurement_in_hold_safe_stop_holds_the_last_measured_pose() {
     let mut cfg = RccAgentConfig::default();
-    cfg.supervision.safe_stop = SafeStop::Hold;
+    cfg.control.supervision.safe_stop = SafeStop::Hold;
     let mut c = armed(cfg, HOME);
     let home = c.plant.tip_w();
     c.command(Command::Start);
@@ -653,7 +639,7 @@ fn a_failed_measurement_in_hold_safe_stop_holds_the_last_measured_pose() {
 #[test]
 fn a_fault_before_any_measurement_disables_even_with_hold_safe_stop() {
     let mut cfg = RccAgentConfig::default();
-    cfg.supervision.safe_stop = SafeStop::Hold;
+    cfg.control.supervision.safe_stop = SafeStop::Hold;
     // The limbs beyond their stroke from the first tick.
     let mut c = cell(cfg, [0.0, 0.0, 0.47]);
     c.run(3);
