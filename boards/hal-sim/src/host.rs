@@ -369,7 +369,7 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
     }
 }
 
-fn board_error(e: BoardError<Infallible, TransportError>) -> HostError {
+fn board_error(e: BoardError<Infallible>) -> HostError {
     HostError::Board(format!("{e:?}"))
 }
 

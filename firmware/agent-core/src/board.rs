@@ -99,15 +99,13 @@ pub struct TickReport {
 }
 
 /// Board faults that stop a tick. On any of them the drives have been disabled (best effort).
+/// Receive and transmit errors do not stop a tick: they are counted in the [`TickReport`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum BoardError<EncE, CanE> {
+pub enum BoardError<EncE> {
     /// Encoder `index` could not be read; the agent was not ticked.
     Encoder { index: u8, error: EncE },
     /// Drive `index` refused its command.
     Drive { index: u8, error: DriveError },
-    /// Never produced by `run_tick` (transmit errors are counted in the report); kept so callers
-    /// that want to escalate a count can do so with the transport's error type.
-    Transmit(CanE),
 }
 
 /// Keeps a received frame in a bounded buffer; when full, the lowest-priority frame (highest CAN
@@ -146,7 +144,7 @@ pub fn run_tick<P, D, E, Enc, Can, A>(
     io: &mut BoardIo<P, D, E, Enc, Can>,
     agent: &mut A,
     now_us: u64,
-) -> Result<TickReport, BoardError<Enc::Error, Can::Error>>
+) -> Result<TickReport, BoardError<Enc::Error>>
 where
     P: SetDutyCycle,
     D: OutputPin,
