@@ -111,43 +111,49 @@ impl<M: Planner> AgentLoop<M> {
         self.pose
     }
 
-    /// Actuator positions → pose (warm start from the last pose, from scratch when that does not
-    /// converge) and filtered rate. A refusal trips and restarts the velocity estimate.
-    fn measure(&mut self, counts: &[i32; 3]) -> Option<(M::Pose, Vector3<f32>)> {
-        match self.forward(counts) {
+    /// Actuator positions → pose, kept as the last good pose, and the filtered rate. A refusal
+    /// trips and restarts the velocity estimate (`None`).
+    fn measure(&mut self, counts: &[i32; 3]) -> Option<Vector3<f32>> {
+        let Some(scale) = self.scale else {
+            return self.lost(FaultReason::BadParameter);
+        };
+        let q = counts.map(|c| scale.position_m(c));
+        match self.solve(&q) {
             Ok(p) => {
-                let rate = match self.pose {
+                let rate = match self.pose.as_ref() {
                     Some(prev) if self.continuous && self.dt > 0.0 => {
-                        let raw = self.machine.raw_rate(&p, &prev, self.dt);
+                        let raw = self.machine.raw_rate(&p, prev, self.dt);
                         self.velocity.update_rate(&raw)
                     }
                     _ => self.velocity.vel,
                 };
                 self.pose = Some(p);
                 self.continuous = true;
-                Some((p, rate))
+                Some(rate)
             }
-            Err(reason) => {
-                self.supervision.trip(reason);
-                self.velocity.reset();
-                self.continuous = false;
-                None
-            }
+            Err(e) => self.lost(e.into()),
         }
     }
 
-    fn forward(&self, counts: &[i32; 3]) -> Result<M::Pose, FaultReason> {
-        let scale = self.scale.ok_or(FaultReason::BadParameter)?;
-        let q = counts.map(|c| scale.position_m(c));
+    /// The forward kinematics: warm-started at the last pose, from scratch when that does not
+    /// converge (or there is none).
+    fn solve(&self, q: &[f32; 3]) -> Result<M::Pose, M::KinError> {
         let m = &self.machine;
-        match self.pose {
-            Some(guess) => match m.forward_warm(&q, &guess) {
-                Err(e) if e.is_not_converged() => m.forward(&q),
+        match self.pose.as_ref() {
+            Some(guess) => match m.forward_warm(q, guess) {
+                Err(e) if e.is_not_converged() => m.forward(q),
                 r => r,
             },
-            None => m.forward(&q),
+            None => m.forward(q),
         }
-        .map_err(Into::into)
+    }
+
+    /// A failed measurement: trip, restart the velocity estimate.
+    fn lost(&mut self, reason: FaultReason) -> Option<Vector3<f32>> {
+        self.supervision.trip(reason);
+        self.velocity.reset();
+        self.continuous = false;
+        None
     }
 
     /// Trips on a measured speed above the limit or a non-finite one (drives active only).
@@ -165,9 +171,9 @@ impl<M: Planner> AgentLoop<M> {
 
     /// Holds the last good pose, at rest, with the integral cleared.
     fn latch(&mut self) {
-        match self.pose {
+        match self.pose.as_ref() {
             Some(p) => {
-                self.tracker = Tracker::at(self.machine.latch(&p));
+                self.tracker = Tracker::at(self.machine.latch(p));
                 self.latched = true;
             }
             None => self.latched = false,
@@ -184,10 +190,10 @@ impl<M: Planner> AgentLoop<M> {
         self.machine.enter(state);
     }
 
-    /// The planner of the current mode.
-    fn plan(&mut self, pose: Option<&M::Pose>, rate: &Vector3<f32>) -> Plan {
+    /// The planner of the current mode (`measured`: this tick's pose is `self.pose`).
+    fn plan(&mut self, measured: bool, rate: &Vector3<f32>) -> Plan {
         let state = self.supervision.state();
-        let pose = match (state, pose) {
+        let pose = match (state, self.pose.as_ref().filter(|_| measured)) {
             (AgentState::GrossMotion | AgentState::FineMotion, Some(p)) => p,
             (AgentState::Inserted, _) => {
                 return Plan {
@@ -220,14 +226,35 @@ impl<M: Planner> AgentLoop<M> {
         }
     }
 
-    /// The law's wrench through Jᵀ plus gravity: actuator forces, the task error and the map.
-    fn efforts(
+    /// Law, efforts (with the friction feed-forward) and duties for this tick into `out`, or the
+    /// drives off (`measured`: this tick's pose is `self.pose`). Returns the task error and
+    /// efforts for the telemetry.
+    // Not inlined: its locals (force map, law input) then stay out of the tick's frame while the
+    // forward kinematics, the deepest call chain, runs (≈ 400 B less tick stack on the M4F).
+    #[inline(never)]
+    fn drive(
         &mut self,
-        pose: &M::Pose,
+        out: &mut TickOutput,
+        measured: bool,
         rate: &Vector3<f32>,
-        plan: &Plan,
-        axes: Axes,
-    ) -> Result<(Vector3<f32>, Vector3<f32>, ForceMap), FaultReason> {
+        mut plan: Plan,
+    ) -> (Vector3<f32>, Vector3<f32>) {
+        let none = (Vector3::zeros(), Vector3::zeros());
+        let state = self.supervision.state();
+        let hold_in_fault = state == AgentState::Fault
+            && self.supervision.safe_stop() == SafeStop::Hold
+            && !self.supervision.config_fault()
+            && self.latched;
+        let active = self.supervision.drives_active() || hold_in_fault;
+        let Some(pose) = self.pose.as_ref().filter(|_| measured && active) else {
+            return none;
+        };
+        if state == AgentState::Fault {
+            self.activation = 0.0;
+            plan.freeze_integral = true;
+        }
+        // The law's wrench through Jᵀ, plus gravity.
+        let axes = Axes::of(state);
         let (e, e_dot) = self.machine.task_error(pose, rate, &self.tracker, axes);
         let input = LawInput {
             e,
@@ -238,61 +265,46 @@ impl<M: Planner> AgentLoop<M> {
             saturated: self.saturated,
         };
         let wrench = self.law.wrench(&self.gains, &input, self.dt);
-        let map = self.machine.force_map(pose, axes)?;
+        let map = match self.machine.force_map(pose, axes) {
+            Ok(map) => map,
+            Err(reason) => {
+                self.supervision.trip(reason);
+                return none;
+            }
+        };
         let fa = actuator_efforts(&map.gravity, &map.wrench_to_forces, &wrench);
-        if fa.iter().all(|x| x.is_finite()) && e.iter().all(|x| x.is_finite()) {
-            Ok((fa, e, map))
-        } else {
-            Err(FaultReason::NonFinite)
+        if !(fa.iter().all(|x| x.is_finite()) && e.iter().all(|x| x.is_finite())) {
+            self.supervision.trip(FaultReason::NonFinite);
+            return none;
         }
+        let effort = self.output(out, &fa, &map, hold_in_fault);
+        (e, effort)
     }
 
-    /// Law, efforts (with the friction feed-forward) and duties for this tick, or the drives off.
-    /// Returns the output and the task error and efforts for the telemetry.
-    fn drive(
+    /// Actuator forces plus the friction feed-forward → duties into `out`; returns the forces.
+    fn output(
         &mut self,
-        pose: Option<&M::Pose>,
-        rate: &Vector3<f32>,
-        mut plan: Plan,
-    ) -> (TickOutput, Vector3<f32>, Vector3<f32>) {
-        let mut out = TickOutput::disabled();
-        let mut error = Vector3::zeros();
-        let mut effort = Vector3::zeros();
-        let state = self.supervision.state();
-        let hold_in_fault = state == AgentState::Fault
-            && self.supervision.safe_stop() == SafeStop::Hold
-            && !self.supervision.config_fault()
-            && self.latched;
-        let Some(pose) = pose.filter(|_| self.supervision.drives_active() || hold_in_fault) else {
-            return (out, error, effort);
-        };
-        if state == AgentState::Fault {
-            self.activation = 0.0;
-            plan.freeze_integral = true;
+        out: &mut TickOutput,
+        fa: &Vector3<f32>,
+        map: &ForceMap,
+        hold_in_fault: bool,
+    ) -> Vector3<f32> {
+        // Drive friction compensation (and dither in fine motion, if configured), fed forward
+        // on the set-point's actuator velocities: smooth, noise free, and non-zero when the
+        // drives must break away from rest.
+        let fc = &self.friction;
+        let dither = fc.dither_n > 0.0
+            && (!fc.dither_fine_only || self.supervision.state() == AgentState::FineMotion);
+        let q_ref = self.machine.setpoint_actuator_velocity(map, &self.tracker);
+        let fa = fa + fc.forces(&q_ref, self.supervision.tick(), dither);
+        let (duty, sat) = self.supervision.duties(&fa);
+        self.saturated = sat;
+        // A fault raised while computing (force limit, non-finite) disables.
+        if self.supervision.state() != AgentState::Fault || hold_in_fault {
+            out.duty = duty;
+            out.enable = true;
         }
-        match self.efforts(pose, rate, &plan, Axes::of(state)) {
-            Ok((fa, e, map)) => {
-                // Drive friction compensation (and dither in fine motion, if configured), fed
-                // forward on the set-point's actuator velocities: smooth, noise free, and
-                // non-zero when the drives must break away from rest.
-                let fc = &self.friction;
-                let dither = fc.dither_n > 0.0
-                    && (!fc.dither_fine_only || self.supervision.state() == AgentState::FineMotion);
-                let q_ref = self.machine.setpoint_actuator_velocity(&map, &self.tracker);
-                let fa = fa + fc.forces(&q_ref, self.supervision.tick(), dither);
-                let (duty, sat) = self.supervision.duties(&fa);
-                self.saturated = sat;
-                effort = fa;
-                error = e;
-                // A fault raised while computing (force limit, non-finite) disables.
-                if self.supervision.state() != AgentState::Fault || hold_in_fault {
-                    out.duty = duty;
-                    out.enable = true;
-                }
-            }
-            Err(reason) => self.supervision.trip(reason),
-        }
-        (out, error, effort)
+        fa
     }
 }
 
@@ -310,10 +322,9 @@ impl<M: Planner> Agent for AgentLoop<M> {
             .prev;
 
         // Measure.
-        let (pose, rate) = match self.measure(&input.counts) {
-            Some((p, v)) => (Some(p), v),
-            None => (None, Vector3::zeros()),
-        };
+        let rate = self.measure(&input.counts);
+        let measured = rate.is_some();
+        let rate = rate.unwrap_or_else(Vector3::zeros);
         let state = self.supervision.state();
         self.machine
             .observe(self.pose.as_ref(), state, self.peer.as_ref());
@@ -331,7 +342,7 @@ impl<M: Planner> Agent for AgentLoop<M> {
         }
 
         // Plan; latch what the planner entered (inserted, or a fault it raised).
-        let plan = self.plan(pose.as_ref(), &rate);
+        let plan = self.plan(measured, &rate);
         let planned = self.supervision.state();
         if planned != entered && planned != AgentState::FineMotion {
             self.latch();
@@ -342,7 +353,8 @@ impl<M: Planner> Agent for AgentLoop<M> {
         self.supervision.set_phase(phase);
 
         // Law, efforts, duties; hold in fault.
-        let (mut out, error, effort) = self.drive(pose.as_ref(), &rate, plan);
+        let mut out = TickOutput::disabled();
+        let (error, effort) = self.drive(&mut out, measured, &rate, plan);
         if !out.enable {
             out.duty = [0.0; 3];
         }
@@ -352,11 +364,12 @@ impl<M: Planner> Agent for AgentLoop<M> {
         }
 
         // Frames.
-        if let (Some(p), Some(id)) = (pose, M::NODE.cooperation_id()) {
+        let measured_pose = self.pose.as_ref().filter(|_| measured);
+        if let (Some(p), Some(id)) = (measured_pose, M::NODE.cooperation_id()) {
             let (state, phase) = (self.supervision.state(), self.supervision.phase());
             let machine = &mut self.machine;
             self.supervision.send(&mut out.tx, id, |h| {
-                machine.cooperation(h, &p, &rate, state, phase)
+                machine.cooperation(h, p, &rate, state, phase)
             });
         }
         self.supervision

@@ -120,39 +120,30 @@ impl Planner for RccMachine {
 impl RccMachine {
     /// Insertion with the force clamp, end detection, stall detection.
     fn insert(&mut self, ctx: &mut PlanContext<'_, Self>) {
-        let c = self.config;
-        let tip = ctx.pose().tip;
+        let end = self.config.end;
         let axis = self.frame.axis();
+        if self.stage == RccStage::Stopping {
+            self.stop_and_settle(ctx, &axis);
+            return;
+        }
+        let tip = ctx.pose().tip;
         let dt = ctx.dt();
-        let (kp, _, _) = c.control.gains.at(ctx.activation());
+        let (kp, _, _) = self.config.control.gains.at(ctx.activation());
         let kz = kp[2];
         let force = ctx.task().insertion_force_n * self.boost;
         let depth = ctx.task().insertion_depth_m;
         let push_offset = if kz > 0.0 { force / kz } else { 0.0 };
-        if self.stage == RccStage::Stopping {
-            ctx.tracker_mut().step(&self.hold, &c.insertion_limits, dt);
-            if libm::fabsf(ctx.rate().dot(&axis)) <= c.end.settle_speed_m_s {
-                self.settle = self.settle.saturating_add(1);
-            } else {
-                self.settle = 0;
-            }
-            // Settled: the loop holds the pose measured now.
-            if self.settle >= c.end.settle_ticks {
-                ctx.to_inserted();
-            }
-            self.pushing = false;
-            return;
-        }
         self.stage = RccStage::Insert;
         let goal = self.frame.mouth - axis * (depth + push_offset);
-        let near_mouth = self.distance < c.contact_zone_m && self.distance > -c.end.entry_depth_m;
+        let near_mouth =
+            self.distance < self.config.contact_zone_m && self.distance > -end.entry_depth_m;
         let lim = if near_mouth {
-            &c.contact_limits
+            self.config.contact_limits
         } else {
-            &c.insertion_limits
+            self.config.insertion_limits
         };
         let sp = ctx.tracker_mut();
-        sp.step(&goal, lim, dt);
+        sp.step(&goal, &lim, dt);
         // Programmed force: the reference never leads the tip by more than F/K_z.
         let s = (sp.pos - tip).dot(&axis);
         self.pushing = false;
@@ -164,7 +155,7 @@ impl RccMachine {
             sp.vel -= axis * va;
             self.pushing = true;
         }
-        if -self.distance >= depth - c.end.depth_tolerance_m {
+        if -self.distance >= depth - end.depth_tolerance_m {
             // Depth reached: controlled stop where the tip is.
             self.stage = RccStage::Stopping;
             self.hold = tip;
@@ -173,16 +164,16 @@ impl RccMachine {
             self.pushing = false;
             return;
         }
-        if self.distance < self.best_distance - c.end.progress_min_m {
+        if self.distance < self.best_distance - end.progress_min_m {
             self.best_distance = self.distance;
             self.stall = 0;
         } else if self.pushing {
             self.stall = self.stall.saturating_add(1);
         }
-        let on_face = self.distance > -c.end.entry_depth_m;
+        let on_face = self.distance > -end.entry_depth_m;
         if on_face {
             // On the face a harder push only loads the face: hole not found.
-            if self.stall >= c.end.stall_ticks {
+            if self.stall >= end.stall_ticks {
                 ctx.trip(FaultReason::HoleNotFound);
             }
         } else {
@@ -190,12 +181,30 @@ impl RccMachine {
             // wrist): raise the force linearly to `jam_force_factor`× over one stall
             // period (the contact moments grow with it and realign the hole), then give
             // up after a second period at full force: a jam.
-            let ramp = f32::from(self.stall) / f32::from(c.end.stall_ticks.max(1));
-            let target = 1.0 + (c.end.jam_force_factor - 1.0) * ramp.min(1.0);
+            let ramp = f32::from(self.stall) / f32::from(end.stall_ticks.max(1));
+            let target = 1.0 + (end.jam_force_factor - 1.0) * ramp.min(1.0);
             self.boost = self.boost.max(target);
-            if u32::from(self.stall) >= 2 * u32::from(c.end.stall_ticks) {
+            if u32::from(self.stall) >= 2 * u32::from(end.stall_ticks) {
                 ctx.trip(FaultReason::Timeout);
             }
         }
+    }
+
+    /// Depth reached: the controlled stop, until the peg has settled (then inserted).
+    fn stop_and_settle(&mut self, ctx: &mut PlanContext<'_, Self>, axis: &nalgebra::Vector3<f32>) {
+        let end = self.config.end;
+        let dt = ctx.dt();
+        ctx.tracker_mut()
+            .step(&self.hold, &self.config.insertion_limits, dt);
+        if libm::fabsf(ctx.rate().dot(axis)) <= end.settle_speed_m_s {
+            self.settle = self.settle.saturating_add(1);
+        } else {
+            self.settle = 0;
+        }
+        // Settled: the loop holds the pose measured now.
+        if self.settle >= end.settle_ticks {
+            ctx.to_inserted();
+        }
+        self.pushing = false;
     }
 }
