@@ -2,9 +2,9 @@
 //!
 //! parse → measure → trips → latches → plan → law → efforts → duties → hold in fault → frames,
 //!
-//! around a [`Machine`](crate::machine::Machine) that supplies its kinematics, task frame and cooperation frames, and its
-//! [`Planner`]. The loop owns the supervision, the set-point tracker, the control law with its
-//! integral and saturation memory, the velocity filter and the activation.
+//! around a [`Machine`](crate::machine::Machine) that supplies its kinematics, task frame and
+//! cooperation frames, and its [`Planner`]. The loop owns the supervision, the set-point tracker,
+//! the control law with its integral and saturation memory, the velocity filter and the activation.
 //!
 //! Latching (holding the pose where the machine is, with the integral cleared): on entering a
 //! mode by a command, a trip or the peer; when a planner completes the insertion; on any fault,

@@ -1,7 +1,7 @@
 //! The shared, `no_std`, allocation-free agent core used by both machines' firmware: the board
 //! traits (what the firmware needs from a board), the sans-IO tick interface, and — written once
-//! for both agents — the agent loop ([`agent_loop::AgentLoop`], generic over a
-//! [`machine::Machine`] and its [`machine::Planner`]), the control law, activation function, trajectories, velocity
+//! for both agents — the agent loop ([`agent_loop::AgentLoop`], generic over a [`machine::Machine`]
+//! and its [`machine::Planner`]), the control law, activation function, trajectories, velocity
 //! estimation, watchdogs, the mode machine and the supervision.
 #![no_std]
 #![forbid(unsafe_code)]

@@ -1,8 +1,8 @@
 //! What differs between the two machines, as the traits the agent loop
 //! ([`crate::agent_loop::AgentLoop`]) is generic over: [`Machine`] — the kinematics (pose from
-//! actuator positions, the task frame, Jᵀ and gravity) and the cooperation frames — and
-//! [`Planner`] — the gross and fine planners. Everything else of a tick — supervision, trips, latches, the law, efforts, duties,
-//! the frames' shaping — is the loop's, written once.
+//! actuator positions, the task frame, Jᵀ and gravity) and the cooperation frames — and [`Planner`]
+//! — the gross and fine planners. Everything else of a tick — supervision, trips, latches, the law,
+//! efforts, duties, the frames' shaping — is the loop's, written once.
 //!
 //! The planners get a [`PlanContext`]: the measured pose and rate, the peer's latest frame, the
 //! set-point tracker (theirs to move), the activation (theirs to raise), the task parameters and
