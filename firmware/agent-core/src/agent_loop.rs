@@ -18,7 +18,9 @@ use crate::friction::FrictionComp;
 use crate::inbox::Inbox;
 use crate::io::{Agent, TickInput, TickOutput};
 use crate::law::{Law, LawGains, LawInput, actuator_efforts};
-use crate::machine::{Axes, ForceMap, KinematicsError, PeerFrame, Plan, PlanContext, Planner};
+use crate::machine::{
+    Axes, ForceMap, KinematicsError, Outbox, PeerFrame, Plan, PlanContext, Planner,
+};
 use crate::supervision::Supervision;
 use crate::trajectory::Tracker;
 use crate::units::CountScale;
@@ -364,13 +366,14 @@ impl<M: Planner> Agent for AgentLoop<M> {
         }
 
         // Frames.
-        let measured_pose = self.pose.as_ref().filter(|_| measured);
-        if let (Some(p), Some(id)) = (measured_pose, M::NODE.cooperation_id()) {
+        if let Some(p) = self.pose.as_ref().filter(|_| measured) {
             let (state, phase) = (self.supervision.state(), self.supervision.phase());
-            let machine = &mut self.machine;
-            self.supervision.send(&mut out.tx, id, |h| {
-                machine.cooperation(h, p, &rate, state, phase)
-            });
+            let mut outbox = Outbox {
+                supervision: &mut self.supervision,
+                tx: &mut out.tx,
+            };
+            self.machine
+                .cooperation(&mut outbox, p, &rate, state, phase);
         }
         self.supervision
             .finish(&mut out.tx, &error, &effort, self.activation);

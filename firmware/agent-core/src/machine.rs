@@ -13,10 +13,13 @@
 
 use crate::config::LoopConfig;
 use crate::inbox::Inbox;
+use crate::io::MAX_TX_FRAMES;
 use crate::supervision::{Supervision, TaskParams};
 use crate::trajectory::Tracker;
 use nalgebra::{Matrix3, Vector3};
-use protocol::{AgentState, FaultReason, Header, HolePose, Message, Node, PegState, Phase};
+use protocol::{
+    AgentState, FaultReason, Frame, Header, HolePose, Message, MessageId, Node, PegState, Phase,
+};
 
 /// A machine's kinematics error as the loop needs to see it.
 pub trait KinematicsError: Copy + Into<FaultReason> {
@@ -106,6 +109,20 @@ impl Default for Plan {
             freeze_integral: false,
             feedforward: Vector3::zeros(),
         }
+    }
+}
+
+/// Where a machine queues its own frames at the end of a tick, each stamped with the tick and its
+/// ID's next alive count (the status, heartbeat and telemetry follow them).
+pub struct Outbox<'a> {
+    pub(crate) supervision: &'a mut Supervision,
+    pub(crate) tx: &'a mut heapless::Vec<Frame, MAX_TX_FRAMES>,
+}
+
+impl Outbox<'_> {
+    /// Queues the message `build` makes with the header for `id`.
+    pub fn send(&mut self, id: MessageId, build: impl FnOnce(Header) -> Message) {
+        self.supervision.send(self.tx, id, build);
     }
 }
 
@@ -272,15 +289,16 @@ pub trait Machine: Sized {
     /// The actuator velocities the set-point asks for (the friction feed-forward's input).
     fn setpoint_actuator_velocity(&self, map: &ForceMap, setpoint: &Tracker) -> Vector3<f32>;
 
-    /// The cooperation frame for the peer, with `header`, at the end of the tick.
+    /// The cooperation frames for the peer, queued in `out` at the end of the tick (only on a
+    /// tick whose measurement succeeded).
     fn cooperation(
         &mut self,
-        header: Header,
+        out: &mut Outbox<'_>,
         pose: &Self::Pose,
         rate: &Vector3<f32>,
         state: AgentState,
         phase: Phase,
-    ) -> Message;
+    );
 }
 
 /// How a machine moves through the task: its planners, one per motion mode, and its phase

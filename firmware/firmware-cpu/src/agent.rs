@@ -11,10 +11,10 @@ use crate::config::{CpuAgentConfig, G};
 use crate::kinematics::{self, KinError};
 use agent_core::AgentLoop;
 use agent_core::config::LoopConfig;
-use agent_core::machine::{Axes, ForceMap, Machine};
+use agent_core::machine::{Axes, ForceMap, Machine, Outbox};
 use agent_core::trajectory::Tracker;
 use nalgebra::{Matrix3, Vector3};
-use protocol::{AgentState, FaultReason, Header, HolePose, Message, Node, PegState, Phase};
+use protocol::{AgentState, FaultReason, HolePose, Message, MessageId, Node, PegState, Phase};
 
 /// The 3-CPU agent: one `Agent::tick` per control period.
 pub type CpuAgent = AgentLoop<CpuMachine>;
@@ -163,12 +163,12 @@ impl Machine for CpuMachine {
 
     fn cooperation(
         &mut self,
-        header: Header,
+        out: &mut Outbox<'_>,
         r: &Matrix3<f32>,
         w: &Vector3<f32>,
         state: AgentState,
         _phase: Phase,
-    ) -> Message {
+    ) {
         let axis = r.column(2).into_owned();
         let mouth = axis * self.config.hole_mouth_offset_m;
         let err = kinematics::orientation_error(r, &self.target).norm();
@@ -179,12 +179,15 @@ impl Machine for CpuMachine {
         self.aligned = moving
             && err <= self.config.align_tolerance_rad
             && w.norm() <= self.config.align_speed_rad_s;
-        Message::HolePose(HolePose {
-            header,
-            mouth: [mouth.x, mouth.y, mouth.z],
-            axis: [axis.x, axis.y, axis.z],
-            state,
-            aligned: self.aligned,
-        })
+        let aligned = self.aligned;
+        out.send(MessageId::HolePose, |header| {
+            Message::HolePose(HolePose {
+                header,
+                mouth: [mouth.x, mouth.y, mouth.z],
+                axis: [axis.x, axis.y, axis.z],
+                state,
+                aligned,
+            })
+        });
     }
 }

@@ -13,10 +13,10 @@ use crate::plan::RccStage;
 use crate::task_frame::TaskFrame;
 use agent_core::AgentLoop;
 use agent_core::config::LoopConfig;
-use agent_core::machine::{Axes, ForceMap, Machine};
+use agent_core::machine::{Axes, ForceMap, Machine, Outbox};
 use agent_core::trajectory::Tracker;
 use nalgebra::{Matrix3, Vector3};
-use protocol::{AgentState, FaultReason, Header, HolePose, Message, Node, PegState, Phase};
+use protocol::{AgentState, FaultReason, HolePose, Message, MessageId, Node, PegState, Phase};
 
 /// The 3-RCC agent: one `Agent::tick` per control period.
 pub type RccAgent = AgentLoop<RccMachine>;
@@ -201,20 +201,22 @@ impl Machine for RccMachine {
 
     fn cooperation(
         &mut self,
-        header: Header,
+        out: &mut Outbox<'_>,
         pose: &RccPose,
         _v: &Vector3<f32>,
         state: AgentState,
         phase: Phase,
-    ) -> Message {
+    ) {
         let finite = |x: f32| if x.is_finite() { x } else { 0.0 };
-        let tip = pose.tip;
-        Message::PegState(PegState {
-            header,
-            tip: [finite(tip.x), finite(tip.y), finite(tip.z)],
-            distance_z: finite(self.distance),
-            state,
-            phase,
-        })
+        let (tip, distance) = (pose.tip, self.distance);
+        out.send(MessageId::PegState, |header| {
+            Message::PegState(PegState {
+                header,
+                tip: [finite(tip.x), finite(tip.y), finite(tip.z)],
+                distance_z: finite(distance),
+                state,
+                phase,
+            })
+        });
     }
 }
