@@ -106,6 +106,16 @@ pub fn integer(key: &str, value: u64, lo: u64, hi: u64, range: &str) -> Result<(
     }
 }
 
+/// `value` is a finite number (for a field the chosen kind does not use: it must still be a
+/// number, so that a typo such as `nan` cannot hide in it).
+pub fn finite(key: &str, value: f64) -> Result<(), ParamError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        range_err(key, value, "(−∞, ∞) (a finite number)".to_string())
+    }
+}
+
 /// An inconsistency, named.
 pub fn invalid(key: &str, reason: &str) -> Result<(), ParamError> {
     Err(ParamError::Invalid {
@@ -123,6 +133,9 @@ mod tests {
         assert!(open_closed("x", f64::NAN, 0.0, 1.0).is_err());
         assert!(closed("x", f64::NAN, 0.0, 1.0).is_err());
         assert!(stroke("x", [0.1, f64::NAN], 0.0, 1.0).is_err());
+        assert!(finite("x", f64::NAN).is_err());
+        assert!(finite("x", f64::NEG_INFINITY).is_err());
+        assert!(finite("x", -1e300).is_ok());
     }
 
     #[test]

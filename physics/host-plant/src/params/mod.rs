@@ -7,6 +7,7 @@
 //! 1e10]`. [`crate::Plant::new`] validates before it builds anything.
 
 pub mod check;
+mod start;
 mod validate;
 
 pub use check::ParamError;

@@ -4,7 +4,7 @@
 // Range guards are written `!(x > lo && …)` on purpose: a NaN fails them and is rejected.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use super::check::{closed, integer, invalid, open_closed, stroke, vec_closed};
+use super::check::{closed, finite, integer, invalid, open_closed, stroke, vec_closed};
 use super::{
     Chamfer, ChamferKind, ContactParams, CpuParams, DriveParams, EncoderParams, FrictionParams,
     InitialState, IntegratorParams, ParamError, PartsParams, PlacementParams, PlantParams,
@@ -12,7 +12,8 @@ use super::{
 };
 
 impl PlantParams {
-    /// Checks every range and cross-condition; the error names the field by its dotted path.
+    /// Checks every range and cross-condition, then that the run starts with the peg above the
+    /// hole part; the error names the field by its dotted path.
     pub fn validate(&self) -> Result<(), ParamError> {
         self.rcc.validate().map_err(|e| e.within("rcc"))?;
         self.cpu.validate().map_err(|e| e.within("cpu"))?;
@@ -30,7 +31,8 @@ impl PlantParams {
         validate_period_us(self.period_us)?;
         self.integrator
             .validate()
-            .map_err(|e| e.within("integrator"))
+            .map_err(|e| e.within("integrator"))?;
+        self.validate_start()
     }
 }
 
@@ -146,7 +148,7 @@ impl PlacementParams {
 
 impl PartsParams {
     /// Ranges, a clearance fit, a bore shorter than the peg, chamfers smaller than a quarter of
-    /// the diameter.
+    /// the diameter that leave the peg a tip face and the hole a bore wall.
     pub fn validate(&self) -> Result<(), ParamError> {
         open_closed("peg_diameter_m", self.peg_diameter_m, 0.001, 0.2)?;
         open_closed("hole_diameter_m", self.hole_diameter_m, 0.001, 0.2)?;
@@ -167,21 +169,52 @@ impl PartsParams {
             .map_err(|e| e.within("peg_chamfer"))?;
         self.hole_chamfer
             .validate(self.hole_diameter_m * 0.25)
-            .map_err(|e| e.within("hole_chamfer"))
+            .map_err(|e| e.within("hole_chamfer"))?;
+        self.chamfers_fit()
+    }
+
+    /// The peg chamfer leaves a tip face (narrower than the peg radius), the hole chamfer a bore
+    /// wall (shallower than the bore). (A peg chamfer's length, at most a quarter of the
+    /// diameter, is always shorter than the peg.)
+    fn chamfers_fit(&self) -> Result<(), ParamError> {
+        let mm = |x: f64| x * 1e3;
+        let rp = 0.5 * self.peg_diameter_m;
+        let (w, _) = self.peg_chamfer.width_height();
+        if !(w < rp) {
+            return invalid(
+                "peg_chamfer",
+                &format!(
+                    "{:.2} mm wide (size_m · tan angle_deg), not narrower than the peg radius {:.2} mm",
+                    mm(w),
+                    mm(rp)
+                ),
+            );
+        }
+        let (_, h) = self.hole_chamfer.width_height();
+        if !(h < self.hole_depth_m) {
+            return invalid("hole_chamfer", "must be shallower than parts.hole_depth_m");
+        }
+        Ok(())
     }
 }
 
 impl Chamfer {
-    /// Size in (0, `max_size`], a linear chamfer's angle in (5°, 75°]; a sharp edge is always
-    /// valid.
+    /// Size in (0, `max_size`], a linear chamfer's angle in (5°, 75°]; the fields a kind does not
+    /// use (a sharp edge's size and angle, a fillet's angle) finite.
     pub fn validate(&self, max_size: f64) -> Result<(), ParamError> {
         match self.kind {
-            ChamferKind::None => Ok(()),
+            ChamferKind::None => {
+                finite("size_m", self.size_m)?;
+                finite("angle_deg", self.angle_deg)
+            }
             ChamferKind::Linear => {
                 open_closed("size_m", self.size_m, 0.0, max_size)?;
                 open_closed("angle_deg", self.angle_deg, 5.0, 75.0)
             }
-            ChamferKind::Rounded => open_closed("size_m", self.size_m, 0.0, max_size),
+            ChamferKind::Rounded => {
+                open_closed("size_m", self.size_m, 0.0, max_size)?;
+                finite("angle_deg", self.angle_deg)
+            }
         }
     }
 }
@@ -338,6 +371,96 @@ mod tests {
         p.period_us = 10;
         let e = p.validate().unwrap_err().to_string();
         assert_eq!(e, "period_us = 10: must be in [100, 100000]");
+    }
+
+    /// `peg_length_m = 0.14` put the reference peg's tip 10 mm below the hole mouth: the run
+    /// started with the peg in the bore at 6.2 kN. The start must be above the hole part.
+    #[test]
+    fn an_initial_pose_inside_the_part_is_rejected() {
+        let mut p = PlantParams::reference();
+        p.parts.peg_length_m = 0.14;
+        let e = p.validate().unwrap_err().to_string();
+        assert!(e.starts_with("initial.rcc_platform_m:"), "{e}");
+        assert!(e.contains("10.0 mm below"), "{e}");
+        // 0.1 mm above the mouth (the 0.2° hole tilt lowers the rim by 35 µm): a valid start.
+        p.parts.peg_length_m = 0.1299;
+        assert_eq!(p.validate(), Ok(()));
+        p.parts.peg_length_m = 0.1301;
+        assert!(p.validate().is_err());
+        // Below the top face beside the bore is inside the part too.
+        let mut p = PlantParams::reference();
+        p.parts.peg_length_m = 0.14;
+        p.initial.rcc_platform_m = [0.05, 0.0, 0.25];
+        assert!(p.validate().is_err());
+    }
+
+    /// A linear peg chamfer 4 mm long at 75° is 14.9 mm wide on a 10 mm peg radius: the tip face
+    /// has a negative radius, yet the run went ahead.
+    #[test]
+    fn a_peg_chamfer_wider_than_the_peg_radius_is_rejected() {
+        let mut p = PlantParams::reference();
+        p.parts.peg_chamfer = Chamfer {
+            kind: ChamferKind::Linear,
+            size_m: 0.004,
+            angle_deg: 75.0,
+        };
+        let e = p.validate().unwrap_err().to_string();
+        assert!(e.starts_with("parts.peg_chamfer:"), "{e}");
+        assert!(e.contains("peg radius"), "{e}");
+        // The same size at 45° is 4 mm wide: fine.
+        p.parts.peg_chamfer.angle_deg = 45.0;
+        assert_eq!(p.validate(), Ok(()));
+    }
+
+    #[test]
+    fn a_hole_chamfer_deeper_than_the_bore_is_rejected() {
+        let mut p = PlantParams::reference();
+        p.parts.hole_depth_m = 0.004;
+        p.parts.hole_chamfer.size_m = 0.005;
+        let e = p.validate().unwrap_err().to_string();
+        assert!(e.starts_with("parts.hole_chamfer:"), "{e}");
+        p.parts.hole_chamfer.size_m = 0.0039;
+        assert_eq!(p.validate(), Ok(()));
+    }
+
+    /// `kind = "none"` with `size_m = nan` passed: the kind ignores the size, validation did too.
+    #[test]
+    fn nan_in_a_field_the_chamfer_kind_does_not_use_is_rejected() {
+        for (kind, size, angle, key) in [
+            (
+                ChamferKind::None,
+                f64::NAN,
+                45.0,
+                "parts.peg_chamfer.size_m",
+            ),
+            (
+                ChamferKind::None,
+                0.0,
+                f64::NAN,
+                "parts.peg_chamfer.angle_deg",
+            ),
+            (
+                ChamferKind::None,
+                f64::INFINITY,
+                45.0,
+                "parts.peg_chamfer.size_m",
+            ),
+            (
+                ChamferKind::Rounded,
+                0.001,
+                f64::NAN,
+                "parts.peg_chamfer.angle_deg",
+            ),
+        ] {
+            let mut p = PlantParams::reference();
+            p.parts.peg_chamfer = Chamfer {
+                kind,
+                size_m: size,
+                angle_deg: angle,
+            };
+            let e = p.validate().unwrap_err().to_string();
+            assert!(e.starts_with(key), "{kind:?} {size} {angle}: {e}");
+        }
     }
 
     #[test]
