@@ -9,8 +9,8 @@
 //!
 //! A scenario is parsed with serde (`deny_unknown_fields` on every table, so a misspelt key is an
 //! error) and then validated section by section: every number is checked against a physically
-//! sensible range and the error names the key, e.g. `contact.stiffness_n_per_m = -1: must be in
-//! (1e5, 1e10]`. [`Scenario::reference`] is `scenarios/reference.toml`, the default cell of
+//! sensible range (the agents' task parameters against the agents' own limits) and the error
+//! names the key, e.g. `contact.stiffness_n_per_m = -1: must be in (1e5, 1e10]`. [`Scenario::reference`] is `scenarios/reference.toml`, the default cell of
 //! `shared/spec/mechanics.md` §5.
 
 // Range guards are written `!(x > lo && …)` on purpose: a NaN fails them and is rejected.
@@ -191,7 +191,8 @@ impl Scenario {
     }
 
     /// Checks every section, in file order; the error names the key. The plant's sections check
-    /// themselves ([`host_plant::params`]), the cell's below.
+    /// themselves ([`host_plant::params`]), then that the peg starts above the hole part; the
+    /// cell's sections below, `control` against the agents' own limits.
     pub fn validate(&self) -> Result<(), ScenarioError> {
         let within = |section: &'static str| move |e: ParamError| e.within(section);
         self.rcc.validate().map_err(within("rcc"))?;
@@ -205,6 +206,7 @@ impl Scenario {
         self.initial
             .validate(&self.rcc)
             .map_err(within("initial"))?;
+        crate::scenario_bridge::plant_params(self).validate_start()?;
         self.control
             .validate(&self.parts)
             .map_err(within("control"))?;
@@ -215,13 +217,32 @@ impl Scenario {
 }
 
 impl ControlSection {
-    /// Ranges, an insertion no deeper than the bore of `parts`, a watchdog of 1 … 10 000 ticks,
-    /// non-negative gains.
+    /// What the agents take (their `param_limits`, on the f32 values the `ScenarioParams` frame
+    /// carries; a blend for a smooth activation), an insertion no deeper than the bore of
+    /// `parts`, a watchdog that fits the frame's u8, non-negative gains.
     pub fn validate(&self, parts: &PartsParams) -> Result<(), ParamError> {
-        open_closed("switch_distance_m", self.switch_distance_m, 0.0, 0.2)?;
-        closed("blend_width_m", self.blend_width_m, 0.0, 0.1)?;
-        closed("insertion_force_n", self.insertion_force_n, 0.0, 500.0)?;
-        open_closed("insertion_depth_m", self.insertion_depth_m, 0.0, 0.5)?;
+        use agent_limits::*;
+        let (switch, blend) = (self.switch_distance_m, self.blend_width_m);
+        agent_limit("switch_distance_m", switch, SWITCH_MAX_M, Zero::Refused)?;
+        agent_limit("blend_width_m", blend, BLEND_MAX_M, Zero::Taken)?;
+        if self.activation != ActivationKind::Step && !(blend as f32 > 0.0) {
+            return invalid(
+                "blend_width_m",
+                "must be > 0 for a smooth activation (smoothstep, cosine); only step has none",
+            );
+        }
+        agent_limit(
+            "insertion_force_n",
+            self.insertion_force_n,
+            FORCE_MAX_N,
+            Zero::Refused,
+        )?;
+        agent_limit(
+            "insertion_depth_m",
+            self.insertion_depth_m,
+            DEPTH_MAX_M,
+            Zero::Refused,
+        )?;
         if !(self.insertion_depth_m <= parts.hole_depth_m) {
             return invalid("insertion_depth_m", "must not exceed parts.hole_depth_m");
         }
@@ -229,10 +250,42 @@ impl ControlSection {
             "watchdog_ticks",
             u64::from(self.watchdog_ticks),
             1,
-            10_000,
-            "[1, 10000]",
+            u64::from(u8::MAX),
+            "[1, 255] (a u8 in the ScenarioParams frame)",
         )?;
         self.gains.validate().map_err(|e| e.within("gains"))
+    }
+}
+
+/// The agents' own limits on the task parameters, checked here so that a scenario the agents
+/// would refuse (`BadParameter`, after the run has started) is an error naming its key.
+mod agent_limits {
+    pub use agent_core::shell::param_limits::*;
+    use host_plant::params::ParamError;
+    use host_plant::params::check::{closed, invalid, open_closed};
+
+    /// Whether the agents take a zero.
+    pub enum Zero {
+        Taken,
+        Refused,
+    }
+
+    /// `value` in [0, `max`] or (0, `max`], as the f32 the agents receive.
+    pub fn agent_limit(key: &str, value: f64, max: f32, zero: Zero) -> Result<(), ParamError> {
+        // The limit as the agents' source writes it (0.1, not 0.10000000149011612). A value at
+        // most that rounds to an f32 at most the agents' limit (rounding is monotonic).
+        let hi = max.to_string().parse().unwrap_or(f64::from(max));
+        match zero {
+            Zero::Taken => closed(key, value, 0.0, hi),
+            Zero::Refused => {
+                open_closed(key, value, 0.0, hi)?;
+                if value as f32 > 0.0 {
+                    Ok(())
+                } else {
+                    invalid(key, "is 0 as the f32 the agents receive")
+                }
+            }
+        }
     }
 }
 

@@ -183,3 +183,171 @@ fn run_ticks_from_duration() {
     sc.run.duration_s = Some(2.5);
     assert_eq!(sc.run_ticks(), 2500);
 }
+
+/// The reference with a bore deep enough that the agents' depth limit, not the bore, binds:
+/// a 0.3 m bore, a 0.35 m peg, and the 3-RCC's base raised so the peg still starts above it.
+fn deep_bore() -> String {
+    let text = REFERENCE
+        .replacen("base_height_m = 0.38", "base_height_m = 0.8", 1)
+        .replacen("peg_length_m = 0.08", "peg_length_m = 0.35", 1)
+        .replacen("hole_depth_m = 0.030", "hole_depth_m = 0.3", 1);
+    Scenario::from_toml_str(&text).expect("the deep-bore cell is valid");
+    text
+}
+
+fn with_control(base: &str, key: &str, value: &str) -> String {
+    let line = base
+        .lines()
+        .find(|l| l.starts_with(&format!("{key} =")))
+        .unwrap_or_else(|| panic!("no `{key}` line"));
+    base.replacen(line, &format!("{key} = {value}"), 1)
+}
+
+/// `insertion_force_n = 150`, `switch_distance_m = 0.15`, `blend_width_m = 0.08` and
+/// `insertion_depth_m = 0.2` passed validation; the agents then refused the `ScenarioParams`
+/// frame and faulted `BadParameter` after the run had written its files.
+#[test]
+fn scenario_ranges_wider_than_the_agents_accept_are_rejected_naming_the_key() {
+    use agent_core::shell::param_limits as agent;
+    let base = deep_bore();
+    for (key, value, max) in [
+        ("insertion_force_n", "150.0", agent::FORCE_MAX_N),
+        ("switch_distance_m", "0.15", agent::SWITCH_MAX_M),
+        ("blend_width_m", "0.08", agent::BLEND_MAX_M),
+        ("insertion_depth_m", "0.2", agent::DEPTH_MAX_M),
+    ] {
+        let err = Scenario::from_toml_str(&with_control(&base, key, value)).unwrap_err();
+        let msg = err.to_string();
+        assert!(
+            msg.starts_with(&format!("control.{key} = ")),
+            "{key}: {msg}"
+        );
+        assert!(
+            msg.contains(&format!("{max}]")),
+            "{key}: the agents' limit in `{msg}`"
+        );
+        // The limit itself is what the agents take.
+        let at_limit = with_control(&base, key, &format!("{max}"));
+        Scenario::from_toml_str(&at_limit).unwrap_or_else(|e| panic!("{key} = {max}: {e}"));
+    }
+}
+
+/// Whatever the scenario validation takes, the agents take too: every control value around
+/// the agents' limits (and zero, an f32 underflow, negative, NaN, infinity), for each
+/// activation kind.
+#[test]
+fn validation_takes_only_what_the_agents_take() {
+    use agent_core::config::ActivationParams;
+    use agent_core::shell::TaskParams;
+    use pkm_cell::scenario_bridge::scenario_params;
+    let base = deep_bore();
+    let probes = [
+        "0.0",
+        "1e-50",
+        "1e-6",
+        "0.004",
+        "0.05",
+        "0.0500001",
+        "0.1",
+        "0.1000001",
+        "100.0",
+        "100.0001",
+        "150.0",
+        "-0.01",
+        "nan",
+        "inf",
+    ];
+    let mut accepted = 0;
+    for kind in ["step", "smoothstep", "cosine"] {
+        let base = base.replacen(
+            "activation = \"step\"",
+            &format!("activation = \"{kind}\""),
+            1,
+        );
+        for key in [
+            "switch_distance_m",
+            "blend_width_m",
+            "insertion_force_n",
+            "insertion_depth_m",
+        ] {
+            for v in probes {
+                let Ok(sc) = Scenario::from_toml_str(&with_control(&base, key, v)) else {
+                    continue;
+                };
+                accepted += 1;
+                let p = scenario_params(&sc).expect("a valid scenario's frame");
+                let task = TaskParams {
+                    activation: ActivationParams {
+                        kind: p.activation,
+                        switch_distance_m: p.switch_distance_m,
+                        blend_width_m: p.blend_width_m,
+                    },
+                    insertion_force_n: p.insertion_force_n,
+                    insertion_depth_m: p.insertion_depth_m,
+                };
+                assert!(
+                    task.is_valid(),
+                    "{kind}: {key} = {v} passed validation: {task:?}"
+                );
+            }
+        }
+    }
+    assert!(
+        accepted > 40,
+        "only {accepted} probes accepted: the test is vacuous"
+    );
+}
+
+/// A smooth activation needs a blend: `blend_width_m = 0` with `smoothstep` is refused by the
+/// agents (only the step activation has no blend).
+#[test]
+fn a_smooth_activation_without_a_blend_is_rejected() {
+    let text = REFERENCE
+        .replacen("activation = \"step\"", "activation = \"smoothstep\"", 1)
+        .replacen("blend_width_m = 0.002", "blend_width_m = 0.0", 1);
+    let err = Scenario::from_toml_str(&text).unwrap_err().to_string();
+    assert!(err.starts_with("control.blend_width_m"), "{err}");
+    let step = REFERENCE.replacen("blend_width_m = 0.002", "blend_width_m = 0.0", 1);
+    Scenario::from_toml_str(&step).expect("the step activation has no blend");
+}
+
+/// `watchdog_ticks = 300` passed validation and failed only when the run built the bus frame
+/// (whose field is a u8).
+#[test]
+fn a_watchdog_beyond_the_bus_frame_is_rejected_by_validation() {
+    let text = REFERENCE.replacen("watchdog_ticks = 20", "watchdog_ticks = 300", 1);
+    let err = Scenario::from_toml_str(&text).unwrap_err().to_string();
+    assert!(err.starts_with("control.watchdog_ticks = 300"), "{err}");
+    let text = REFERENCE.replacen("watchdog_ticks = 20", "watchdog_ticks = 255", 1);
+    Scenario::from_toml_str(&text).expect("255 fits the frame");
+}
+
+/// `peg_length_m = 0.14` started the run with the peg 10 mm inside the bore, at 6.2 kN.
+#[test]
+fn an_initial_pose_inside_the_part_is_rejected() {
+    let text = REFERENCE.replacen("peg_length_m = 0.08", "peg_length_m = 0.14", 1);
+    let err = Scenario::from_toml_str(&text).unwrap_err().to_string();
+    assert!(err.starts_with("initial.rcc_platform_m:"), "{err}");
+}
+
+#[test]
+fn a_peg_chamfer_wider_than_the_peg_radius_is_rejected() {
+    let text = REFERENCE.replacen(
+        "peg_chamfer = { kind = \"none\", size_m = 0.0, angle_deg = 45.0 }",
+        "peg_chamfer = { kind = \"linear\", size_m = 0.004, angle_deg = 75.0 }",
+        1,
+    );
+    let err = Scenario::from_toml_str(&text).unwrap_err().to_string();
+    assert!(err.starts_with("parts.peg_chamfer:"), "{err}");
+}
+
+#[test]
+fn nan_in_a_field_the_chamfer_kind_does_not_use_is_rejected() {
+    let text = REFERENCE.replacen(
+        "peg_chamfer = { kind = \"none\", size_m = 0.0, angle_deg = 45.0 }",
+        "peg_chamfer = { kind = \"none\", size_m = nan, angle_deg = 45.0 }",
+        1,
+    );
+    let err = Scenario::from_toml_str(&text).unwrap_err().to_string();
+    assert!(err.starts_with("parts.peg_chamfer.size_m = NaN"), "{err}");
+}
