@@ -4,7 +4,7 @@
 use crate::lockstep::Event;
 use crate::verdict::node_name;
 use indicatif::{ProgressBar, ProgressStyle};
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write as _};
 
 pub struct Progress {
     bar: Option<ProgressBar>,
@@ -37,7 +37,10 @@ impl Progress {
         }
         match &self.bar {
             Some(b) => b.println(line),
-            None => eprintln!("{line}"),
+            // Best effort: a full or closed stderr must not stop (or panic) the run.
+            None => {
+                let _ = writeln!(std::io::stderr(), "{line}");
+            }
         }
     }
 

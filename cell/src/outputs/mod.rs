@@ -10,7 +10,7 @@ pub mod plots;
 use crate::lockstep::RunResult;
 use crate::verdict::node_name;
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// The end-of-run report (what `cell run` prints).
 pub fn summary_text(r: &RunResult) -> String {
@@ -100,13 +100,52 @@ pub fn summary_json(r: &RunResult) -> serde_json::Value {
     })
 }
 
-/// Writes everything into `dir` (created if needed). Returns the file names written; a figure
-/// that cannot be drawn (e.g. no fonts on the machine) is reported, not fatal.
-pub fn write_all(dir: &Path, r: &RunResult, iface: &str) -> Result<Vec<String>, String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+/// An output file could not be written: which one, and why.
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    #[error("{}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{}: {source}", path.display())]
+    Mcap {
+        path: PathBuf,
+        #[source]
+        source: mcap_out::McapOutError,
+    },
+    /// A figure could not be drawn or written (plotters' message).
+    #[error("{}: {message}", path.display())]
+    Draw { path: PathBuf, message: String },
+}
+
+impl OutputError {
+    fn io(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
+        move |source| OutputError::Io {
+            path: path.to_owned(),
+            source,
+        }
+    }
+}
+
+/// The output directory `dir`, created if missing, as a path without `.` components
+/// (`create_dir_all` fails on `NEW/./` when it has to create `NEW`). Call it before a run, so
+/// that an unusable `--out` is an error before the run, not after it.
+pub fn prepare_dir(dir: &Path) -> Result<PathBuf, OutputError> {
+    let dir: PathBuf = dir.components().collect();
+    std::fs::create_dir_all(&dir).map_err(OutputError::io(&dir))?;
+    Ok(dir)
+}
+
+/// Writes everything into `dir` (created if needed). Returns the file names written; any file
+/// that cannot be written, a figure included, is an error naming it.
+pub fn write_all(dir: &Path, r: &RunResult, iface: &str) -> Result<Vec<String>, OutputError> {
+    let dir = prepare_dir(dir)?;
     let mut written = Vec::new();
     let put = |name: &str, text: &str| {
-        std::fs::write(dir.join(name), text).map_err(|e| format!("{name}: {e}"))
+        let path = dir.join(name);
+        std::fs::write(&path, text).map_err(OutputError::io(&path))
     };
     put(
         "trajectory.csv",
@@ -119,14 +158,16 @@ pub fn write_all(dir: &Path, r: &RunResult, iface: &str) -> Result<Vec<String>, 
     )?;
     written.push("bus.log".to_owned());
     let name = "trajectory.mcap";
-    mcap_out::write_file(&dir.join(name), r).map_err(|e| format!("{name}: {e}"))?;
+    let path = dir.join(name);
+    mcap_out::write_file(&path, r).map_err(|source| OutputError::Mcap { path, source })?;
     written.push(name.to_owned());
-    let json = serde_json::to_string_pretty(&summary_json(r)).map_err(|e| e.to_string())?;
+    let json = serde_json::to_string_pretty(&summary_json(r)).unwrap_or_default();
     put("summary.json", &json)?;
     written.push("summary.json".to_owned());
-    match plots::paper_figures(dir, &r.recorder.ticks, r.period_us) {
-        Ok(mut names) => written.append(&mut names),
-        Err(e) => eprintln!("warning: figures not drawn: {e}"),
-    }
+    written.append(&mut plots::paper_figures(
+        &dir,
+        &r.recorder.ticks,
+        r.period_us,
+    )?);
     Ok(written)
 }

@@ -1,6 +1,7 @@
 //! Figures reproducing the paper's Figs. 11–14 (mutual position errors in the task frame, peg
 //! height, contact forces in the task frame, actuator efforts), as PNG and SVG.
 
+use crate::outputs::OutputError;
 use crate::recorder::TickRecord;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -106,17 +107,22 @@ fn draw_all<DB: DrawingBackend>(
     root.present().map_err(|e| e.to_string())
 }
 
-/// Writes `<base>.png` and `<base>.svg`.
-pub fn figure(base: &Path, panels: &[Panel]) -> Result<(), String> {
+/// Writes `<base>.png` and `<base>.svg`; an error names the file.
+pub fn figure(base: &Path, panels: &[Panel]) -> Result<(), OutputError> {
     crate::outputs::fonts::register();
     let h = 420 * panels.len().max(1) as u32;
     let png = base.with_extension("png");
     let svg = base.with_extension("svg");
+    let failed = |path: &Path| {
+        let path = path.to_owned();
+        move |message| OutputError::Draw { path, message }
+    };
     draw_all(
         BitMapBackend::new(&png, (1000, h)).into_drawing_area(),
         panels,
-    )?;
-    draw_all(SVGBackend::new(&svg, (1000, h)).into_drawing_area(), panels)?;
+    )
+    .map_err(failed(&png))?;
+    draw_all(SVGBackend::new(&svg, (1000, h)).into_drawing_area(), panels).map_err(failed(&svg))?;
     Ok(())
 }
 
@@ -159,7 +165,7 @@ pub fn paper_figures(
     dir: &Path,
     ticks: &[TickRecord],
     period_us: u32,
-) -> Result<Vec<String>, String> {
+) -> Result<Vec<String>, OutputError> {
     let mm = 1e3;
     let s = |label: &str, f: &dyn Fn(&TickRecord) -> f64| series(ticks, period_us, label, f);
     let figs = [
