@@ -17,17 +17,64 @@ pub enum Verdict {
     Timeout,
 }
 
+/// One exit code of `cell run` (and `cell plant`, `cell trace`): the code, the verdict's
+/// [`Verdict::label`] it stands for (or [`ERROR_LABEL`]), and what it means.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ExitCodeRow {
+    pub code: u8,
+    pub label: &'static str,
+    pub meaning: &'static str,
+}
+
+/// The label of the row for errors before a verdict.
+pub const ERROR_LABEL: &str = "error";
+/// The exit code of an error before a verdict.
+pub const ERROR_EXIT_CODE: u8 = 1;
+
+/// The exit codes, one row per verdict and one for errors before a verdict: the one table
+/// ([`Verdict::exit_code`] reads it, `cell run --help` prints it). A new verdict is a new row.
+pub const EXIT_CODES: &[ExitCodeRow] = &[
+    ExitCodeRow {
+        code: 0,
+        label: "inserted",
+        meaning: "inserted: both agents report the insertion complete",
+    },
+    ExitCodeRow {
+        code: ERROR_EXIT_CODE,
+        label: ERROR_LABEL,
+        meaning: "error before a verdict: bad arguments or scenario, a missing interface, \
+                  an output file (or stdout) that cannot be written",
+    },
+    ExitCodeRow {
+        code: 2,
+        label: "hole-not-found",
+        meaning: "hole not found: the agents gave up searching for the hole",
+    },
+    ExitCodeRow {
+        code: 3,
+        label: "fault",
+        meaning: "fault: an agent faulted and the cell went to safe stop",
+    },
+    ExitCodeRow {
+        code: 4,
+        label: "agent-silent",
+        meaning: "agent silent: an agent stopped answering the plant",
+    },
+    ExitCodeRow {
+        code: 5,
+        label: "timeout",
+        meaning: "timeout: the scenario's time ran out",
+    },
+];
+
 impl Verdict {
-    /// Process exit code: 0 inserted, 2 hole not found, 3 fault, 4 agent silent, 5 timeout
-    /// (1 is left for errors before a verdict, e.g. a bad scenario or a missing interface).
+    /// Process exit code: the verdict's row of [`EXIT_CODES`].
     pub fn exit_code(&self) -> u8 {
-        match self {
-            Verdict::Inserted => 0,
-            Verdict::HoleNotFound => 2,
-            Verdict::Fault { .. } => 3,
-            Verdict::AgentSilent { .. } => 4,
-            Verdict::Timeout => 5,
-        }
+        // Every verdict has a row (tested).
+        EXIT_CODES
+            .iter()
+            .find(|r| r.label == self.label())
+            .map_or(ERROR_EXIT_CODE, |r| r.code)
     }
 
     /// One word for files and logs.
@@ -86,5 +133,19 @@ mod tests {
         assert_eq!(dedup.len(), codes.len());
         assert_eq!(codes.iter().filter(|&&c| c == 0).count(), 1);
         assert!(!codes.contains(&1), "1 is for errors before a verdict");
+        // Each verdict has its own row, and the table nothing else but the error row.
+        for v in all {
+            let rows: Vec<_> = EXIT_CODES.iter().filter(|r| r.label == v.label()).collect();
+            assert_eq!(rows.len(), 1, "{v}");
+        }
+        assert_eq!(EXIT_CODES.len(), all.len() + 1);
+        let mut table: Vec<u8> = EXIT_CODES.iter().map(|r| r.code).collect();
+        table.sort();
+        table.dedup();
+        assert_eq!(
+            table.len(),
+            EXIT_CODES.len(),
+            "codes in the table are distinct"
+        );
     }
 }
