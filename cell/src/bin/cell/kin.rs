@@ -1,7 +1,11 @@
 //! `cell kin ...`: query the kinematic models of both machines (the firmware's f32 code) and print
 //! one JSON object: inputs, outputs in SI (angles also in degrees), Jacobian rows, determinant and
 //! condition number, and whether the pose is in the safe workspace. An input the machine cannot
-//! reach prints a JSON error object and exits with status 1.
+//! reach, or a geometry that is no machine, prints a JSON error object and exits with status 1;
+//! a geometry flag outside its range is a usage error (exit 1).
+use crate::args;
+use crate::error::CliError;
+use crate::stdio;
 use clap::{Args, Subcommand};
 use firmware_cpu::kinematics::{self as cpu, CpuGeometry};
 use firmware_rcc::kinematics::{self as rcc, RccGeometry};
@@ -22,19 +26,23 @@ pub enum KinCmd {
 #[derive(Subcommand)]
 pub enum RccCmd {
     /// Inverse kinematics of the platform position X Y Z (m, base frame).
-    #[command(allow_negative_numbers = true)]
     Ik {
+        #[arg(allow_hyphen_values = true)]
         x: f32,
+        #[arg(allow_hyphen_values = true)]
         y: f32,
+        #[arg(allow_hyphen_values = true)]
         z: f32,
         #[command(flatten)]
         geo: RccGeo,
     },
     /// Direct kinematics of the limb lengths D1 D2 D3 (m).
-    #[command(allow_negative_numbers = true)]
     Dk {
+        #[arg(allow_hyphen_values = true)]
         d1: f32,
+        #[arg(allow_hyphen_values = true)]
         d2: f32,
+        #[arg(allow_hyphen_values = true)]
         d3: f32,
         #[command(flatten)]
         geo: RccGeo,
@@ -44,19 +52,23 @@ pub enum RccCmd {
 #[derive(Subcommand)]
 pub enum CpuCmd {
     /// Inverse kinematics of the Euler angles ALPHA BETA GAMMA (degrees).
-    #[command(allow_negative_numbers = true)]
     Ik {
+        #[arg(allow_hyphen_values = true)]
         alpha: f32,
+        #[arg(allow_hyphen_values = true)]
         beta: f32,
+        #[arg(allow_hyphen_values = true)]
         gamma: f32,
         #[command(flatten)]
         geo: CpuGeo,
     },
     /// Direct kinematics of the slides A1 A2 A3 (m).
-    #[command(allow_negative_numbers = true)]
     Dk {
+        #[arg(allow_hyphen_values = true)]
         a1: f32,
+        #[arg(allow_hyphen_values = true)]
         a2: f32,
+        #[arg(allow_hyphen_values = true)]
         a3: f32,
         #[command(flatten)]
         geo: CpuGeo,
@@ -66,28 +78,60 @@ pub enum CpuCmd {
 /// Geometry overrides of the 3-RCC (the limits stay the reference cell's).
 #[derive(Args, Clone, Copy)]
 pub struct RccGeo {
-    /// Base triangle centre-to-side distance (m).
-    #[arg(long, default_value_t = RccGeometry::REFERENCE.a, allow_negative_numbers = true)]
+    /// Base triangle centre-to-side distance (m), in (0.01, 2]; a − b must exceed 5 mm.
+    #[arg(long, default_value_t = RccGeometry::REFERENCE.a, allow_hyphen_values = true,
+          value_parser = args::open_closed_f32(0.01, 2.0))]
     pub a: f32,
-    /// Platform triangle centre-to-side distance (m).
-    #[arg(long, default_value_t = RccGeometry::REFERENCE.b, allow_negative_numbers = true)]
+    /// Platform triangle centre-to-side distance (m), in (0, 2].
+    #[arg(long, default_value_t = RccGeometry::REFERENCE.b, allow_hyphen_values = true,
+          value_parser = args::open_closed_f32(0.0, 2.0))]
     pub b: f32,
 }
 
 /// Geometry overrides of the 3-CPU (the stroke follows c ± 0.6 d).
 #[derive(Args, Clone, Copy)]
 pub struct CpuGeo {
-    /// Slide position at home (m).
-    #[arg(long, default_value_t = CpuGeometry::REFERENCE.c, allow_negative_numbers = true)]
+    /// Slide position at home (m), in (0.01, 2].
+    #[arg(long, default_value_t = CpuGeometry::REFERENCE.c, allow_hyphen_values = true,
+          value_parser = args::open_closed_f32(0.01, 2.0))]
     pub c: f32,
-    /// Distance from the centre of rotation to each U joint (m).
-    #[arg(long, default_value_t = CpuGeometry::REFERENCE.d, allow_negative_numbers = true)]
+    /// Distance from the centre of rotation to each U joint (m), in (0.01, 2].
+    #[arg(long, default_value_t = CpuGeometry::REFERENCE.d, allow_hyphen_values = true,
+          value_parser = args::open_closed_f32(0.01, 2.0))]
     pub d: f32,
 }
 
+/// A geometry whose flags are each in range but which is no machine.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum GeometryError {
+    /// e = a − b too small: at e = 0 the platform gains a rotation freedom.
+    #[error("--a {a} − --b {b} = {e} m: must exceed {min} m (at a = b the platform can rotate)")]
+    Eccentricity { a: f32, b: f32, e: f32, min: f32 },
+}
+
+impl GeometryError {
+    /// As JSON, in the shape of the kinematic errors.
+    pub fn json(&self) -> Value {
+        json!({ "kind": "BadGeometry", "message": self.to_string() })
+    }
+}
+
+/// Smallest e = a − b of a 3-RCC (as the plant's parameters require).
+const E_MIN_M: f32 = 0.005;
+
 impl RccGeo {
-    pub fn geometry(self) -> RccGeometry {
-        RccGeometry::with_sides(self.a, self.b)
+    pub fn geometry(self) -> Result<RccGeometry, GeometryError> {
+        let g = RccGeometry::with_sides(self.a, self.b);
+        if g.e() > E_MIN_M {
+            Ok(g)
+        } else {
+            Err(GeometryError::Eccentricity {
+                a: self.a,
+                b: self.b,
+                e: g.e(),
+                min: E_MIN_M,
+            })
+        }
     }
 }
 
@@ -101,10 +145,14 @@ impl CpuGeo {
     }
 }
 
-pub fn run(cmd: KinCmd) -> ExitCode {
+pub fn run(cmd: KinCmd) -> Result<ExitCode, CliError> {
     let out = match cmd {
-        KinCmd::Rcc(RccCmd::Ik { x, y, z, geo }) => rcc_ik(&geo.geometry(), Vector3::new(x, y, z)),
-        KinCmd::Rcc(RccCmd::Dk { d1, d2, d3, geo }) => rcc_dk(&geo.geometry(), [d1, d2, d3]),
+        KinCmd::Rcc(RccCmd::Ik { x, y, z, geo }) => {
+            rcc_geometry(geo, "ik").and_then(|g| rcc_ik(&g, Vector3::new(x, y, z)))
+        }
+        KinCmd::Rcc(RccCmd::Dk { d1, d2, d3, geo }) => {
+            rcc_geometry(geo, "dk").and_then(|g| rcc_dk(&g, [d1, d2, d3]))
+        }
         KinCmd::Cpu(CpuCmd::Ik {
             alpha,
             beta,
@@ -117,11 +165,17 @@ pub fn run(cmd: KinCmd) -> ExitCode {
         Ok(v) => (v, ExitCode::SUCCESS),
         Err(v) => (v, ExitCode::FAILURE),
     };
-    println!(
-        "{}",
-        serde_json::to_string_pretty(&tidy(value)).unwrap_or_else(|_| "{}".into())
-    );
-    code
+    let text = serde_json::to_string_pretty(&tidy(value)).unwrap_or_else(|_| "{}".into());
+    stdio::print(&format!("{text}\n"))?;
+    Ok(code)
+}
+
+/// The 3-RCC of the flags, or the JSON error of query `query`.
+fn rcc_geometry(geo: RccGeo, query: &str) -> Result<RccGeometry, Value> {
+    geo.geometry().map_err(|e| {
+        let input = json!({ "a_m": geo.a, "b_m": geo.b });
+        error("rcc", query, input, e.json())
+    })
 }
 
 /// Every number here is an f32 of the firmware model: print its shortest decimal form

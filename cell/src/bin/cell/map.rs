@@ -16,7 +16,12 @@ use std::error::Error;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use crate::args;
+use crate::error::CliError;
 use crate::kin::{CpuGeo, RccGeo};
+use crate::stdio;
+use firmware_rcc::kinematics::RccGeometry;
+use pkm_cell::outputs::{self, OutputError};
 
 #[derive(Subcommand)]
 pub enum MapCmd {
@@ -24,8 +29,9 @@ pub enum MapCmd {
     Rcc {
         #[command(flatten)]
         common: Common,
-        /// Height of the slice, p_z (m, base frame).
-        #[arg(long, default_value_t = 0.30)]
+        /// Height of the slice, p_z (m, base frame), in (0, 2].
+        #[arg(long, default_value_t = 0.30, allow_hyphen_values = true,
+              value_parser = args::open_closed_f32(0.0, 2.0))]
         pz: f32,
         #[command(flatten)]
         geo: RccGeo,
@@ -34,8 +40,9 @@ pub enum MapCmd {
     Cpu {
         #[command(flatten)]
         common: Common,
-        /// γ of the slice (degrees).
-        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        /// γ of the slice (degrees), in [−180, 180].
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true,
+              value_parser = args::closed_f32(-180.0, 180.0))]
         gamma: f32,
         #[command(flatten)]
         geo: CpuGeo,
@@ -230,12 +237,19 @@ where
     Ok(())
 }
 
-fn write(dir: &Path, stem: &str, f: &Field) -> Result<Vec<PathBuf>, Box<dyn Error>> {
-    std::fs::create_dir_all(dir)?;
+fn write(dir: &Path, stem: &str, f: &Field) -> Result<Vec<PathBuf>, OutputError> {
+    let dir = outputs::prepare_dir(dir)?;
     let png = dir.join(format!("{stem}.png"));
     let svg = dir.join(format!("{stem}.svg"));
-    draw(BitMapBackend::new(&png, (900, 760)).into_drawing_area(), f)?;
-    draw(SVGBackend::new(&svg, (900, 760)).into_drawing_area(), f)?;
+    let failed = |path: &Path| {
+        let path = path.to_owned();
+        move |e: Box<dyn Error>| OutputError::Draw {
+            path,
+            message: e.to_string(),
+        }
+    };
+    draw(BitMapBackend::new(&png, (900, 760)).into_drawing_area(), f).map_err(failed(&png))?;
+    draw(SVGBackend::new(&svg, (900, 760)).into_drawing_area(), f).map_err(failed(&svg))?;
     Ok(vec![png, svg])
 }
 
@@ -246,8 +260,7 @@ fn circle(r: f64) -> Vec<(f64, f64)> {
         .collect()
 }
 
-fn rcc_field(geo: RccGeo, pz: f32, res: usize) -> (Field, serde_json::Value) {
-    let g = geo.geometry();
+fn rcc_field(g: RccGeometry, pz: f32, res: usize) -> (Field, serde_json::Value) {
     let e = g.e() as f64;
     let half = 2.2 * e;
     let mut f = Field {
@@ -365,32 +378,38 @@ fn finite(v: f64) -> serde_json::Value {
     }
 }
 
-pub fn run(cmd: MapCmd) -> ExitCode {
+pub fn run(cmd: MapCmd) -> Result<ExitCode, CliError> {
     pkm_cell::outputs::fonts::register();
-    let (dir, stem, (field, stats)) = match cmd {
+    let (dir, stem, field) = match cmd {
         MapCmd::Rcc { common, pz, geo } => (
             common.out,
             "rcc_map",
-            rcc_field(geo, pz, common.res as usize),
+            geo.geometry()
+                .map(|g| rcc_field(g, pz, common.res as usize))
+                .map_err(|e| e.to_string()),
         ),
         MapCmd::Cpu { common, gamma, geo } => (
             common.out,
             "cpu_map",
-            cpu_field(geo, gamma, common.res as usize),
+            Ok(cpu_field(geo, gamma, common.res as usize)),
         ),
     };
-    match write(&dir, stem, &field) {
-        Ok(files) => {
+    let written = field.and_then(|(field, stats)| {
+        write(&dir, stem, &field)
+            .map(|files| (files, stats))
+            .map_err(|e| e.to_string())
+    });
+    let (report, code) = match written {
+        Ok((files, stats)) => {
             let files: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
-            println!("{}", json!({ "map": stem, "files": files, "stats": stats }));
-            ExitCode::SUCCESS
+            let v = json!({ "map": stem, "files": files, "stats": stats });
+            (v, ExitCode::SUCCESS)
         }
-        Err(e) => {
-            println!(
-                "{}",
-                json!({ "map": stem, "error": { "message": e.to_string() } })
-            );
-            ExitCode::FAILURE
+        Err(message) => {
+            let v = json!({ "map": stem, "error": { "message": message } });
+            (v, ExitCode::FAILURE)
         }
-    }
+    };
+    stdio::print(&format!("{report}\n"))?;
+    Ok(code)
 }

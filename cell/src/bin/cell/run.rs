@@ -8,17 +8,22 @@
 //! - `cell agent rcc|cpu --can IFACE [--scenario SCENARIO.toml]`: one agent on its simulated
 //!   board (what `cell run --can` spawns).
 //!
-//! Exit code: the verdict's (0 inserted, 2 hole not found, 3 fault, 4 agent silent, 5 timeout);
-//! 1 for errors before a verdict (bad scenario, missing interface, ...).
+//! Exit code: the verdict's, 1 for errors before a verdict: the table of
+//! [`pkm_cell::verdict::EXIT_CODES`], which `--help` prints. The output directory is created
+//! (and so checked) before the run; after it, any file that cannot be written is exit 1 naming
+//! the file.
 
+use crate::args;
+use crate::error::CliError;
+use crate::stdio;
 use clap::{Args, ValueEnum};
 use hal_sim::FaultInjection;
 use pkm_cell::lockstep::{Event, RunOptions, RunResult};
 use pkm_cell::processes::{self, ExternalAgents, RemoteAgents};
 use pkm_cell::progress::Progress;
+use pkm_cell::verdict::EXIT_CODES;
 use pkm_cell::{CellError, Scenario, inprocess, outputs, scenario_bridge};
 use protocol::Node;
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -26,7 +31,8 @@ use std::process::ExitCode;
 pub struct RunArgs {
     /// Scenario file (TOML); the reference cell when absent.
     pub scenario: Option<PathBuf>,
-    /// Where the figures, the candump log, the CSV, the MCAP file and the summary go.
+    /// Where the figures, the candump log, the CSV, the MCAP file and the summary go (created
+    /// before the run).
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
     /// Run plant and agents as separate processes on this SocketCAN interface (e.g. vcan0).
@@ -34,8 +40,10 @@ pub struct RunArgs {
     pub can: Option<String>,
     #[command(flatten)]
     pub ticks: TickArgs,
-    /// Random frame loss on the in-process bus (0..1), seeded from the scenario.
-    #[arg(long, default_value_t = 0.0)]
+    /// Random frame loss on the in-process bus, a probability in [0, 1], seeded from the
+    /// scenario.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true,
+          value_parser = args::closed(0.0, 1.0))]
     pub loss: f64,
     /// Print the scenario (the reference one if none given) as TOML and exit: a starting point
     /// for your own.
@@ -46,8 +54,8 @@ pub struct RunArgs {
 /// How the plant runs its ticks (`cell run` and `cell plant`).
 #[derive(Args)]
 pub struct TickArgs {
-    /// Override the scenario's tick budget.
-    #[arg(long)]
+    /// Override the scenario's tick budget (at least 1).
+    #[arg(long, allow_hyphen_values = true, value_parser = clap::value_parser!(u32).range(1..))]
     pub max_ticks: Option<u32>,
     /// Pace the ticks to the wall clock (for real hardware in the loop).
     #[arg(long)]
@@ -78,7 +86,8 @@ impl TickArgs {
 pub struct PlantArgs {
     /// Scenario file (TOML); the reference cell when absent.
     pub scenario: Option<PathBuf>,
-    /// Where the figures, the candump log, the CSV, the MCAP file and the summary go.
+    /// Where the figures, the candump log, the CSV, the MCAP file and the summary go (created
+    /// before the run).
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
     /// The SocketCAN interface the agents are on (e.g. vcan0, can0).
@@ -103,6 +112,19 @@ pub struct AgentArgs {
     pub scenario: Option<PathBuf>,
 }
 
+/// The exit-code table for `--help`.
+pub fn exit_codes_help() -> String {
+    let mut s = String::from("Exit codes:\n");
+    for row in EXIT_CODES {
+        s.push_str(&format!("  {}  {}\n", row.code, row.meaning));
+    }
+    s.push_str(
+        "A closed stdout (`| head`) is not an error: the output stops, the exit code stays.\n\
+         Progress and messages on stderr are best effort.",
+    );
+    s
+}
+
 /// The scenario at `path`, or the reference one.
 pub fn load(path: Option<&Path>) -> Result<Scenario, CellError> {
     match path {
@@ -113,48 +135,38 @@ pub fn load(path: Option<&Path>) -> Result<Scenario, CellError> {
     }
 }
 
-/// Reports an error before a verdict: exit code 1.
-pub fn fail(e: CellError) -> ExitCode {
-    eprintln!("error: {e}");
-    ExitCode::from(1)
-}
-
-fn finish(r: &RunResult, out: &Path, iface: &str, progress: &mut Progress) -> ExitCode {
+/// The end of a run: the summary on stdout, the files in `out`, the verdict's exit code.
+fn finish(
+    result: Result<RunResult, CellError>,
+    out: &Path,
+    iface: &str,
+    progress: &mut Progress,
+) -> Result<ExitCode, CliError> {
     progress.finish();
-    // A closed stdout (e.g. `| head`) must not turn the verdict into a panic.
-    let mut stdout = std::io::stdout().lock();
-    let _ = write!(stdout, "{}", outputs::summary_text(r));
-    match outputs::write_all(out, r, iface) {
-        Ok(files) => {
-            let _ = writeln!(stdout, "files in {}: {}", out.display(), files.join(", "));
-        }
-        Err(e) => {
-            eprintln!("error: writing outputs: {e}");
-            return ExitCode::from(1);
-        }
-    }
-    ExitCode::from(r.verdict.exit_code())
+    let r = result?;
+    // The files are written even if stdout fails; that failure is reported after them.
+    let printed = stdio::print(&outputs::summary_text(&r));
+    let files = outputs::write_all(out, &r, iface)?;
+    printed?;
+    stdio::print(&format!(
+        "files in {}: {}\n",
+        out.display(),
+        files.join(", ")
+    ))?;
+    Ok(ExitCode::from(r.verdict.exit_code()))
 }
 
-pub fn run(a: RunArgs) -> ExitCode {
-    let sc = match load(a.scenario.as_deref()) {
-        Ok(s) => s,
-        Err(e) => return fail(e),
-    };
+pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
+    let sc = load(a.scenario.as_deref())?;
     if a.print_scenario {
-        let _ = write!(std::io::stdout().lock(), "{}", sc.to_toml_string());
-        return ExitCode::SUCCESS;
+        stdio::print(&sc.to_toml_string())?;
+        return Ok(ExitCode::SUCCESS);
     }
+    let out = outputs::prepare_dir(&a.out)?;
     let (mut progress, opts) = a.ticks.setup(&sc);
     let mut on_event = |e: Event| progress.event(e);
     let result = match &a.can {
         None => {
-            if !(0.0..=1.0).contains(&a.loss) {
-                return fail(CellError::Scenario(format!(
-                    "--loss {} is not in [0, 1]",
-                    a.loss
-                )));
-            }
             let faults = FaultInjection {
                 seed: sc.run.seed,
                 loss: a.loss,
@@ -162,47 +174,37 @@ pub fn run(a: RunArgs) -> ExitCode {
             };
             inprocess::run(&sc, &opts, faults, &mut on_event)
         }
-        Some(iface) => {
-            // Check the interface before spawning anything: the error says how to create it.
-            if let Err(e) = hal_sim::SocketCanPort::open(iface) {
-                return fail(e.into());
-            }
-            let exe = match processes::current_exe() {
-                Ok(p) => p,
-                Err(e) => return fail(e),
-            };
-            match RemoteAgents::spawn(&exe, iface, a.scenario.as_deref()) {
-                Ok(mut agents) => processes::run_plant(
-                    &sc,
-                    iface,
-                    &mut agents,
-                    &mut |ag: &mut RemoteAgents, port| ag.wait_ready(port),
-                    &opts,
-                    &mut on_event,
-                ),
-                Err(e) => Err(e),
-            }
-        }
+        Some(iface) => over_can(&sc, iface, a.scenario.as_deref(), &opts, &mut on_event),
     };
-    match result {
-        Ok(r) => finish(
-            &r,
-            &a.out,
-            a.can.as_deref().unwrap_or("can0"),
-            &mut progress,
-        ),
-        Err(e) => {
-            progress.finish();
-            fail(e)
-        }
-    }
+    let iface = a.can.as_deref().unwrap_or("can0");
+    finish(result, &out, iface, &mut progress)
 }
 
-pub fn plant(a: PlantArgs) -> ExitCode {
-    let sc = match load(a.scenario.as_deref()) {
-        Ok(s) => s,
-        Err(e) => return fail(e),
-    };
+/// The plant here, each agent in its own process on `iface`.
+fn over_can(
+    sc: &Scenario,
+    iface: &str,
+    scenario: Option<&Path>,
+    opts: &RunOptions,
+    on_event: &mut dyn FnMut(Event),
+) -> Result<RunResult, CellError> {
+    // Check the interface before spawning anything: the error says how to create it.
+    hal_sim::SocketCanPort::open(iface)?;
+    let exe = processes::current_exe()?;
+    let mut agents = RemoteAgents::spawn(&exe, iface, scenario)?;
+    processes::run_plant(
+        sc,
+        iface,
+        &mut agents,
+        &mut |ag: &mut RemoteAgents, port| ag.wait_ready(port),
+        opts,
+        on_event,
+    )
+}
+
+pub fn plant(a: PlantArgs) -> Result<ExitCode, CliError> {
+    let sc = load(a.scenario.as_deref())?;
+    let out = outputs::prepare_dir(&a.out)?;
     let (mut progress, opts) = a.ticks.setup(&sc);
     let mut on_event = |e: Event| progress.event(e);
     let result = processes::run_plant(
@@ -215,26 +217,15 @@ pub fn plant(a: PlantArgs) -> ExitCode {
         &opts,
         &mut on_event,
     );
-    match result {
-        Ok(r) => finish(&r, &a.out, &a.can, &mut progress),
-        Err(e) => {
-            progress.finish();
-            fail(e)
-        }
-    }
+    finish(result, &out, &a.can, &mut progress)
 }
 
-pub fn agent(a: AgentArgs) -> ExitCode {
-    let sc = match load(a.scenario.as_deref()) {
-        Ok(s) => s,
-        Err(e) => return fail(e),
-    };
+pub fn agent(a: AgentArgs) -> Result<ExitCode, CliError> {
+    let sc = load(a.scenario.as_deref())?;
     let node = match a.machine {
         Machine::Rcc => Node::Rcc,
         Machine::Cpu => Node::Cpu,
     };
-    match processes::agent_main(node, &a.can, &sc) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => fail(e),
-    }
+    processes::agent_main(node, &a.can, &sc)?;
+    Ok(ExitCode::SUCCESS)
 }

@@ -2,13 +2,16 @@
 //! each agent's every tick recorded — its input (time, encoder counts, received frames) and its
 //! output (duty bit patterns, enable, transmitted frames) — and writes `rcc.trace` and
 //! `cpu.trace` for the firmware replay on an emulated Cortex-M4F (`scripts/firmware-qemu.sh`).
-//! Exit code: the verdict's, as `cell run`.
+//! Exit code: the verdict's, as `cell run`; the output directory is created before the run.
 
-use crate::run::{fail, load};
+use crate::error::CliError;
+use crate::run::load;
+use crate::stdio;
 use clap::Args;
 use pkm_cell::agent_trace;
 use pkm_cell::lockstep::RunOptions;
-use std::io::Write as _;
+use pkm_cell::outputs;
+use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -16,24 +19,16 @@ use std::process::ExitCode;
 pub struct TraceArgs {
     /// Scenario file (TOML); the reference cell when absent.
     pub scenario: Option<PathBuf>,
-    /// Directory the traces are written to (created if missing).
+    /// Directory the traces are written to (created before the run if missing).
     #[arg(long)]
     pub out: PathBuf,
 }
 
-pub fn run(a: TraceArgs) -> ExitCode {
-    let sc = match load(a.scenario.as_deref()) {
-        Ok(s) => s,
-        Err(e) => return fail(e),
-    };
-    let recorded = match agent_trace::record(&sc, &RunOptions::default()) {
-        Ok(r) => r,
-        Err(e) => return fail(e),
-    };
-    let paths = match recorded.write(&a.out) {
-        Ok(p) => p,
-        Err(e) => return fail(e),
-    };
+pub fn run(a: TraceArgs) -> Result<ExitCode, CliError> {
+    let sc = load(a.scenario.as_deref())?;
+    let out = outputs::prepare_dir(&a.out)?;
+    let recorded = agent_trace::record(&sc, &RunOptions::default())?;
+    let paths = recorded.write(&out)?;
     let r = &recorded.result;
     let phases: Vec<String> = r
         .timeline
@@ -41,10 +36,8 @@ pub fn run(a: TraceArgs) -> ExitCode {
         .iter()
         .map(|(t, p)| format!("{p:?}@{t}"))
         .collect();
-    let mut out = std::io::stdout().lock();
-    let _ = writeln!(
-        out,
-        "cell trace: {} run: {} ticks, verdict {}, digest {:016x}\n  phases: {}",
+    let mut text = format!(
+        "cell trace: {} run: {} ticks, verdict {}, digest {:016x}\n  phases: {}\n",
         sc.name,
         r.ticks_run,
         r.verdict,
@@ -55,7 +48,7 @@ pub fn run(a: TraceArgs) -> ExitCode {
         let frames: usize = trace.records.iter().map(|r| r.rx.len() + r.tx.len()).sum();
         let bytes = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
         let _ = writeln!(
-            out,
+            text,
             "  {}: {} ticks, {} frames, {} bytes",
             path.display(),
             trace.records.len(),
@@ -63,5 +56,6 @@ pub fn run(a: TraceArgs) -> ExitCode {
             bytes
         );
     }
-    ExitCode::from(r.verdict.exit_code())
+    stdio::print(&text)?;
+    Ok(ExitCode::from(r.verdict.exit_code()))
 }
