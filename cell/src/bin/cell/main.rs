@@ -67,7 +67,7 @@ fn main() -> ExitCode {
 }
 
 /// Reports an error before a result: exit 1.
-pub fn fail(e: &CliError) -> ExitCode {
+fn fail(e: &CliError) -> ExitCode {
     stdio::warn(&format!("error: {e}"));
     ExitCode::from(ERROR_EXIT_CODE)
 }

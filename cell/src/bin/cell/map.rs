@@ -5,6 +5,9 @@
 //!   boundary (ρ < e, stroke, joint limits), the circle ρ = e and the singular cylinder ρ = 2e.
 //! - 3-CPU: det J_s / d³ over an α-β slice of the Euler angles at fixed γ, with the safe set's
 //!   boundary (the 30° ball) and the singular set det = 0.
+//!
+//! Prints one JSON object: the files and the slice's statistics, or an error (a geometry that is
+//! no machine, a file that cannot be written) with exit 1.
 use clap::{Args, Subcommand};
 use firmware_cpu::kinematics::{self as cpu};
 use firmware_rcc::kinematics::{self as rcc};
@@ -18,7 +21,7 @@ use std::process::ExitCode;
 
 use crate::args;
 use crate::error::CliError;
-use crate::kin::{CpuGeo, RccGeo};
+use crate::kin::{CpuGeo, GeometryError, RccGeo};
 use crate::stdio;
 use firmware_rcc::kinematics::RccGeometry;
 use pkm_cell::outputs::{self, OutputError};
@@ -54,7 +57,7 @@ pub struct Common {
     /// Output directory (created if missing).
     #[arg(long)]
     out: PathBuf,
-    /// Grid cells per axis.
+    /// Grid cells per axis, 10 to 1000.
     #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u32).range(10..=1000))]
     res: u32,
 }
@@ -378,38 +381,47 @@ fn finite(v: f64) -> serde_json::Value {
     }
 }
 
+/// Why a map was not drawn (printed as the JSON error).
+#[derive(Debug, thiserror::Error)]
+enum MapError {
+    #[error(transparent)]
+    Geometry(#[from] GeometryError),
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}
+
 pub fn run(cmd: MapCmd) -> Result<ExitCode, CliError> {
-    pkm_cell::outputs::fonts::register();
-    let (dir, stem, field) = match cmd {
-        MapCmd::Rcc { common, pz, geo } => (
-            common.out,
-            "rcc_map",
-            geo.geometry()
-                .map(|g| rcc_field(g, pz, common.res as usize))
-                .map_err(|e| e.to_string()),
-        ),
-        MapCmd::Cpu { common, gamma, geo } => (
-            common.out,
-            "cpu_map",
-            Ok(cpu_field(geo, gamma, common.res as usize)),
-        ),
+    let stem = match cmd {
+        MapCmd::Rcc { .. } => "rcc_map",
+        MapCmd::Cpu { .. } => "cpu_map",
     };
-    let written = field.and_then(|(field, stats)| {
-        write(&dir, stem, &field)
-            .map(|files| (files, stats))
-            .map_err(|e| e.to_string())
-    });
-    let (report, code) = match written {
+    let (report, code) = match map(cmd, stem) {
         Ok((files, stats)) => {
             let files: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
             let v = json!({ "map": stem, "files": files, "stats": stats });
             (v, ExitCode::SUCCESS)
         }
-        Err(message) => {
-            let v = json!({ "map": stem, "error": { "message": message } });
+        Err(e) => {
+            let v = json!({ "map": stem, "error": { "message": e.to_string() } });
             (v, ExitCode::FAILURE)
         }
     };
     stdio::print(&format!("{report}\n"))?;
     Ok(code)
+}
+
+/// Computes the map of `cmd` and writes it as `stem`.png/.svg: the files and the slice's
+/// statistics.
+fn map(cmd: MapCmd, stem: &str) -> Result<(Vec<PathBuf>, serde_json::Value), MapError> {
+    pkm_cell::outputs::fonts::register();
+    let (dir, (field, stats)) = match cmd {
+        MapCmd::Rcc { common, pz, geo } => {
+            let g = geo.geometry()?;
+            (common.out, rcc_field(g, pz, common.res as usize))
+        }
+        MapCmd::Cpu { common, gamma, geo } => {
+            (common.out, cpu_field(geo, gamma, common.res as usize))
+        }
+    };
+    Ok((write(&dir, stem, &field)?, stats))
 }
