@@ -5,6 +5,9 @@
 //!   boundary (ρ < e, stroke, joint limits), the circle ρ = e and the singular cylinder ρ = 2e.
 //! - 3-CPU: det J_s / d³ over an α-β slice of the Euler angles at fixed γ, with the safe set's
 //!   boundary (the 30° ball) and the singular set det = 0.
+//!
+//! Prints one JSON object: the files and the slice's statistics, or an error (a geometry that is
+//! no machine, a file that cannot be written) with exit 1.
 use clap::{Args, Subcommand};
 use firmware_cpu::kinematics::{self as cpu};
 use firmware_rcc::kinematics::{self as rcc};
@@ -16,7 +19,12 @@ use std::error::Error;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use crate::kin::{CpuGeo, RccGeo};
+use crate::args;
+use crate::error::CliError;
+use crate::kin::{CpuGeo, GeometryError, RccGeo};
+use crate::stdio;
+use firmware_rcc::kinematics::RccGeometry;
+use pkm_cell::outputs::{self, OutputError};
 
 #[derive(Subcommand)]
 pub enum MapCmd {
@@ -24,8 +32,9 @@ pub enum MapCmd {
     Rcc {
         #[command(flatten)]
         common: Common,
-        /// Height of the slice, p_z (m, base frame).
-        #[arg(long, default_value_t = 0.30)]
+        /// Height of the slice, p_z (m, base frame), in (0, 2].
+        #[arg(long, default_value_t = 0.30, allow_hyphen_values = true,
+              value_parser = args::open_closed_f32(0.0, 2.0))]
         pz: f32,
         #[command(flatten)]
         geo: RccGeo,
@@ -34,8 +43,9 @@ pub enum MapCmd {
     Cpu {
         #[command(flatten)]
         common: Common,
-        /// γ of the slice (degrees).
-        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        /// γ of the slice (degrees), in [−180, 180].
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true,
+              value_parser = args::closed_f32(-180.0, 180.0))]
         gamma: f32,
         #[command(flatten)]
         geo: CpuGeo,
@@ -47,7 +57,7 @@ pub struct Common {
     /// Output directory (created if missing).
     #[arg(long)]
     out: PathBuf,
-    /// Grid cells per axis.
+    /// Grid cells per axis, 10 to 1000.
     #[arg(long, default_value_t = 200, value_parser = clap::value_parser!(u32).range(10..=1000))]
     res: u32,
 }
@@ -230,12 +240,19 @@ where
     Ok(())
 }
 
-fn write(dir: &Path, stem: &str, f: &Field) -> Result<Vec<PathBuf>, Box<dyn Error>> {
-    std::fs::create_dir_all(dir)?;
+fn write(dir: &Path, stem: &str, f: &Field) -> Result<Vec<PathBuf>, OutputError> {
+    let dir = outputs::prepare_dir(dir)?;
     let png = dir.join(format!("{stem}.png"));
     let svg = dir.join(format!("{stem}.svg"));
-    draw(BitMapBackend::new(&png, (900, 760)).into_drawing_area(), f)?;
-    draw(SVGBackend::new(&svg, (900, 760)).into_drawing_area(), f)?;
+    let failed = |path: &Path| {
+        let path = path.to_owned();
+        move |e: Box<dyn Error>| OutputError::Draw {
+            path,
+            message: e.to_string(),
+        }
+    };
+    draw(BitMapBackend::new(&png, (900, 760)).into_drawing_area(), f).map_err(failed(&png))?;
+    draw(SVGBackend::new(&svg, (900, 760)).into_drawing_area(), f).map_err(failed(&svg))?;
     Ok(vec![png, svg])
 }
 
@@ -246,8 +263,7 @@ fn circle(r: f64) -> Vec<(f64, f64)> {
         .collect()
 }
 
-fn rcc_field(geo: RccGeo, pz: f32, res: usize) -> (Field, serde_json::Value) {
-    let g = geo.geometry();
+fn rcc_field(g: RccGeometry, pz: f32, res: usize) -> (Field, serde_json::Value) {
     let e = g.e() as f64;
     let half = 2.2 * e;
     let mut f = Field {
@@ -365,32 +381,47 @@ fn finite(v: f64) -> serde_json::Value {
     }
 }
 
-pub fn run(cmd: MapCmd) -> ExitCode {
-    pkm_cell::outputs::fonts::register();
-    let (dir, stem, (field, stats)) = match cmd {
-        MapCmd::Rcc { common, pz, geo } => (
-            common.out,
-            "rcc_map",
-            rcc_field(geo, pz, common.res as usize),
-        ),
-        MapCmd::Cpu { common, gamma, geo } => (
-            common.out,
-            "cpu_map",
-            cpu_field(geo, gamma, common.res as usize),
-        ),
+/// Why a map was not drawn (printed as the JSON error).
+#[derive(Debug, thiserror::Error)]
+enum MapError {
+    #[error(transparent)]
+    Geometry(#[from] GeometryError),
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}
+
+pub fn run(cmd: MapCmd) -> Result<ExitCode, CliError> {
+    let stem = match cmd {
+        MapCmd::Rcc { .. } => "rcc_map",
+        MapCmd::Cpu { .. } => "cpu_map",
     };
-    match write(&dir, stem, &field) {
-        Ok(files) => {
+    let (report, code) = match map(cmd, stem) {
+        Ok((files, stats)) => {
             let files: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
-            println!("{}", json!({ "map": stem, "files": files, "stats": stats }));
-            ExitCode::SUCCESS
+            let v = json!({ "map": stem, "files": files, "stats": stats });
+            (v, ExitCode::SUCCESS)
         }
         Err(e) => {
-            println!(
-                "{}",
-                json!({ "map": stem, "error": { "message": e.to_string() } })
-            );
-            ExitCode::FAILURE
+            let v = json!({ "map": stem, "error": { "message": e.to_string() } });
+            (v, ExitCode::FAILURE)
         }
-    }
+    };
+    stdio::print(&format!("{report}\n"))?;
+    Ok(code)
+}
+
+/// Computes the map of `cmd` and writes it as `stem`.png/.svg: the files and the slice's
+/// statistics.
+fn map(cmd: MapCmd, stem: &str) -> Result<(Vec<PathBuf>, serde_json::Value), MapError> {
+    pkm_cell::outputs::fonts::register();
+    let (dir, (field, stats)) = match cmd {
+        MapCmd::Rcc { common, pz, geo } => {
+            let g = geo.geometry()?;
+            (common.out, rcc_field(g, pz, common.res as usize))
+        }
+        MapCmd::Cpu { common, gamma, geo } => {
+            (common.out, cpu_field(geo, gamma, common.res as usize))
+        }
+    };
+    Ok((write(&dir, stem, &field)?, stats))
 }
