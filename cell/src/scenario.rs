@@ -260,7 +260,7 @@ impl ControlSection {
 /// The agents' own limits on the task parameters, checked here so that a scenario the agents
 /// would refuse (`BadParameter`, after the run has started) is an error naming its key.
 mod agent_limits {
-    pub use agent_core::shell::param_limits::*;
+    pub use agent_core::supervision::param_limits::*;
     use host_plant::params::ParamError;
     use host_plant::params::check::{closed, invalid, open_closed};
 

@@ -208,7 +208,7 @@ fn with_control(base: &str, key: &str, value: &str) -> String {
 /// frame and faulted `BadParameter` after the run had written its files.
 #[test]
 fn scenario_ranges_wider_than_the_agents_accept_are_rejected_naming_the_key() {
-    use agent_core::shell::param_limits as agent;
+    use agent_core::supervision::param_limits as agent;
     let base = deep_bore();
     for (key, value, max) in [
         ("insertion_force_n", "150.0", agent::FORCE_MAX_N),
@@ -238,7 +238,7 @@ fn scenario_ranges_wider_than_the_agents_accept_are_rejected_naming_the_key() {
 #[test]
 fn validation_takes_only_what_the_agents_take() {
     use agent_core::config::ActivationParams;
-    use agent_core::shell::TaskParams;
+    use agent_core::supervision::TaskParams;
     use pkm_cell::scenario_bridge::scenario_params;
     let base = deep_bore();
     let probes = [
