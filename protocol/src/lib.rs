@@ -24,6 +24,7 @@
 #![forbid(unsafe_code)]
 
 pub mod dbc;
+pub mod e2e;
 pub mod frame;
 pub mod ids;
 pub mod layout;

@@ -564,3 +564,34 @@ pub fn fd_len(n: usize) -> usize {
         .find(|&l| l >= n)
         .unwrap()
 }
+
+/// CRC-16/CCITT-FALSE computed bit by bit from the algorithm's definition (polynomial 0x1021,
+/// init 0xFFFF, not reflected, no final XOR): the tests' oracle, independent of the `crc` crate.
+pub fn reference_crc(bytes: &[u8]) -> u16 {
+    let mut crc = 0xFFFFu16;
+    for &b in bytes {
+        crc ^= u16::from(b) << 8;
+        for _ in 0..8 {
+            crc = if crc & 0x8000 != 0 {
+                (crc << 1) ^ 0x1021
+            } else {
+                crc << 1
+            };
+        }
+    }
+    crc
+}
+
+/// The E2E CRC of a payload under identifier `id`, written out from the documented rule: over
+/// the payload after the CRC bytes, then the data ID 0x0800 | id, low byte first.
+pub fn reference_e2e_crc(id: u16, payload: &[u8]) -> u16 {
+    let mut v = payload[2..].to_vec();
+    v.extend_from_slice(&(0x0800 | id).to_le_bytes());
+    reference_crc(&v)
+}
+
+/// Writes the reference CRC into bytes 0..2 of `payload`.
+pub fn reference_seal(id: u16, payload: &mut [u8]) {
+    let c = reference_e2e_crc(id, payload);
+    payload[..2].copy_from_slice(&c.to_le_bytes());
+}
