@@ -2,15 +2,17 @@
 //! the checked-in `protocol/pkm-cell.dbc` cannot drift from the code (a test regenerates and
 //! compares it: `UPDATE_DBC=1 cargo test -p protocol --test dbc` rewrites it).
 //!
-//! Every field is a little-endian (Intel, `@1`) signal at its byte offset: f32 fields are IEEE
-//! single signals (`SIG_VALTYPE_ … : 1`), enums and bools one byte with a `VAL_` table, the
-//! activation a u16 with factor 1/65535. Frames are marked CAN FD (`VFrameFormat`
-//! `StandardCAN_FD`) with their padded FD length as the DLC.
+//! Every field is a little-endian (Intel, `@1`) signal at its bit offset: f32 fields are IEEE
+//! single signals (`SIG_VALTYPE_ … : 1`), enums and bools a byte (or the bits of a byte they
+//! share) with a `VAL_` table of their wire codes, the activation a byte with factor 1/255, the
+//! E2E CRC the u16 at bit 0. Frames are marked CAN FD (`VFrameFormat` `StandardCAN_FD`) with
+//! their padded FD length as the DLC; each message's E2E data ID is its `E2EDataID` attribute.
 //!
 //! Written against `core::fmt::Write` so it needs neither std nor alloc (firmware never calls it).
 
+use crate::e2e;
 use crate::ids::{MessageId, Node};
-use crate::layout::{EnumKind, MessageLayout, Range, Signal, SignalKind};
+use crate::layout::{EnumKind, MessageLayout, Range, Signal, SignalKind, max_code};
 use crate::messages::*;
 use core::fmt::{self, Write};
 
@@ -35,11 +37,11 @@ pub const fn variant_count(e: EnumKind) -> usize {
     }
 }
 
-/// Writes `index "Name"` pairs for every variant (names from `Debug`, i.e. the Rust names).
+/// Writes `code "Name"` pairs for every variant (names from `Debug`, i.e. the Rust names).
 fn write_variants(w: &mut impl Write, e: EnumKind) -> fmt::Result {
-    fn each<T: fmt::Debug>(w: &mut impl Write, all: &[T]) -> fmt::Result {
-        for (i, v) in all.iter().enumerate() {
-            write!(w, " {i} \"{v:?}\"")?;
+    fn each<T: fmt::Debug + Copy + Into<u8>>(w: &mut impl Write, all: &[T]) -> fmt::Result {
+        for v in all {
+            write!(w, " {} \"{v:?}\"", (*v).into())?;
         }
         Ok(())
     }
@@ -56,8 +58,8 @@ fn write_variants(w: &mut impl Write, e: EnumKind) -> fmt::Result {
 /// The DBC `(factor,offset)` of a signal.
 pub const fn factor(s: &Signal) -> &'static str {
     match s.kind {
-        // 1/65535, to f64 precision (the tools compute in f64).
-        SignalKind::UnitU16 => "(1.5259021896696422e-05,0)",
+        // 1/255, to f64 precision (the tools compute in f64).
+        SignalKind::UnitU8 => "(0.00392156862745098,0)",
         _ => "(1,0)",
     }
 }
@@ -68,15 +70,28 @@ fn write_range(w: &mut impl Write, s: &Signal) -> fmt::Result {
         (Range::PlusMinusOne, _) => w.write_str("[-1|1]"),
         (Range::Unit, _) => w.write_str("[0|1]"),
         (Range::Full, SignalKind::F32) => w.write_str("[-3.4028235e+38|3.4028235e+38]"),
-        (Range::Full, SignalKind::U8) => w.write_str("[0|255]"),
-        (Range::Full, SignalKind::U16) => w.write_str("[0|65535]"),
+        (Range::Full, SignalKind::U8) => write!(w, "[0|{}]", (1u16 << s.bits) - 1),
+        (Range::Full, SignalKind::U16 | SignalKind::E2eCrc) => w.write_str("[0|65535]"),
         (Range::Full, SignalKind::U32) => w.write_str("[0|4294967295]"),
         (Range::Full, SignalKind::I32) => w.write_str("[-2147483648|2147483647]"),
         (Range::Full, SignalKind::Bool) => w.write_str("[0|1]"),
-        (Range::Full, SignalKind::UnitU16) => w.write_str("[0|1]"),
-        (Range::Full, SignalKind::Enum(e)) => {
-            write!(w, "[0|{}]", variant_count(e).saturating_sub(1))
-        }
+        (Range::Full, SignalKind::UnitU8) => w.write_str("[0|1]"),
+        (Range::Full, SignalKind::Enum(e)) => write!(w, "[{}|{}]", min_code(e), max_code(e)),
+    }
+}
+
+/// Lowest wire code of an enum's variants.
+fn min_code(e: EnumKind) -> u8 {
+    fn min<T: Copy + Into<u8>>(all: &[T]) -> u8 {
+        all.iter().map(|v| (*v).into()).min().unwrap_or(0)
+    }
+    match e {
+        EnumKind::Node => min(Node::ALL),
+        EnumKind::FaultReason => min(FaultReason::ALL),
+        EnumKind::AgentState => min(AgentState::ALL),
+        EnumKind::Phase => min(Phase::ALL),
+        EnumKind::Command => min(Command::ALL),
+        EnumKind::ActivationKind => min(ActivationKind::ALL),
     }
 }
 
@@ -104,16 +119,15 @@ fn write_message(w: &mut impl Write, m: &MessageLayout) -> fmt::Result {
         m.frame_len,
         sender
     )?;
-    let mut offset = 0usize;
+    let mut bit = 0usize;
     for s in m.signals {
-        let bits = s.kind.bytes() * 8;
         let sign = if signed(s.kind) { '-' } else { '+' };
         write!(
             w,
             " SG_ {} : {}|{}@1{} {} ",
             s.name,
-            offset * 8,
-            bits,
+            bit,
+            s.bits,
             sign,
             factor(s)
         )?;
@@ -121,7 +135,7 @@ fn write_message(w: &mut impl Write, m: &MessageLayout) -> fmt::Result {
         write!(w, " \"{}\" ", s.unit)?;
         write_nodes(w, m.receivers)?;
         writeln!(w)?;
-        offset += s.kind.bytes();
+        bit += usize::from(s.bits);
     }
     writeln!(w)
 }
@@ -161,7 +175,10 @@ pub fn write_dbc(w: &mut impl Write) -> fmt::Result {
     writeln!(
         w,
         "CM_ \"pkm-cell CAN FD bus, generated from the protocol crate (protocol/src/layout.rs). \
-         Every field is little-endian at a fixed byte offset; padding bytes are zero.\";"
+         Every field is little-endian at a fixed bit offset; padding bytes are zero. Every frame \
+         is end-to-end protected after AUTOSAR E2E Profile 5 (offset 0): crc = \
+         CRC-16/CCITT-FALSE over bytes 2..DLC and then the message's E2EDataID, low byte first; \
+         alive is the E2E counter.\";"
     )?;
     for id in MessageId::ALL {
         let m = id.layout();
@@ -175,6 +192,14 @@ pub fn write_dbc(w: &mut impl Write) -> fmt::Result {
     for id in MessageId::ALL {
         // 14 = StandardCAN_FD in the VFrameFormat enum below.
         writeln!(w, "BA_ \"VFrameFormat\" BO_ {} 14;", id.raw())?;
+    }
+    for id in MessageId::ALL {
+        writeln!(
+            w,
+            "BA_ \"E2EDataID\" BO_ {} {};",
+            id.raw(),
+            e2e::data_id(id.raw())
+        )?;
     }
     for id in MessageId::ALL {
         for s in id.layout().signals {
@@ -234,6 +259,8 @@ const NS: &str = "NS_ :
 
 const ATTRIBUTE_DEFINITIONS: &str = "BA_DEF_ \"BusType\" STRING ;
 BA_DEF_ BO_ \"VFrameFormat\" ENUM \"StandardCAN\",\"ExtendedCAN\",\"reserved\",\"J1939PG\",\"reserved\",\"reserved\",\"reserved\",\"reserved\",\"reserved\",\"reserved\",\"reserved\",\"reserved\",\"reserved\",\"reserved\",\"StandardCAN_FD\",\"ExtendedCAN_FD\";
+BA_DEF_ BO_ \"E2EDataID\" INT 0 65535;
 BA_DEF_DEF_ \"BusType\" \"CAN FD\";
 BA_DEF_DEF_ \"VFrameFormat\" \"StandardCAN_FD\";
+BA_DEF_DEF_ \"E2EDataID\" 0;
 ";

@@ -1,8 +1,10 @@
 //! A transport-neutral CAN FD frame and the encode/decode of [`Message`]s into it.
 
+use crate::e2e::{self, CRC_LEN, E2eError};
 use crate::ids::{MessageId, Node};
 use crate::layout::WireSize;
 use crate::messages::*;
+use crate::wire::MAX_FRAMES_BEFORE;
 use serde::Serialize;
 
 /// Largest CAN FD payload.
@@ -93,7 +95,8 @@ pub enum EncodeError {
     InvalidNode,
     /// Serialization failed (the payload would not fit a frame).
     Serialize,
-    /// A field is outside the range its signal allows (|duty| > 1, activation outside \[0, 1\]).
+    /// A field is outside the range its signal allows (|duty| > 1, activation outside \[0, 1\],
+    /// more than 127 `frames` before an actuator command).
     OutOfRange,
 }
 
@@ -102,6 +105,10 @@ pub enum EncodeError {
 pub enum DecodeError {
     /// The identifier is not in the plan.
     UnknownId(u16),
+    /// The frame fails its end-to-end check ([`crate::e2e`]): the CRC does not match the payload
+    /// and the data ID of the identifier it arrived with. It was corrupted on the way, or arrived
+    /// under another identifier than it was sent with.
+    E2e { id: u16 },
     /// The payload is shorter than the message's frame length.
     Truncated { id: u16 },
     /// The payload has non-zero bytes after the message (padding must be zero).
@@ -141,6 +148,7 @@ impl core::fmt::Display for DecodeError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match *self {
             DecodeError::UnknownId(id) => write!(f, "identifier {id:#05X} is not in the plan"),
+            DecodeError::E2e { id } => write!(f, "frame {id:#05X}: end-to-end CRC mismatch"),
             DecodeError::Truncated { id } => write!(f, "frame {id:#05X}: payload too short"),
             DecodeError::TrailingBytes { id } => write!(f, "frame {id:#05X}: non-zero padding"),
             DecodeError::Malformed { id } => write!(f, "frame {id:#05X}: malformed field"),
@@ -155,52 +163,6 @@ impl core::error::Error for FrameError {}
 impl core::error::Error for EncodeError {}
 impl core::error::Error for DecodeError {}
 
-/// Fixed-width little-endian `[i32; 3]` (postcard would otherwise varint-encode them).
-pub(crate) mod fixint_i32x3 {
-    use serde::{Deserialize, Deserializer, Serialize, Serializer};
-
-    #[derive(Serialize, Deserialize)]
-    struct Le(#[serde(with = "postcard::fixint::le")] i32);
-
-    pub fn serialize<S: Serializer>(v: &[i32; 3], s: S) -> Result<S::Ok, S::Error> {
-        [Le(v[0]), Le(v[1]), Le(v[2])].serialize(s)
-    }
-
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<[i32; 3], D::Error> {
-        let [Le(a), Le(b), Le(c)] = <[Le; 3]>::deserialize(d)?;
-        Ok([a, b, c])
-    }
-}
-
-/// An activation value in \[0, 1\] as a little-endian u16 count of 1/65535. Encoding rounds to
-/// the nearest count (a value outside \[0, 1\] is rejected before serialisation; `as` saturates
-/// anyway); decoding gives the f32 nearest count/65535, which re-encodes to the same count
-/// (the round-trip tests and the fuzzer check that).
-pub(crate) mod unit_u16 {
-    use serde::{Deserialize, Deserializer, Serialize, Serializer};
-
-    pub const SCALE: f32 = 65535.0;
-
-    pub fn to_count(v: f32) -> u16 {
-        (v * SCALE + 0.5) as u16
-    }
-
-    pub fn from_count(c: u16) -> f32 {
-        f32::from(c) / SCALE
-    }
-
-    pub fn serialize<S: Serializer>(v: &f32, s: S) -> Result<S::Ok, S::Error> {
-        postcard::fixint::le::serialize(&to_count(*v), s)
-    }
-
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f32, D::Error> {
-        #[derive(Serialize, Deserialize)]
-        struct Le(#[serde(with = "postcard::fixint::le")] u16);
-        let Le(c) = Le::deserialize(d)?;
-        Ok(from_count(c))
-    }
-}
-
 /// Which messages carry floats that must be finite.
 trait Finite {
     fn finite(&self) -> bool;
@@ -213,7 +175,7 @@ trait InRange {
 
 impl InRange for ActuatorCommand {
     fn in_range(&self) -> bool {
-        self.duty.iter().all(|d| (-1.0..=1.0).contains(d))
+        self.duty.iter().all(|d| (-1.0..=1.0).contains(d)) && self.frames <= MAX_FRAMES_BEFORE
     }
 }
 
@@ -302,9 +264,9 @@ impl Message {
         }
     }
 
-    /// Encodes into a CAN FD frame, zero-padded to a valid FD length. Refuses values the decoder
-    /// would reject (non-finite floats, out-of-range duty or activation), so a frame this returns
-    /// always decodes back to the message.
+    /// Encodes into a CAN FD frame, zero-padded to a valid FD length, with the E2E CRC over it
+    /// in the first two bytes. Refuses values the decoder would reject (non-finite floats,
+    /// out-of-range fields), so a frame this returns always decodes back to the message.
     pub fn encode(&self) -> Result<Frame, EncodeError> {
         let id = self.id()?;
         let finite = match self {
@@ -327,32 +289,44 @@ impl Message {
             return Err(EncodeError::OutOfRange);
         }
         let mut buf = [0u8; MAX_FD_PAYLOAD];
+        let body = buf.get_mut(CRC_LEN..).ok_or(EncodeError::Serialize)?;
         match self {
-            Message::EmergencyStop(m) => ser(m, &mut buf)?,
-            Message::SupervisorCommand(m) => ser(m, &mut buf)?,
-            Message::ScenarioParams(m) => ser(m, &mut buf)?,
-            Message::Sensor(_, m) => ser(m, &mut buf)?,
-            Message::Actuator(_, m) => ser(m, &mut buf)?,
-            Message::HolePose(m) => ser(m, &mut buf)?,
-            Message::PegState(m) => ser(m, &mut buf)?,
-            Message::Status(_, m) => ser(m, &mut buf)?,
-            Message::Heartbeat(_, m) => ser(m, &mut buf)?,
-            Message::Telemetry(_, m) => ser(m, &mut buf)?,
+            Message::EmergencyStop(m) => ser(m, body)?,
+            Message::SupervisorCommand(m) => ser(m, body)?,
+            Message::ScenarioParams(m) => ser(m, body)?,
+            Message::Sensor(_, m) => ser(m, body)?,
+            Message::Actuator(_, m) => ser(m, body)?,
+            Message::HolePose(m) => ser(m, body)?,
+            Message::PegState(m) => ser(m, body)?,
+            Message::Status(_, m) => ser(m, body)?,
+            Message::Heartbeat(_, m) => ser(m, body)?,
+            Message::Telemetry(_, m) => ser(m, body)?,
         }
+        let len = id.frame_len();
+        let payload = buf.get_mut(..len).ok_or(EncodeError::Serialize)?;
+        e2e::protect(id.raw(), payload).map_err(|_| EncodeError::Serialize)?;
         Ok(Frame {
             id: id.raw(),
-            len: id.frame_len() as u8,
+            len: len as u8,
             data: buf,
         })
     }
 
-    /// Decodes and validates a frame: the payload must be exactly the message's frame length, the
-    /// message's bytes canonical, the padding zero, floats finite and ranged fields in range.
+    /// Decodes and validates a frame. First the end-to-end check, over whatever arrived: it says
+    /// whether these are the bytes the sender sent under this identifier, so a corrupted frame is
+    /// an `E2e` error whatever else is wrong with it. Then whether the sender sent something
+    /// valid: the payload exactly the message's frame length, the message's bytes canonical, the
+    /// padding zero, floats finite and ranged fields in range.
     pub fn decode(frame: &Frame) -> Result<Message, DecodeError> {
         use MessageId as I;
         let raw = frame.id();
         let id = MessageId::from_raw(raw).ok_or(DecodeError::UnknownId(raw))?;
         let b = frame.data();
+        match e2e::check(raw, b) {
+            Ok(()) => {}
+            Err(E2eError::TooShort) => return Err(DecodeError::Truncated { id: raw }),
+            Err(E2eError::Mismatch { .. }) => return Err(DecodeError::E2e { id: raw }),
+        }
         Ok(match id {
             I::EmergencyStop => Message::EmergencyStop(de(raw, b)?),
             I::SupervisorCommand => Message::SupervisorCommand(de(raw, b)?),
@@ -374,15 +348,17 @@ impl Message {
     }
 }
 
-fn ser<T: Serialize + WireSize>(m: &T, buf: &mut [u8; MAX_FD_PAYLOAD]) -> Result<(), EncodeError> {
+/// Serialises the message after the CRC bytes (`body` is the frame buffer from byte 2 on).
+fn ser<T: Serialize + WireSize>(m: &T, body: &mut [u8]) -> Result<(), EncodeError> {
     // `MaxSize` proves (layout.rs) this cannot overflow the buffer; the length check keeps the
     // layout table honest at run time as well.
-    match postcard::to_slice(m, buf) {
-        Ok(s) if s.len() == T::SIZE => Ok(()),
+    match postcard::to_slice(m, body) {
+        Ok(s) if s.len() == T::BODY_SIZE => Ok(()),
         _ => Err(EncodeError::Serialize),
     }
 }
 
+/// Deserialises a payload that passed the E2E check: exact length, then the body after the CRC.
 fn de<'a, T: serde::Deserialize<'a> + WireSize>(id: u16, b: &'a [u8]) -> Result<T, DecodeError> {
     if b.len() < T::FRAME_LEN {
         return Err(DecodeError::Truncated { id });
@@ -390,9 +366,10 @@ fn de<'a, T: serde::Deserialize<'a> + WireSize>(id: u16, b: &'a [u8]) -> Result<
     if b.len() > T::FRAME_LEN {
         return Err(DecodeError::TooLong { id });
     }
-    match postcard::take_from_bytes::<T>(b) {
+    let body = b.get(CRC_LEN..).ok_or(DecodeError::Truncated { id })?;
+    match postcard::take_from_bytes::<T>(body) {
         // A non-canonical varint (e.g. 0x80 0x00 for 0) would shift the layout: reject it.
-        Ok((_, rest)) if b.len().checked_sub(rest.len()) != Some(T::SIZE) => {
+        Ok((_, rest)) if body.len().checked_sub(rest.len()) != Some(T::BODY_SIZE) => {
             Err(DecodeError::Malformed { id })
         }
         Ok((v, rest)) => {

@@ -4,32 +4,37 @@
 //! - each message's exact encoded size ([`WireSize::SIZE`]), checked at compile time to fit 32
 //!   bytes and a valid CAN FD length (`const` assertions at the bottom of this file);
 //! - the decoder's length check (a frame must be exactly the padded size);
-//! - the DBC file ([`crate::dbc`]), whose start bits are the running byte offsets below.
+//! - the DBC file ([`crate::dbc`]), whose start bits are the running bit offsets below.
 //!
-//! The tests check the table against what postcard actually writes (every encoded message is
+//! The tests check the table against what the encoder actually writes (every encoded message is
 //! exactly `SIZE` bytes; decoding sample frames bit by bit through the parsed DBC gives the values
-//! postcard decodes).
+//! the decoder gives).
 //!
-//! Postcard encodes `u8`, `i8`, `bool` as one byte, `f32` as 4 bytes little-endian, fixed arrays
-//! element by element without a length, unit enums as a varint discriminant (one byte, as every
-//! enum here has ≤ 127 variants), and integers marked `fixint::le` as little-endian fixed width.
-//! So every message is a fixed sequence of little-endian fields:
+//! Every frame starts with the E2E header ([`crate::e2e`]): the CRC (u16) at byte 0 and the
+//! counter (`alive`) at byte 2, then the tick. After that, postcard encodes `u8`, `i8`, `bool` as
+//! one byte, `f32` as 4 bytes little-endian, fixed arrays element by element without a length,
+//! unit enums as a varint discriminant (one byte, as every enum here has ≤ 127 variants), and
+//! integers marked `fixint::le` as little-endian fixed width; [`crate::wire`] adds the byte
+//! code of the command, the activation as a byte and the bytes two small fields share (bit 0 is
+//! the least significant bit). So every message is a fixed sequence of little-endian fields:
 //!
 //! | message (IDs)                  | bytes | padded | fields (byte offset)                                                         |
 //! |--------------------------------|------:|-------:|------------------------------------------------------------------------------|
-//! | EmergencyStop (0x000)          | 7     | 7      | tick u32 (0), alive u8 (4), source (5), reason (6)                           |
-//! | SupervisorCommand (0x010)      | 6     | 6      | header (0..5), command (5)                                                   |
-//! | ScenarioParams (0x020)         | 23    | 24     | header, switch_distance f32 (5), blend_width (9), insertion_force (13), insertion_depth (17), activation (21), watchdog_ticks u8 (22) |
-//! | SensorReadings (0x100, 0x101)  | 18    | 20     | header, counts i32×3 (5, 9, 13), drive_fault bool (17)                       |
-//! | ActuatorCommand (0x110, 0x111) | 19    | 20     | header, duty f32×3 (5, 9, 13), enable bool (17), frames u8 (18)              |
-//! | HolePose (0x200)               | 31    | 32     | header, mouth f32×3 (5..17), axis f32×3 (17..29), state (29), aligned (30)   |
-//! | PegState (0x210)               | 23    | 24     | header, tip f32×3 (5..17), distance_z f32 (17), state (21), phase (22)       |
-//! | AgentStatus (0x300, 0x301)     | 14    | 16     | header, state (5), phase (6), fault (7), missed u16 (8), stale u16 (10), rejected u16 (12) |
-//! | Heartbeat (0x400..0x402)       | 6     | 6      | header, state (5)                                                            |
-//! | Telemetry (0x500, 0x501)       | 31    | 32     | header, error f32×3 (5..17), effort f32×3 (17..29), activation u16/65535 (29) |
+//! | EmergencyStop (0x000)          | 9     | 12     | crc u16 (0), alive u8 (2), tick u32 (3), source (7), reason (8)              |
+//! | SupervisorCommand (0x010)      | 8     | 8      | E2E + header (0..7), command code (7)                                        |
+//! | ScenarioParams (0x020)         | 25    | 32     | E2E + header, switch_distance f32 (7), blend_width (11), insertion_force (15), insertion_depth (19), activation (23), watchdog_ticks u8 (24) |
+//! | SensorReadings (0x100, 0x101)  | 20    | 20     | E2E + header, counts i32×3 (7, 11, 15), drive_fault bool (19)                |
+//! | ActuatorCommand (0x110, 0x111) | 20    | 20     | E2E + header, duty f32×3 (7, 11, 15), enable bit 0 + frames bits 1..8 (19)   |
+//! | HolePose (0x200)               | 32    | 32     | E2E + header, mouth f32×3 (7..19), axis f32×3 (19..31), state bits 0..7 + aligned bit 7 (31) |
+//! | PegState (0x210)               | 24    | 24     | E2E + header, tip f32×3 (7..19), distance_z f32 (19), state bits 0..4 + phase bits 4..8 (23) |
+//! | AgentStatus (0x300, 0x301)     | 16    | 16     | E2E + header, state (7), phase (8), fault (9), missed u16 (10), stale u16 (12), rejected u16 (14) |
+//! | Heartbeat (0x400..0x402)       | 8     | 8      | E2E + header, state (7)                                                      |
+//! | Telemetry (0x500, 0x501)       | 32    | 32     | E2E + header, error f32×3 (7..19), effort f32×3 (19..31), activation u8/255 (31) |
 //!
-//! (The header is `tick` u32 at 0 and `alive` u8 at 4 in every message.) Padding bytes are zero.
+//! ("E2E + header" is crc u16 at 0, alive u8 at 2, tick u32 at 3 in every message.) Padding bytes
+//! are zero and covered by the CRC.
 
+use crate::e2e::CRC_LEN;
 use crate::frame::{MAX_FD_PAYLOAD, fd_padded_len};
 use crate::ids::{MessageId, Node};
 use crate::messages::*;
@@ -40,7 +45,7 @@ use postcard::experimental::max_size::MaxSize;
 pub enum SignalKind {
     /// IEEE 754 single, little-endian.
     F32,
-    /// Unsigned byte.
+    /// Unsigned integer (a byte, or fewer bits of one).
     U8,
     /// Little-endian fixed-width u16.
     U16,
@@ -48,12 +53,14 @@ pub enum SignalKind {
     U32,
     /// Little-endian fixed-width two's-complement i32.
     I32,
-    /// One byte, 0 or 1.
+    /// 0 or 1 (a byte, or one bit).
     Bool,
-    /// One byte: the index of a variant of the named enum.
+    /// The code of a variant of the named enum (a byte, or fewer bits of one).
     Enum(EnumKind),
-    /// A value in \[0, 1\] as a little-endian u16 count of 1/65535.
-    UnitU16,
+    /// A value in \[0, 1\] as a byte count of 1/255.
+    UnitU8,
+    /// The E2E CRC ([`crate::e2e`]), little-endian u16.
+    E2eCrc,
 }
 
 /// The wire enums (for the DBC's value tables).
@@ -68,12 +75,12 @@ pub enum EnumKind {
 }
 
 impl SignalKind {
-    /// Encoded size in bytes.
-    pub const fn bytes(self) -> usize {
+    /// Width of a signal of this kind that has its field to itself.
+    pub const fn natural_bits(self) -> u8 {
         match self {
-            SignalKind::F32 | SignalKind::U32 | SignalKind::I32 => 4,
-            SignalKind::U16 | SignalKind::UnitU16 => 2,
-            SignalKind::U8 | SignalKind::Bool | SignalKind::Enum(_) => 1,
+            SignalKind::F32 | SignalKind::U32 | SignalKind::I32 => 32,
+            SignalKind::U16 | SignalKind::E2eCrc => 16,
+            SignalKind::U8 | SignalKind::Bool | SignalKind::Enum(_) | SignalKind::UnitU8 => 8,
         }
     }
 }
@@ -95,6 +102,9 @@ pub struct Signal {
     /// DBC signal name (unique within its message).
     pub name: &'static str,
     pub kind: SignalKind,
+    /// Width on the wire in bits (the kind's natural width, or fewer for a field that shares a
+    /// byte with the next one).
+    pub bits: u8,
     pub range: Range,
     /// Physical unit ("" when dimensionless).
     pub unit: &'static str,
@@ -112,6 +122,7 @@ impl Signal {
         Self {
             name,
             kind,
+            bits: kind.natural_bits(),
             range: Range::Full,
             unit,
             comment,
@@ -121,25 +132,37 @@ impl Signal {
     const fn range(self, range: Range) -> Self {
         Self { range, ..self }
     }
+
+    /// The field takes only `bits` bits of a byte it shares with its neighbours.
+    const fn packed(self, bits: u8) -> Self {
+        Self { bits, ..self }
+    }
 }
 
-/// Sum of the signals' sizes.
-pub const fn wire_size(signals: &[Signal]) -> usize {
+/// Sum of the signals' widths in bits.
+pub const fn wire_bits(signals: &[Signal]) -> usize {
     let mut n = 0;
     let mut i = 0;
     while i < signals.len() {
-        n += signals[i].kind.bytes();
+        n += signals[i].bits as usize;
         i += 1;
     }
     n
 }
 
+/// Sum of the signals' sizes in bytes (the proofs below check the bits fill whole bytes).
+pub const fn wire_size(signals: &[Signal]) -> usize {
+    wire_bits(signals) / 8
+}
+
 /// A wire type with a fixed layout.
 pub trait WireSize {
-    /// The fields, in wire order.
+    /// The fields, in wire order, starting with the E2E CRC.
     const SIGNALS: &'static [Signal];
-    /// Exact encoded size in bytes.
+    /// Exact encoded size in bytes, E2E CRC included.
     const SIZE: usize = wire_size(Self::SIGNALS);
+    /// What postcard writes after the CRC.
+    const BODY_SIZE: usize = Self::SIZE - CRC_LEN;
     /// The CAN FD frame length the message is sent with (SIZE zero-padded to a valid FD length).
     const FRAME_LEN: usize = match fd_padded_len(Self::SIZE) {
         Some(n) => n,
@@ -149,13 +172,24 @@ pub trait WireSize {
 
 use SignalKind as K;
 
+const CRC: Signal = Signal::new(
+    "crc",
+    K::E2eCrc,
+    "",
+    "E2E CRC-16/CCITT-FALSE (AUTOSAR Profile 5) over bytes 2.. and the data ID 0x0800|ID, low byte first",
+);
+const ALIVE: Signal = Signal::new(
+    "alive",
+    K::U8,
+    "",
+    "E2E counter: per-ID rolling counter (wraps)",
+);
 const TICK: Signal = Signal::new(
     "tick",
     K::U32,
     "tick",
     "Control tick the frame belongs to (1 tick = 1 ms)",
 );
-const ALIVE: Signal = Signal::new("alive", K::U8, "", "Per-ID rolling counter (wraps)");
 const STATE: Signal = Signal::new(
     "state",
     K::Enum(EnumKind::AgentState),
@@ -175,8 +209,9 @@ const fn f32s(name: &'static str, unit: &'static str, comment: &'static str) -> 
 
 impl WireSize for EmergencyStop {
     const SIGNALS: &'static [Signal] = &[
-        TICK,
+        CRC,
         ALIVE,
+        TICK,
         Signal::new(
             "source",
             K::Enum(EnumKind::Node),
@@ -189,21 +224,23 @@ impl WireSize for EmergencyStop {
 
 impl WireSize for SupervisorCommand {
     const SIGNALS: &'static [Signal] = &[
-        TICK,
+        CRC,
         ALIVE,
+        TICK,
         Signal::new(
             "command",
             K::Enum(EnumKind::Command),
             "",
-            "Supervisor command",
+            "Supervisor command (byte codes at Hamming distance >= 5; any other byte is rejected)",
         ),
     ];
 }
 
 impl WireSize for ScenarioParams {
     const SIGNALS: &'static [Signal] = &[
-        TICK,
+        CRC,
         ALIVE,
+        TICK,
         f32s(
             "switch_distance",
             "m",
@@ -237,8 +274,9 @@ impl WireSize for ScenarioParams {
 
 impl WireSize for SensorReadings {
     const SIGNALS: &'static [Signal] = &[
-        TICK,
+        CRC,
         ALIVE,
+        TICK,
         Signal::new(
             "counts_0",
             K::I32,
@@ -263,48 +301,53 @@ impl WireSize for SensorReadings {
 
 impl WireSize for ActuatorCommand {
     const SIGNALS: &'static [Signal] = &[
-        TICK,
+        CRC,
         ALIVE,
+        TICK,
         f32s("duty_0", "", "Actuator 1 current command, fraction of peak")
             .range(Range::PlusMinusOne),
         f32s("duty_1", "", "Actuator 2 current command, fraction of peak")
             .range(Range::PlusMinusOne),
         f32s("duty_2", "", "Actuator 3 current command, fraction of peak")
             .range(Range::PlusMinusOne),
-        Signal::new("enable", K::Bool, "", "Drive enable"),
+        Signal::new("enable", K::Bool, "", "Drive enable").packed(1),
         Signal::new(
             "frames",
             K::U8,
             "",
             "Frames the node sent in this tick before this one (closes the tick)",
-        ),
+        )
+        .packed(7),
     ];
 }
 
 impl WireSize for HolePose {
     const SIGNALS: &'static [Signal] = &[
-        TICK,
+        CRC,
         ALIVE,
+        TICK,
         f32s("mouth_x", "m", "Hole mouth centre, world x"),
         f32s("mouth_y", "m", "Hole mouth centre, world y"),
         f32s("mouth_z", "m", "Hole mouth centre, world z"),
         f32s("axis_x", "", "Unit hole axis (out of the hole), world x"),
         f32s("axis_y", "", "Unit hole axis (out of the hole), world y"),
         f32s("axis_z", "", "Unit hole axis (out of the hole), world z"),
-        STATE,
+        STATE.packed(7),
         Signal::new(
             "aligned",
             K::Bool,
             "",
             "Hole axis aligned with the peg's nominal axis",
-        ),
+        )
+        .packed(1),
     ];
 }
 
 impl WireSize for PegState {
     const SIGNALS: &'static [Signal] = &[
-        TICK,
+        CRC,
         ALIVE,
+        TICK,
         f32s("tip_x", "m", "Peg tip centre, world x"),
         f32s("tip_y", "m", "Peg tip centre, world y"),
         f32s("tip_z", "m", "Peg tip centre, world z"),
@@ -313,15 +356,16 @@ impl WireSize for PegState {
             "m",
             "Mutual distance along the hole axis (above the mouth > 0)",
         ),
-        STATE,
-        PHASE,
+        STATE.packed(4),
+        PHASE.packed(4),
     ];
 }
 
 impl WireSize for AgentStatus {
     const SIGNALS: &'static [Signal] = &[
-        TICK,
+        CRC,
         ALIVE,
+        TICK,
         STATE,
         PHASE,
         Signal::new(
@@ -347,13 +391,14 @@ impl WireSize for AgentStatus {
 }
 
 impl WireSize for Heartbeat {
-    const SIGNALS: &'static [Signal] = &[TICK, ALIVE, STATE];
+    const SIGNALS: &'static [Signal] = &[CRC, ALIVE, TICK, STATE];
 }
 
 impl WireSize for Telemetry {
     const SIGNALS: &'static [Signal] = &[
-        TICK,
+        CRC,
         ALIVE,
+        TICK,
         f32s(
             "error_0",
             "m|rad",
@@ -366,9 +411,9 @@ impl WireSize for Telemetry {
         f32s("effort_2", "N", "Actuator 3 force command"),
         Signal::new(
             "activation",
-            K::UnitU16,
+            K::UnitU8,
             "",
-            "Activation f (0 = PID, 1 = impedance)",
+            "Activation f (0 = PID, 1 = impedance), resolution 1/255",
         )
         .range(Range::Unit),
     ];
@@ -539,17 +584,71 @@ impl MessageId {
 /// Bus-load target for one message.
 pub const MAX_MESSAGE_SIZE: usize = 32;
 
+/// Highest wire code of an enum's variants.
+pub const fn max_code(e: EnumKind) -> u8 {
+    macro_rules! max {
+        ($t:ty) => {{
+            let mut m = 0;
+            let mut i = 0;
+            while i < <$t>::ALL.len() {
+                if <$t>::ALL[i].code() > m {
+                    m = <$t>::ALL[i].code();
+                }
+                i += 1;
+            }
+            m
+        }};
+    }
+    match e {
+        EnumKind::Node => max!(Node),
+        EnumKind::FaultReason => max!(FaultReason),
+        EnumKind::AgentState => max!(AgentState),
+        EnumKind::Phase => max!(Phase),
+        EnumKind::Command => max!(Command),
+        EnumKind::ActivationKind => max!(ActivationKind),
+    }
+}
+
+/// Whether every value a signal can carry fits its width.
+const fn fits(s: &Signal) -> bool {
+    if s.bits >= s.kind.natural_bits() {
+        return s.bits == s.kind.natural_bits();
+    }
+    match s.kind {
+        SignalKind::Bool => s.bits >= 1,
+        SignalKind::Enum(e) => (max_code(e) as u16) < (1u16 << s.bits),
+        // a narrowed integer: its encoder refuses what does not fit (see `wire`)
+        SignalKind::U8 => s.bits >= 1,
+        _ => false,
+    }
+}
+
+const fn all_fit(signals: &[Signal]) -> bool {
+    let mut i = 0;
+    while i < signals.len() {
+        if !fits(&signals[i]) {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
 // Compile-time size proofs. For each wire type:
 // - the structural upper bound postcard derives from the field types (`MaxSize`, pessimistic:
-//   it counts fixint fields as varints) fits one frame, so serialising into the 64-byte frame
-//   buffer cannot fail;
-// - the exact size from the layout table is no larger than that bound and fits 32 bytes, and
-//   padding it gives a valid FD length (the tests check every encoded message is exactly SIZE).
+//   it counts fixint fields as varints and packed bytes as their fields) fits one frame after the
+//   CRC, so serialising into the 64-byte frame buffer cannot fail;
+// - the table starts with the E2E CRC, its fields fill whole bytes, each packed field's values
+//   fit its bits, the exact size is no larger than the bound and fits 32 bytes, and padding it
+//   gives a valid FD length (the tests check every encoded message is exactly SIZE).
 macro_rules! prove_sizes {
     ($($t:ty),* $(,)?) => {
         $(const _: () = {
-            assert!(<$t as MaxSize>::POSTCARD_MAX_SIZE <= MAX_FD_PAYLOAD);
-            assert!(<$t as WireSize>::SIZE <= <$t as MaxSize>::POSTCARD_MAX_SIZE);
+            assert!(<$t as MaxSize>::POSTCARD_MAX_SIZE + CRC_LEN <= MAX_FD_PAYLOAD);
+            assert!(matches!(<$t as WireSize>::SIGNALS[0].kind, SignalKind::E2eCrc));
+            assert!(wire_bits(<$t as WireSize>::SIGNALS) % 8 == 0);
+            assert!(all_fit(<$t as WireSize>::SIGNALS));
+            assert!(<$t as WireSize>::BODY_SIZE <= <$t as MaxSize>::POSTCARD_MAX_SIZE);
             assert!(<$t as WireSize>::SIZE <= MAX_MESSAGE_SIZE);
             assert!(fd_padded_len(<$t as WireSize>::SIZE).is_some());
             assert!(<$t as WireSize>::FRAME_LEN <= MAX_MESSAGE_SIZE);
@@ -570,12 +669,12 @@ prove_sizes!(
     Telemetry,
 );
 
-// Every wire enum fits the one-byte varint the layout assumes.
+// Every enum postcard writes as a varint has codes that fit its one byte (the command goes as
+// its byte code instead: `wire::command_code`).
 const _: () = {
-    assert!(FaultReason::ALL.len() <= 127);
-    assert!(AgentState::ALL.len() <= 127);
-    assert!(Phase::ALL.len() <= 127);
-    assert!(Command::ALL.len() <= 127);
-    assert!(ActivationKind::ALL.len() <= 127);
-    assert!(Node::ALL.len() <= 127);
+    assert!(max_code(EnumKind::FaultReason) <= 127);
+    assert!(max_code(EnumKind::AgentState) <= 127);
+    assert!(max_code(EnumKind::Phase) <= 127);
+    assert!(max_code(EnumKind::ActivationKind) <= 127);
+    assert!(max_code(EnumKind::Node) <= 127);
 };

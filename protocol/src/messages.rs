@@ -1,20 +1,24 @@
-//! Wire types. Field order is the byte order on the wire; see the DBC for offsets.
+//! Wire types. Field order is the byte order on the wire (after the two E2E CRC bytes every frame
+//! starts with: [`crate::e2e`]); see [`crate::layout`] and the DBC for offsets. Their serde
+//! implementations *are* the wire format (postcard); a log or a UI that wants field names should
+//! use its own view types.
 
 use postcard::experimental::max_size::MaxSize;
 use serde::{Deserialize, Serialize};
 
 pub use crate::ids::Node;
 
-/// Carried by every message: the simulation tick it belongs to, and an alive counter that the
-/// sender increments (wrapping) on every frame of that message ID, so that lost, repeated or stale
-/// frames are detectable by the receiver.
+/// Carried by every message: an alive counter that the sender increments (wrapping) on every
+/// frame of that message ID, so that lost, repeated or stale frames are detectable by the
+/// receiver, and the simulation tick the frame belongs to. The counter comes first: it is the
+/// E2E header's counter, right after the CRC, where AUTOSAR Profile 5 puts it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, MaxSize)]
 pub struct Header {
+    /// Per-ID rolling counter (the E2E counter).
+    pub alive: u8,
     /// Control tick (1 tick = one control period; the plant owns the clock).
     #[serde(with = "postcard::fixint::le")]
     pub tick: u32,
-    /// Per-ID rolling counter.
-    pub alive: u8,
 }
 
 /// Why an agent (or the plant) is in fault / safe stop. `None` when healthy.
@@ -68,18 +72,21 @@ pub enum Phase {
     Seated,
 }
 
-/// Supervisor commands.
+/// Supervisor commands. On the wire each is an explicit byte code ([`Command::code`]), at least
+/// five bits from every other code and three from 0x00 and 0xFF, and any other byte is rejected:
+/// a command cannot turn into another by a few flipped bits even where the E2E check is not
+/// applied (a bus monitor, a gateway).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, MaxSize)]
 #[repr(u8)]
 pub enum Command {
     /// Enable drives and hold the current pose (idle → ready).
-    Arm,
+    Arm = 0x31,
     /// Start the assembly (ready → gross motion).
-    Start,
+    Start = 0x56,
     /// Controlled stop: hold the pose.
-    Stop,
+    Stop = 0xAA,
     /// Clear a fault (fault → idle) once its cause is gone.
-    Reset,
+    Reset = 0xCD,
 }
 
 /// Activation-function shape for the PID → impedance switch.
@@ -107,6 +114,7 @@ pub struct EmergencyStop {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, MaxSize)]
 pub struct SupervisorCommand {
     pub header: Header,
+    #[serde(with = "crate::wire::command_code")]
     pub command: Command,
 }
 
@@ -131,7 +139,7 @@ pub struct ScenarioParams {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, MaxSize)]
 pub struct SensorReadings {
     pub header: Header,
-    #[serde(with = "crate::frame::fixint_i32x3")]
+    #[serde(with = "crate::wire::fixint_i32x3")]
     pub counts: [i32; 3],
     /// A drive reports a fault (over-current, end stop hit).
     pub drive_fault: bool,
@@ -141,19 +149,29 @@ pub struct SensorReadings {
 /// peak current (PWM duty with the sign from the direction pin), and the drive enable. The board
 /// sends it last in its tick, so it also closes the tick: `frames` counts the frames the board sent
 /// before it in the same tick (the agent's own), so a receiver that has seen that many frames of
-/// the tick from this node has all of them, whatever order the bus delivered them in.
+/// the tick from this node has all of them, whatever order the bus delivered them in. `enable`
+/// and `frames` share a byte on the wire.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, MaxSize)]
+#[serde(
+    into = "crate::wire::ActuatorCommandWire",
+    from = "crate::wire::ActuatorCommandWire"
+)]
 pub struct ActuatorCommand {
     pub header: Header,
     pub duty: [f32; 3],
     pub enable: bool,
-    /// Frames this node sent in this tick before this one.
+    /// Frames this node sent in this tick before this one (at most
+    /// [`crate::wire::MAX_FRAMES_BEFORE`]; more is refused on encode).
     pub frames: u8,
 }
 
 /// 0x200: wrist → translator. Where the wrist's kinematics says the hole mouth is, in the world
-/// frame (nominal geometry).
+/// frame (nominal geometry). `state` and `aligned` share a byte on the wire.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, MaxSize)]
+#[serde(
+    into = "crate::wire::HolePoseWire",
+    try_from = "crate::wire::HolePoseWire"
+)]
 pub struct HolePose {
     pub header: Header,
     /// Hole mouth centre, world frame \[m\].
@@ -165,8 +183,12 @@ pub struct HolePose {
     pub aligned: bool,
 }
 
-/// 0x210: translator → wrist.
+/// 0x210: translator → wrist. `state` and `phase` share a byte on the wire.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, MaxSize)]
+#[serde(
+    into = "crate::wire::PegStateWire",
+    try_from = "crate::wire::PegStateWire"
+)]
 pub struct PegState {
     pub header: Header,
     /// Peg tip centre, world frame \[m\].
@@ -208,10 +230,10 @@ pub struct Telemetry {
     pub error: [f32; 3],
     /// Actuator force commands \[N\].
     pub effort: [f32; 3],
-    /// Activation value f ∈ \[0, 1\] (0 = PID, 1 = impedance). On the wire as a u16 fraction
-    /// (resolution 1/65535 ≈ 1.5e-5) so the message fits 32 bytes; values outside \[0, 1\] are
-    /// rejected on encode.
-    #[serde(with = "crate::frame::unit_u16")]
+    /// Activation value f ∈ \[0, 1\] (0 = PID, 1 = impedance). On the wire as a byte count of
+    /// 1/255 (resolution ≈ 0.004: a telemetry value, plotted, never fed back) so the message and
+    /// its E2E CRC fit 32 bytes; values outside \[0, 1\] are rejected on encode.
+    #[serde(with = "crate::wire::unit_u8")]
     pub activation: f32,
 }
 
@@ -233,13 +255,30 @@ pub enum Message {
     Telemetry(Node, Telemetry),
 }
 
-/// Every variant of each wire enum, in discriminant order (index = the byte on the wire). The DBC's
-/// value tables and the tests are generated from these, so a new variant is picked up everywhere.
+/// Every variant of each wire enum, in discriminant order (the byte on the wire is the discriminant:
+/// the index, except for [`Command`]'s explicit codes). The DBC's value tables and the tests are
+/// generated from these, so a new variant is picked up everywhere.
 macro_rules! all_variants {
     ($($t:ident: [$($v:ident),* $(,)?];)*) => {
         $(impl $t {
             /// Every variant, in wire order.
             pub const ALL: &'static [$t] = &[$($t::$v),*];
+
+            /// The variant's byte on the wire (its discriminant).
+            pub const fn code(self) -> u8 {
+                self as u8
+            }
+
+            /// The variant a wire byte names; `None` for any other byte.
+            pub fn from_code(code: u8) -> Option<Self> {
+                Self::ALL.iter().copied().find(|v| v.code() == code)
+            }
+        }
+
+        impl From<$t> for u8 {
+            fn from(v: $t) -> u8 {
+                v.code()
+            }
         })*
     };
 }

@@ -55,8 +55,9 @@ fn dbc_file_is_current() {
     );
 }
 
-/// Every identifier is a message with its FD frame length, its sender, and signals that cover
-/// the message bytes exactly (no gap, no overlap), little-endian, floats as IEEE singles.
+/// Every identifier is a message with its FD frame length, its sender, its E2E data ID, and
+/// signals that cover the message bits exactly (no gap, no overlap), little-endian, floats as
+/// IEEE singles, the E2E CRC first.
 #[test]
 fn dbc_describes_every_message() {
     let dbc = parsed();
@@ -78,7 +79,6 @@ fn dbc_describes_every_message() {
         for s in &sigs {
             assert_eq!(s.start_bit, bit, "{id:?} {} not contiguous", s.name);
             assert_eq!(s.byte_order, ByteOrder::LittleEndian);
-            assert_eq!(s.size % 8, 0);
             bit += s.size;
             let ext = dbc.extended_value_type_for_signal(m.id, &s.name);
             if ext == Some(&SignalExtendedValueType::IEEEfloat32Bit) {
@@ -90,6 +90,31 @@ fn dbc_describes_every_message() {
             8 * l.size,
             "{id:?}: signals cover the message"
         );
+        assert_eq!((sigs[0].name.as_str(), sigs[0].size), ("crc", 16), "{id:?}");
+        assert_eq!((sigs[1].name.as_str(), sigs[1].start_bit), ("alive", 16));
+        // Packed fields stay inside one byte.
+        for s in &sigs {
+            if s.size < 8 {
+                assert_eq!(
+                    s.start_bit / 8,
+                    (s.start_bit + s.size - 1) / 8,
+                    "{}",
+                    s.name
+                );
+            }
+        }
+        match dbc.message_attribute(m.id, "E2EDataID") {
+            Some(can_dbc::AttributeValue::Uint(v)) => {
+                assert_eq!(*v, u64::from(0x0800 | id.raw()), "{id:?}")
+            }
+            Some(can_dbc::AttributeValue::Int(v)) => {
+                assert_eq!(*v, i64::from(0x0800 | id.raw()), "{id:?}")
+            }
+            Some(can_dbc::AttributeValue::Double(v)) => {
+                assert_eq!(*v, f64::from(0x0800 | id.raw()), "{id:?}")
+            }
+            other => panic!("{id:?}: E2EDataID {other:?}"),
+        }
         assert!(l.size <= m.size as usize);
         // BusType CAN FD and per-message VFrameFormat StandardCAN_FD are declared.
         assert!(
@@ -159,7 +184,7 @@ fn check_against_postcard(f: &Frame) {
     for ((gn, gv), (wn, wv)) in got.iter().zip(&want) {
         assert_eq!(gn, wn);
         match (gv, wv) {
-            // The DBC scales in f64; postcard's decoder divides in f32.
+            // The DBC scales in f64; the decoder divides in f32.
             (Value::Num(g), Value::Num(w)) if gn == "activation" => {
                 assert!((g - w).abs() <= 1e-7, "{f:?} {gn}: dbc {g} vs postcard {w}")
             }
@@ -186,7 +211,8 @@ proptest! {
     }
 }
 
-/// Every enum and bool signal has a value table naming every variant, and nothing else.
+/// Every enum and bool signal has a value table naming every variant by its wire code, and
+/// nothing else.
 #[test]
 fn value_tables_complete() {
     let dbc = parsed();
@@ -194,21 +220,25 @@ fn value_tables_complete() {
         for s in id.layout().signals {
             let vals =
                 dbc.value_descriptions_for_signal(can_dbc::MessageId::Standard(id.raw()), s.name);
-            let want: Option<Vec<String>> = match s.kind {
+            let want: Option<Vec<(i64, String)>> = match s.kind {
                 layout::SignalKind::Enum(e) => Some(match e {
-                    layout::EnumKind::Node => names(Node::ALL),
-                    layout::EnumKind::FaultReason => names(FaultReason::ALL),
-                    layout::EnumKind::AgentState => names(AgentState::ALL),
-                    layout::EnumKind::Phase => names(Phase::ALL),
-                    layout::EnumKind::Command => names(Command::ALL),
-                    layout::EnumKind::ActivationKind => names(ActivationKind::ALL),
+                    layout::EnumKind::Node => indexed(Node::ALL),
+                    layout::EnumKind::FaultReason => indexed(FaultReason::ALL),
+                    layout::EnumKind::AgentState => indexed(AgentState::ALL),
+                    layout::EnumKind::Phase => indexed(Phase::ALL),
+                    layout::EnumKind::Command => Command::ALL
+                        .iter()
+                        .map(|c| (i64::from(common::command_code(*c)), format!("{c:?}")))
+                        .collect(),
+                    layout::EnumKind::ActivationKind => indexed(ActivationKind::ALL),
                 }),
-                layout::SignalKind::Bool => Some(vec!["false".into(), "true".into()]),
+                layout::SignalKind::Bool => Some(vec![(0, "false".into()), (1, "true".into())]),
                 _ => None,
             };
             let got = vals.map(|v| {
-                assert!(v.iter().enumerate().all(|(i, d)| d.id == i as i64));
-                v.iter().map(|d| d.description.clone()).collect::<Vec<_>>()
+                v.iter()
+                    .map(|d| (d.id, d.description.clone()))
+                    .collect::<Vec<_>>()
             });
             assert_eq!(got, want, "{id:?} {}", s.name);
         }
@@ -221,6 +251,9 @@ fn value_tables_complete() {
     );
 }
 
-fn names<T: core::fmt::Debug>(all: &[T]) -> Vec<String> {
-    all.iter().map(|v| format!("{v:?}")).collect()
+fn indexed<T: core::fmt::Debug>(all: &[T]) -> Vec<(i64, String)> {
+    all.iter()
+        .enumerate()
+        .map(|(i, v)| (i as i64, format!("{v:?}")))
+        .collect()
 }

@@ -9,7 +9,7 @@
 
 mod common;
 
-use common::{expected_bytes, fd_len, samples};
+use common::{expected_frame, reference_seal, samples};
 use protocol::*;
 use std::fmt::Write;
 
@@ -66,7 +66,8 @@ fn golden_file_current() {
 }
 
 /// The golden bytes are the documented layout (assembled field by field from `to_le_bytes`,
-/// independently of postcard), and decode back to the sample.
+/// independently of postcard, with the CRC from the tests' own CRC), and decode back to the
+/// sample.
 #[test]
 fn golden_bytes_are_the_documented_layout() {
     let file = golden_text();
@@ -79,9 +80,7 @@ fn golden_bytes_are_the_documented_layout() {
         let (id, data) = frame.split_once("##0").unwrap();
         let id = u16::from_str_radix(id, 16).unwrap();
         let data = unhex(data);
-        let mut want = expected_bytes(&m);
-        want.resize(fd_len(want.len()), 0);
-        assert_eq!(data, want, "{name}");
+        assert_eq!(data, expected_frame(&m), "{name}");
         assert_eq!(id, m.id().unwrap().raw(), "{name}");
         let f = Frame::new(id, &data).unwrap();
         assert_eq!(Message::decode(&f).unwrap(), m, "{name}");
@@ -91,42 +90,54 @@ fn golden_bytes_are_the_documented_layout() {
 /// A few frames spelled out byte by byte, as a reader of the DBC would write them.
 #[test]
 fn hand_written_frames() {
-    // Heartbeat from the plant: tick 0x12345678, alive 7, state Ready (1).
-    let f = Frame::new(0x400, &[0x78, 0x56, 0x34, 0x12, 0x07, 0x01]).unwrap();
-    assert_eq!(
-        Message::decode(&f).unwrap(),
-        Message::Heartbeat(
-            Node::Plant,
-            Heartbeat {
-                header: Header {
-                    tick: 0x1234_5678,
-                    alive: 7
-                },
-                state: AgentState::Ready
-            }
-        )
+    // Heartbeat from the plant: CRC, alive 7, tick 0x12345678, state Ready (1); 8 bytes.
+    let mut raw = [0, 0, 0x07, 0x78, 0x56, 0x34, 0x12, 0x01];
+    reference_seal(0x400, &mut raw);
+    let f = Frame::new(0x400, &raw).unwrap();
+    let hb = Message::Heartbeat(
+        Node::Plant,
+        Heartbeat {
+            header: Header {
+                alive: 7,
+                tick: 0x1234_5678,
+            },
+            state: AgentState::Ready,
+        },
     );
-    // Actuator command of the 3-RCC: tick 1, alive 2, duty (1.0, -0.5, 0.0), enabled, 3 frames
-    // before it in its tick; 19 bytes → 20.
-    let mut raw = vec![1, 0, 0, 0, 2];
+    assert_eq!(Message::decode(&f).unwrap(), hb);
+    assert_eq!(hb.encode().unwrap(), f);
+    // Actuator command of the 3-RCC: alive 2, tick 1, duty (1.0, -0.5, 0.0), enabled, 3 frames
+    // before it in its tick (enable bit 0, frames bits 1..8: 0b0000_0111); 20 bytes.
+    let mut raw = vec![0, 0, 2, 1, 0, 0, 0];
     raw.extend_from_slice(&[0x00, 0x00, 0x80, 0x3F]); // 1.0f32
     raw.extend_from_slice(&[0x00, 0x00, 0x00, 0xBF]); // -0.5f32
     raw.extend_from_slice(&[0x00, 0x00, 0x00, 0x00]); // 0.0f32
-    raw.extend_from_slice(&[0x01, 0x03, 0x00]); // enable, frames, padding
+    raw.push(0x07);
+    reference_seal(0x110, &mut raw);
     let f = Frame::new(0x110, &raw).unwrap();
     assert_eq!(
         Message::decode(&f).unwrap(),
         Message::Actuator(
             Node::Rcc,
             ActuatorCommand {
-                header: Header { tick: 1, alive: 2 },
+                header: Header { alive: 2, tick: 1 },
                 duty: [1.0, -0.5, 0.0],
                 enable: true,
                 frames: 3
             }
         )
     );
-    // Telemetry activation 0.5 → count round(32767.5) = 32768 = 0x8000.
+    // Supervisor command Start: code 0x56 in byte 7.
+    let mut raw = [0, 0, 0, 0, 0, 0, 0, 0x56];
+    reference_seal(0x010, &mut raw);
+    assert_eq!(
+        Message::decode(&Frame::new(0x010, &raw).unwrap()).unwrap(),
+        Message::SupervisorCommand(SupervisorCommand {
+            header: Header::default(),
+            command: Command::Start
+        })
+    );
+    // Telemetry activation 0.5 → count round(127.5) = 128 = 0x80, the last byte.
     let m = Message::Telemetry(
         Node::Rcc,
         Telemetry {
@@ -137,5 +148,6 @@ fn hand_written_frames() {
         },
     );
     let f = m.encode().unwrap();
-    assert_eq!(&f.data()[29..32], &[0x00, 0x80, 0x00]);
+    assert_eq!(f.data().len(), 32);
+    assert_eq!(f.data()[31], 0x80);
 }

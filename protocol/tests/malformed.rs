@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::samples;
+use common::{reference_seal, samples};
 use protocol::frame::FrameError;
 use protocol::*;
 
@@ -15,8 +15,19 @@ fn valid(id: MessageId) -> Frame {
     m.encode().unwrap()
 }
 
-/// A valid frame of `id` with `f` applied to its payload (which may change its length).
+/// A valid frame of `id` with `f` applied to its payload (which may change its length), and the
+/// E2E CRC rewritten to match: what a sender with a bug would send.
 fn forged(id: MessageId, f: impl FnOnce(&mut Vec<u8>)) -> Vec<u8> {
+    let mut raw = corrupted(id, f);
+    if raw.len() >= 2 {
+        reference_seal(id.raw(), &mut raw);
+    }
+    raw
+}
+
+/// A valid frame of `id` with `f` applied to its payload, the CRC left as sent: what a
+/// corrupting bus, buffer or gateway would deliver.
+fn corrupted(id: MessageId, f: impl FnOnce(&mut Vec<u8>)) -> Vec<u8> {
     let mut raw = valid(id).data().to_vec();
     f(&mut raw);
     raw
@@ -36,7 +47,62 @@ fn malformed_table() {
         ("unknown id 0x001", 0x001, vec![0; 8], E::UnknownId(0x001)),
         ("unknown id 0x102", 0x102, vec![0; 20], E::UnknownId(0x102)),
         ("unknown id 0x7FF", 0x7FF, vec![], E::UnknownId(0x7FF)),
-        // short
+        // the end-to-end check (CRC as sent, bytes or identifier changed on the way)
+        (
+            "tick bit flipped",
+            e(I::SensorRcc),
+            corrupted(I::SensorRcc, |r| r[3] ^= 0x01),
+            E::E2e { id: 0x100 },
+        ),
+        (
+            "alive counter bit flipped",
+            e(I::ActuatorCpu),
+            corrupted(I::ActuatorCpu, |r| r[2] ^= 0x80),
+            E::E2e { id: 0x111 },
+        ),
+        (
+            "CRC bit flipped",
+            e(I::HolePose),
+            corrupted(I::HolePose, |r| r[1] ^= 0x10),
+            E::E2e { id: 0x200 },
+        ),
+        (
+            "command code bit flipped",
+            e(I::SupervisorCommand),
+            corrupted(I::SupervisorCommand, |r| r[7] ^= 0x04),
+            E::E2e { id: 0x010 },
+        ),
+        (
+            "padding bit flipped",
+            e(I::EmergencyStop),
+            corrupted(I::EmergencyStop, |r| r[11] ^= 0x01),
+            E::E2e { id: 0 },
+        ),
+        (
+            "SensorRcc bytes under SensorCpu's identifier",
+            e(I::SensorCpu),
+            valid(I::SensorRcc).data().to_vec(),
+            E::E2e { id: 0x101 },
+        ),
+        (
+            "StatusRcc bytes under HeartbeatRcc's identifier (other length)",
+            e(I::HeartbeatRcc),
+            valid(I::StatusRcc).data().to_vec(),
+            E::E2e { id: 0x401 },
+        ),
+        (
+            "all zero",
+            e(I::ActuatorRcc),
+            vec![0; 20],
+            E::E2e { id: 0x110 },
+        ),
+        (
+            "truncated on the way",
+            e(I::PegState),
+            corrupted(I::PegState, |r| r.truncate(20)),
+            E::E2e { id: 0x210 },
+        ),
+        // too short to hold the CRC
         (
             "empty e-stop",
             e(I::EmergencyStop),
@@ -44,15 +110,22 @@ fn malformed_table() {
             E::Truncated { id: 0 },
         ),
         (
-            "e-stop 6 of 7 bytes",
+            "heartbeat of 1 byte",
+            e(I::HeartbeatCpu),
+            vec![0x5A],
+            E::Truncated { id: 0x402 },
+        ),
+        // short (sealed: the sender sent it so)
+        (
+            "e-stop 8 of 12 bytes",
             e(I::EmergencyStop),
-            forged(I::EmergencyStop, |r| r.truncate(6)),
+            forged(I::EmergencyStop, |r| r.truncate(8)),
             E::Truncated { id: 0 },
         ),
         (
-            "heartbeat 5 of 6",
+            "heartbeat 7 of 8",
             e(I::HeartbeatRcc),
-            forged(I::HeartbeatRcc, |r| r.truncate(5)),
+            forged(I::HeartbeatRcc, |r| r.truncate(7)),
             E::Truncated { id: 0x401 },
         ),
         (
@@ -67,11 +140,17 @@ fn malformed_table() {
             forged(I::ActuatorRcc, |r| r.truncate(16)),
             E::Truncated { id: 0x110 },
         ),
+        (
+            "just the CRC",
+            e(I::SupervisorCommand),
+            forged(I::SupervisorCommand, |r| r.truncate(2)),
+            E::Truncated { id: 0x010 },
+        ),
         // long (zero-padded, but longer than the message's frame length)
         (
-            "heartbeat in 8 bytes",
+            "heartbeat in 12 bytes",
             e(I::HeartbeatCpu),
-            forged(I::HeartbeatCpu, |r| r.resize(8, 0)),
+            forged(I::HeartbeatCpu, |r| r.resize(12, 0)),
             E::TooLong { id: 0x402 },
         ),
         (
@@ -86,92 +165,93 @@ fn malformed_table() {
             forged(I::StatusRcc, |r| r.resize(64, 0)),
             E::TooLong { id: 0x300 },
         ),
-        // non-zero padding
+        // non-zero padding (only these two messages are shorter than their FD length)
         (
-            "status padding byte",
-            e(I::StatusRcc),
-            forged(I::StatusRcc, |r| r[14] = 1),
-            E::TrailingBytes { id: 0x300 },
+            "e-stop padding byte",
+            e(I::EmergencyStop),
+            forged(I::EmergencyStop, |r| r[9] = 1),
+            E::TrailingBytes { id: 0 },
         ),
         (
-            "sensor padding byte",
-            e(I::SensorRcc),
-            forged(I::SensorRcc, |r| r[19] = 0x80),
-            E::TrailingBytes { id: 0x100 },
-        ),
-        (
-            "telemetry padding byte",
-            e(I::TelemetryCpu),
-            forged(I::TelemetryCpu, |r| r[31] = 0xFF),
-            E::TrailingBytes { id: 0x501 },
+            "params last padding byte",
+            e(I::ScenarioParams),
+            forged(I::ScenarioParams, |r| r[31] = 0x80),
+            E::TrailingBytes { id: 0x020 },
         ),
         // bool bytes other than 0/1
         (
             "drive_fault = 2",
             e(I::SensorCpu),
-            forged(I::SensorCpu, |r| r[17] = 2),
+            forged(I::SensorCpu, |r| r[19] = 2),
             E::Malformed { id: 0x101 },
         ),
-        (
-            "enable = 0xFF",
-            e(I::ActuatorRcc),
-            forged(I::ActuatorRcc, |r| r[17] = 0xFF),
-            E::Malformed { id: 0x110 },
-        ),
-        (
-            "aligned = 0x10",
-            e(I::HolePose),
-            forged(I::HolePose, |r| r[30] = 0x10),
-            E::Malformed { id: 0x200 },
-        ),
-        // enum discriminants out of range
+        // enum values out of range, also in a packed byte
         (
             "state = 6",
             e(I::HeartbeatPlant),
-            forged(I::HeartbeatPlant, |r| r[5] = 6),
+            forged(I::HeartbeatPlant, |r| r[7] = 6),
             E::Malformed { id: 0x400 },
         ),
         (
             "state = 0x7F",
             e(I::HeartbeatPlant),
-            forged(I::HeartbeatPlant, |r| r[5] = 0x7F),
+            forged(I::HeartbeatPlant, |r| r[7] = 0x7F),
             E::Malformed { id: 0x400 },
         ),
         (
-            "command = 4",
-            e(I::SupervisorCommand),
-            forged(I::SupervisorCommand, |r| r[5] = 4),
-            E::Malformed { id: 0x010 },
+            "hole pose state bits = 0x7F, aligned",
+            e(I::HolePose),
+            forged(I::HolePose, |r| r[31] = 0xFF),
+            E::Malformed { id: 0x200 },
+        ),
+        (
+            "peg state bits = 6",
+            e(I::PegState),
+            forged(I::PegState, |r| r[23] = (r[23] & 0xF0) | 6),
+            E::Malformed { id: 0x210 },
+        ),
+        (
+            "peg phase bits = 0xF",
+            e(I::PegState),
+            forged(I::PegState, |r| r[23] |= 0xF0),
+            E::Malformed { id: 0x210 },
         ),
         (
             "fault reason = 16",
             e(I::StatusCpu),
-            forged(I::StatusCpu, |r| r[7] = 16),
+            forged(I::StatusCpu, |r| r[9] = 16),
             E::Malformed { id: 0x301 },
-        ),
-        (
-            "phase = 0xFF",
-            e(I::PegState),
-            forged(I::PegState, |r| r[22] = 0xFF),
-            E::Malformed { id: 0x210 },
         ),
         (
             "source node = 3",
             e(I::EmergencyStop),
-            forged(I::EmergencyStop, |r| r[5] = 3),
+            forged(I::EmergencyStop, |r| r[7] = 3),
             E::Malformed { id: 0 },
         ),
         (
             "activation kind = 3",
             e(I::ScenarioParams),
-            forged(I::ScenarioParams, |r| r[21] = 3),
+            forged(I::ScenarioParams, |r| r[23] = 3),
             E::Malformed { id: 0x020 },
+        ),
+        // command bytes that are no command code
+        (
+            "command = 1 (an index, not a code)",
+            e(I::SupervisorCommand),
+            forged(I::SupervisorCommand, |r| r[7] = 1),
+            E::Malformed { id: 0x010 },
+        ),
+        (
+            "command = Arm with one bit flipped",
+            e(I::SupervisorCommand),
+            forged(I::SupervisorCommand, |r| r[7] = 0x31 ^ 0x01),
+            E::Malformed { id: 0x010 },
         ),
         // a varint continuation byte running off the end of the payload
         (
             "state = 0x80 at the end",
             e(I::HeartbeatRcc),
-            forged(I::HeartbeatRcc, |r| r[5] = 0x80),
+            forged(I::HeartbeatRcc, |r| r[7] = 0x80),
             E::Malformed { id: 0x401 },
         ),
         // non-canonical varint: 0x80 0x00 also means 0 but shifts every later field by one byte
@@ -179,8 +259,8 @@ fn malformed_table() {
             "non-canonical enum varint",
             e(I::StatusRcc),
             forged(I::StatusRcc, |r| {
-                r[5] = 0x80;
-                r[6] = 0x00;
+                r[7] = 0x80;
+                r[8] = 0x00;
             }),
             E::Malformed { id: 0x300 },
         ),
@@ -188,86 +268,86 @@ fn malformed_table() {
         (
             "duty NaN",
             e(I::ActuatorRcc),
-            forged(I::ActuatorRcc, set_f32(5, f32::NAN)),
+            forged(I::ActuatorRcc, set_f32(7, f32::NAN)),
             E::NonFinite { id: 0x110 },
         ),
         (
             "duty +inf",
             e(I::ActuatorCpu),
-            forged(I::ActuatorCpu, set_f32(9, f32::INFINITY)),
+            forged(I::ActuatorCpu, set_f32(11, f32::INFINITY)),
             E::NonFinite { id: 0x111 },
         ),
         (
             "duty -inf",
             e(I::ActuatorCpu),
-            forged(I::ActuatorCpu, set_f32(13, f32::NEG_INFINITY)),
+            forged(I::ActuatorCpu, set_f32(15, f32::NEG_INFINITY)),
             E::NonFinite { id: 0x111 },
         ),
         (
             "mouth NaN",
             e(I::HolePose),
-            forged(I::HolePose, set_f32(13, f32::NAN)),
+            forged(I::HolePose, set_f32(15, f32::NAN)),
             E::NonFinite { id: 0x200 },
         ),
         (
             "axis +inf",
             e(I::HolePose),
-            forged(I::HolePose, set_f32(25, f32::INFINITY)),
+            forged(I::HolePose, set_f32(27, f32::INFINITY)),
             E::NonFinite { id: 0x200 },
         ),
         (
             "tip NaN",
             e(I::PegState),
-            forged(I::PegState, set_f32(5, f32::NAN)),
+            forged(I::PegState, set_f32(7, f32::NAN)),
             E::NonFinite { id: 0x210 },
         ),
         (
             "distance_z -inf",
             e(I::PegState),
-            forged(I::PegState, set_f32(17, f32::NEG_INFINITY)),
+            forged(I::PegState, set_f32(19, f32::NEG_INFINITY)),
             E::NonFinite { id: 0x210 },
         ),
         (
             "switch distance NaN",
             e(I::ScenarioParams),
-            forged(I::ScenarioParams, set_f32(5, f32::NAN)),
+            forged(I::ScenarioParams, set_f32(7, f32::NAN)),
             E::NonFinite { id: 0x020 },
         ),
         (
             "insertion depth inf",
             e(I::ScenarioParams),
-            forged(I::ScenarioParams, set_f32(17, f32::INFINITY)),
+            forged(I::ScenarioParams, set_f32(19, f32::INFINITY)),
             E::NonFinite { id: 0x020 },
         ),
         (
             "error NaN",
             e(I::TelemetryRcc),
-            forged(I::TelemetryRcc, set_f32(5, f32::NAN)),
+            forged(I::TelemetryRcc, set_f32(7, f32::NAN)),
             E::NonFinite { id: 0x500 },
         ),
         (
             "effort inf",
             e(I::TelemetryCpu),
-            forged(I::TelemetryCpu, set_f32(25, f32::INFINITY)),
+            forged(I::TelemetryCpu, set_f32(27, f32::INFINITY)),
             E::NonFinite { id: 0x501 },
         ),
         // out of range
         (
             "duty 1.0000001",
             e(I::ActuatorRcc),
-            forged(I::ActuatorRcc, set_f32(5, 1.000_000_1)),
+            forged(I::ActuatorRcc, set_f32(7, 1.000_000_1)),
             E::OutOfRange { id: 0x110 },
         ),
         (
             "duty -2",
             e(I::ActuatorCpu),
-            forged(I::ActuatorCpu, set_f32(13, -2.0)),
+            forged(I::ActuatorCpu, set_f32(15, -2.0)),
             E::OutOfRange { id: 0x111 },
         ),
         (
             "duty f32::MAX",
             e(I::ActuatorCpu),
-            forged(I::ActuatorCpu, set_f32(9, f32::MAX)),
+            forged(I::ActuatorCpu, set_f32(11, f32::MAX)),
             E::OutOfRange { id: 0x111 },
         ),
     ];
@@ -321,6 +401,21 @@ fn encode_rejects_bad_messages() {
     );
     assert_eq!(act([0.0, 0.0, 1.5]).encode(), Err(EncodeError::OutOfRange));
     assert_eq!(act([-1.0, 0.0, 1.0]).encode().map(|_| ()), Ok(()));
+    let frames = |frames| {
+        Message::Actuator(
+            Node::Cpu,
+            ActuatorCommand {
+                header: h,
+                duty: [0.0; 3],
+                enable: false,
+                frames,
+            },
+        )
+        .encode()
+        .map(|_| ())
+    };
+    assert_eq!(frames(127), Ok(()));
+    assert_eq!(frames(128), Err(EncodeError::OutOfRange));
     let tel = |activation| {
         Message::Telemetry(
             Node::Cpu,
@@ -368,6 +463,7 @@ fn encode_rejects_bad_messages() {
 fn errors_display() {
     let decode = [
         (DecodeError::UnknownId(0x123), "0x123"),
+        (DecodeError::E2e { id: 0x111 }, "0x111"),
         (DecodeError::Truncated { id: 0x100 }, "0x100"),
         (DecodeError::TrailingBytes { id: 0x101 }, "0x101"),
         (DecodeError::Malformed { id: 0x200 }, "0x200"),

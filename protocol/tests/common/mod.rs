@@ -33,7 +33,7 @@ pub fn f32x3() -> impl Strategy<Value = [f32; 3]> {
 }
 
 pub fn header() -> impl Strategy<Value = Header> {
-    (any::<u32>(), any::<u8>()).prop_map(|(tick, alive)| Header { tick, alive })
+    (any::<u32>(), any::<u8>()).prop_map(|(tick, alive)| Header { alive, tick })
 }
 
 pub fn state() -> impl Strategy<Value = AgentState> {
@@ -105,7 +105,7 @@ pub fn message() -> BoxedStrategy<Message> {
         header(),
         [duty(), duty(), duty()],
         any::<bool>(),
-        any::<u8>(),
+        0u8..=127,
     )
         .prop_map(|(n, header, duty, enable, frames)| {
             Message::Actuator(
@@ -409,9 +409,12 @@ fn xyz(out: &mut Vec<(String, Value)>, prefix: &str, suffix: [&str; 3], v: [f32;
 /// struct definitions, not from the crate's layout table.
 pub fn signal_values(m: &Message) -> Vec<(String, Value)> {
     let hd = m.header();
+    let frame = expected_frame(m);
+    let crc = u16::from_le_bytes([frame[0], frame[1]]);
     let mut out = vec![
-        ("tick".to_string(), num(hd.tick)),
+        ("crc".to_string(), num(crc)),
         ("alive".to_string(), num(hd.alive)),
+        ("tick".to_string(), num(hd.tick)),
     ];
     let o = &mut out;
     let n = ["0", "1", "2"];
@@ -421,7 +424,7 @@ pub fn signal_values(m: &Message) -> Vec<(String, Value)> {
             o.push(("reason".into(), named(e.reason as u8, e.reason)));
         }
         Message::SupervisorCommand(c) => {
-            o.push(("command".into(), named(c.command as u8, c.command)))
+            o.push(("command".into(), named(command_code(c.command), c.command)))
         }
         Message::ScenarioParams(p) => {
             o.push(("switch_distance".into(), num(p.switch_distance_m)));
@@ -478,7 +481,7 @@ pub struct Bytes(pub Vec<u8>);
 
 impl Bytes {
     pub fn header(self, h: Header) -> Self {
-        self.u32(h.tick).u8(h.alive)
+        self.u8(h.alive).u32(h.tick)
     }
     pub fn u8(mut self, v: u8) -> Self {
         self.0.push(v);
@@ -511,13 +514,28 @@ impl Bytes {
     }
 }
 
-/// The expected wire bytes of a message, assembled field by field from the documented layout
-/// (unpadded). Activation: u16 count = round(f · 65535).
-pub fn expected_bytes(m: &Message) -> Vec<u8> {
+/// The supervisor commands' byte codes, as the protocol documents them.
+pub fn command_code(c: Command) -> u8 {
+    match c {
+        Command::Arm => 0x31,
+        Command::Start => 0x56,
+        Command::Stop => 0xAA,
+        Command::Reset => 0xCD,
+    }
+}
+
+/// The activation's byte: round(f · 255).
+pub fn activation_count(a: f32) -> u8 {
+    (f64::from(a) * 255.0).round() as u8
+}
+
+/// The expected bytes of a message after its E2E CRC (counter, tick, fields; unpadded),
+/// assembled field by field from the documented layout.
+pub fn expected_body(m: &Message) -> Vec<u8> {
     let b = Bytes::default().header(m.header());
     match *m {
         Message::EmergencyStop(e) => b.u8(e.source as u8).u8(e.reason as u8),
-        Message::SupervisorCommand(c) => b.u8(c.command as u8),
+        Message::SupervisorCommand(c) => b.u8(command_code(c.command)),
         Message::ScenarioParams(p) => b
             .f32(p.switch_distance_m)
             .f32(p.blend_width_m)
@@ -530,17 +548,18 @@ pub fn expected_bytes(m: &Message) -> Vec<u8> {
             .i32(s.counts[1])
             .i32(s.counts[2])
             .u8(s.drive_fault as u8),
-        Message::Actuator(_, a) => b.f32s(a.duty).u8(a.enable as u8).u8(a.frames),
+        // enable in bit 0, frames in bits 1..8
+        Message::Actuator(_, a) => b.f32s(a.duty).u8(a.enable as u8 | (a.frames << 1)),
+        // state in bits 0..7, aligned in bit 7
         Message::HolePose(p) => b
             .f32s(p.mouth)
             .f32s(p.axis)
-            .u8(p.state as u8)
-            .u8(p.aligned as u8),
+            .u8(p.state as u8 | ((p.aligned as u8) << 7)),
+        // state in bits 0..4, phase in bits 4..8
         Message::PegState(p) => b
             .f32s(p.tip)
             .f32(p.distance_z)
-            .u8(p.state as u8)
-            .u8(p.phase as u8),
+            .u8(p.state as u8 | ((p.phase as u8) << 4)),
         Message::Status(_, s) => b
             .u8(s.state as u8)
             .u8(s.phase as u8)
@@ -552,9 +571,24 @@ pub fn expected_bytes(m: &Message) -> Vec<u8> {
         Message::Telemetry(_, t) => b
             .f32s(t.error)
             .f32s(t.effort)
-            .u16((f64::from(t.activation) * 65535.0).round() as u16),
+            .u8(activation_count(t.activation)),
     }
     .0
+}
+
+/// The message's exact size: the two CRC bytes and the body.
+pub fn expected_size(m: &Message) -> usize {
+    2 + expected_body(m).len()
+}
+
+/// The expected frame payload: CRC, body, zero padding to the FD length, with the CRC from the
+/// tests' own CRC over the documented bytes and data ID.
+pub fn expected_frame(m: &Message) -> Vec<u8> {
+    let mut f = vec![0, 0];
+    f.extend(expected_body(m));
+    f.resize(fd_len(f.len()), 0);
+    reference_seal(m.id().unwrap().raw(), &mut f);
+    f
 }
 
 /// Smallest valid CAN FD length ≥ n (written out independently of the crate).
