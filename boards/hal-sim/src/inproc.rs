@@ -7,8 +7,9 @@
 //! - FD length rules: [`Frame`] only holds 11-bit IDs and valid FD lengths, so nothing else can be
 //!   queued.
 //! - Optional fault injection, deterministic from a seed: latency in delivery rounds, loss and
-//!   single-bit corruption per receiver, and silencing a node. There is no wall clock: the runner
-//!   calls [`InProcessBus::deliver`] at the points of its tick where frames cross the bus.
+//!   bit-flip corruption (payload and identifier) per receiver, and silencing a node. There is no
+//!   wall clock: the runner calls [`InProcessBus::deliver`] at the points of its tick where frames
+//!   cross the bus.
 
 use crate::error::TransportError;
 use crate::port::BusPort;
@@ -27,19 +28,28 @@ pub struct FaultInjection {
     pub seed: u64,
     /// Probability that a receiver misses a frame.
     pub loss: f64,
-    /// Probability that a receiver gets the frame with one payload bit flipped (a CRC escape or a
-    /// faulty node: the receivers' decoders must reject or tolerate it).
+    /// Probability that a receiver gets the frame corrupted: 1 to `corrupt_max_bits` bits flipped
+    /// (how many uniformly, at distinct positions drawn uniformly over the payload bits and, with
+    /// `corrupt_id`, the 11 identifier bits). What a faulty controller, buffer or gateway does
+    /// past the bus's own CRC: the receivers' E2E check must reject it.
     pub corruption: f64,
+    /// Most bits one corruption flips (0 counts as 1). Up to 3, the E2E CRC detects every one.
+    pub corrupt_max_bits: u8,
+    /// Whether corruption may hit the identifier (the frame then arrives under another one).
+    pub corrupt_id: bool,
     /// Extra delivery rounds a frame may wait, drawn uniformly from `0..=max_latency_rounds`.
     pub max_latency_rounds: u32,
 }
 
 impl FaultInjection {
-    /// No faults.
+    /// No faults (a corruption probability set on top of it flips 1–3 bits of identifier and
+    /// payload).
     pub const NONE: FaultInjection = FaultInjection {
         seed: 0,
         loss: 0.0,
         corruption: 0.0,
+        corrupt_max_bits: 3,
+        corrupt_id: true,
         max_latency_rounds: 0,
     };
 
@@ -54,7 +64,10 @@ pub struct BusCounters {
     pub transmitted: u64,
     pub delivered: u64,
     pub lost: u64,
+    /// Deliveries with flipped bits (counted in `delivered` too).
     pub corrupted: u64,
+    /// Of those, the ones whose identifier was hit.
+    pub corrupted_id: u64,
     pub dropped_silenced: u64,
 }
 
@@ -178,16 +191,14 @@ impl InProcessBus {
                     continue;
                 }
                 let mut f = p.frame;
-                if c.rng.random_bool(c.faults.corruption.clamp(0.0, 1.0)) && !f.data().is_empty() {
-                    let mut bytes = [0u8; protocol::MAX_FD_PAYLOAD];
-                    let n = f.data().len();
-                    bytes[..n].copy_from_slice(f.data());
-                    let bit = c.rng.random_range(0..n * 8);
-                    bytes[bit / 8] ^= 1 << (bit % 8);
-                    if let Ok(g) = Frame::new(f.id(), &bytes[..n]) {
-                        f = g;
-                        c.counters.corrupted += 1;
-                    }
+                // Drawn for every delivery, so a run's random stream does not depend on whether
+                // corruption is on.
+                if c.rng.random_bool(c.faults.corruption.clamp(0.0, 1.0))
+                    && let Some(g) = corrupt(&mut c.rng, &c.faults, &f)
+                {
+                    c.counters.corrupted += 1;
+                    c.counters.corrupted_id += u64::from(g.id() != f.id());
+                    f = g;
                 }
                 node.rx.push_back(f);
                 c.counters.delivered += 1;
@@ -225,6 +236,41 @@ impl InProcessBus {
             .get_mut(node)
             .and_then(|n| n.rx.pop_front())
     }
+}
+
+/// Bits of the identifier that corruption may hit.
+const ID_BITS: usize = 11;
+
+/// `frame` with 1..=`corrupt_max_bits` distinct bits flipped: positions `0..11` are the
+/// identifier's (when `corrupt_id`), the rest the payload's. `None` when there is no bit to flip.
+fn corrupt(rng: &mut ChaCha8Rng, faults: &FaultInjection, frame: &Frame) -> Option<Frame> {
+    let id_bits = if faults.corrupt_id { ID_BITS } else { 0 };
+    let len = frame.data().len();
+    let total = id_bits + 8 * len;
+    if total == 0 {
+        return None;
+    }
+    let max = usize::from(faults.corrupt_max_bits.max(1)).min(total);
+    let k = rng.random_range(1..=max);
+    let mut picked: Vec<usize> = Vec::with_capacity(k);
+    while picked.len() < k {
+        let b = rng.random_range(0..total);
+        if !picked.contains(&b) {
+            picked.push(b);
+        }
+    }
+    let mut id = frame.id();
+    let mut bytes = [0u8; protocol::MAX_FD_PAYLOAD];
+    bytes[..len].copy_from_slice(frame.data());
+    for b in picked {
+        if b < id_bits {
+            id ^= 1 << b;
+        } else {
+            let b = b - id_bits;
+            bytes[b / 8] ^= 1 << (b % 8);
+        }
+    }
+    Frame::new(id, &bytes[..len]).ok()
 }
 
 /// One node's port on an [`InProcessBus`].
@@ -345,11 +391,24 @@ mod tests {
         assert_eq!(c1.lost + c1.delivered, 20_000);
     }
 
+    /// Bits that differ between two frames (identifier and payload).
+    fn flipped_bits(a: &Frame, b: &Frame) -> (u32, u32) {
+        let payload = a
+            .data()
+            .iter()
+            .zip(b.data())
+            .map(|(x, y)| (x ^ y).count_ones())
+            .sum();
+        ((a.id() ^ b.id()).count_ones(), payload)
+    }
+
     #[test]
     fn corruption_flips_exactly_one_payload_bit() {
         let bus = InProcessBus::new(FaultInjection {
             seed: 3,
             corruption: 1.0,
+            corrupt_max_bits: 1,
+            corrupt_id: false,
             ..FaultInjection::NONE
         });
         let (mut a, mut b) = (bus.attach("a"), bus.attach("b"));
@@ -359,16 +418,128 @@ mod tests {
             bus.deliver();
             let got = drain(&mut b);
             assert_eq!(got.len(), 1);
-            assert_eq!(got[0].id(), sent.id());
             assert_eq!(got[0].data().len(), 32, "FD length preserved");
-            let flipped: u32 = got[0]
-                .data()
-                .iter()
-                .zip(sent.data())
-                .map(|(x, y)| (x ^ y).count_ones())
-                .sum();
-            assert_eq!(flipped, 1);
+            assert_eq!(flipped_bits(&got[0], &sent), (0, 1));
         }
+    }
+
+    /// 1 to 3 distinct bits over identifier and payload, every count and both places hit, the
+    /// rate as configured, the same for the same seed.
+    #[test]
+    fn corruption_flips_one_to_three_bits_of_identifier_and_payload() {
+        let run = || {
+            let bus = InProcessBus::new(FaultInjection {
+                seed: 5,
+                corruption: 0.3,
+                ..FaultInjection::NONE
+            });
+            let (mut a, mut b) = (bus.attach("a"), bus.attach("b"));
+            let sent = Frame::new(0x101, &[0xA5; 8]).unwrap();
+            let mut by_count = [0u32; 4];
+            let (mut id_hit, mut payload_hit) = (0, 0);
+            for _ in 0..10_000 {
+                a.transmit(&sent).unwrap();
+                bus.deliver();
+                let got = drain(&mut b);
+                assert_eq!(got.len(), 1, "corruption never loses a frame");
+                let (i, p) = flipped_bits(&got[0], &sent);
+                assert!(i + p <= 3);
+                by_count[(i + p) as usize] += 1;
+                id_hit += u32::from(i > 0);
+                payload_hit += u32::from(p > 0);
+                assert_eq!(got[0].data().len(), 8);
+            }
+            (bus.counters(), by_count, id_hit, payload_hit)
+        };
+        let (c, by_count, id_hit, payload_hit) = run();
+        assert_eq!(
+            (c, by_count, id_hit, payload_hit),
+            run(),
+            "same seed, same faults"
+        );
+        assert_eq!(u64::from(10_000 - by_count[0]), c.corrupted);
+        assert_eq!(u64::from(id_hit), c.corrupted_id);
+        // Binomial σ = sqrt(0.3·0.7/10000) ≈ 0.0046: ±5σ.
+        let rate = c.corrupted as f64 / 10_000.0;
+        assert!((rate - 0.3).abs() < 0.023, "corruption rate {rate}");
+        // Each of 1, 2, 3 flips about a third of the time.
+        for (k, n) in by_count.iter().enumerate().skip(1) {
+            let share = f64::from(*n) / c.corrupted as f64;
+            assert!((share - 1.0 / 3.0).abs() < 0.06, "{k} flips: {share}");
+        }
+        // 11 of the 75 positions are the identifier's.
+        assert!(id_hit > 0 && payload_hit > id_hit);
+    }
+
+    /// The corruption draw is made for every delivery, whether corruption is on or not, and only
+    /// an actual corruption draws more: a corruption rate too small to strike loses the same
+    /// frames as none.
+    #[test]
+    fn corruption_leaves_the_loss_pattern_alone() {
+        let lost = |corruption| {
+            let bus = InProcessBus::new(FaultInjection {
+                seed: 9,
+                loss: 0.1,
+                corruption,
+                ..FaultInjection::NONE
+            });
+            let (mut a, mut b) = (bus.attach("a"), bus.attach("b"));
+            (0..2_000u32)
+                .map(|i| {
+                    a.transmit(&f(0x100, i as u8)).unwrap();
+                    bus.deliver();
+                    drain(&mut b).is_empty()
+                })
+                .collect::<Vec<bool>>()
+        };
+        let without = lost(0.0);
+        assert!(without.iter().any(|&l| l));
+        assert_eq!(without, lost(1e-9));
+    }
+
+    /// Corrupted protocol frames are rejected by the receiver's decoder, never taken for a
+    /// message, with 1–3 flips anywhere: the E2E check end to end over this bus.
+    #[test]
+    fn corrupted_protocol_frames_are_rejected_by_the_decoder() {
+        use protocol::{DecodeError, Header, Message, Node, SensorReadings};
+        let bus = InProcessBus::new(FaultInjection {
+            seed: 21,
+            corruption: 0.5,
+            ..FaultInjection::NONE
+        });
+        let (mut plant, mut rcc) = (bus.attach("plant"), bus.attach("rcc"));
+        let (mut ok, mut rejected) = (0, 0);
+        for tick in 0..4_000u32 {
+            let m = Message::Sensor(
+                Node::Rcc,
+                SensorReadings {
+                    header: Header {
+                        alive: tick as u8,
+                        tick,
+                    },
+                    counts: [tick as i32, -(tick as i32), 7],
+                    drive_fault: false,
+                },
+            );
+            let sent = m.encode().unwrap();
+            plant.transmit(&sent).unwrap();
+            bus.deliver();
+            for got in drain(&mut rcc) {
+                match Message::decode(&got) {
+                    Ok(d) => {
+                        assert_eq!(got, sent, "only an unchanged frame decodes");
+                        assert_eq!(d, m);
+                        ok += 1;
+                    }
+                    Err(DecodeError::E2e { .. } | DecodeError::UnknownId(_)) => rejected += 1,
+                    Err(e) => panic!("rejected, but not by the E2E check: {e}"),
+                }
+            }
+        }
+        let c = bus.counters();
+        assert_eq!(rejected, c.corrupted);
+        assert_eq!(ok + rejected, 4_000);
+        assert!(c.corrupted > 1_500 && c.corrupted_id > 100, "{c:?}");
     }
 
     #[test]
