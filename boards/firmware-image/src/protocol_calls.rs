@@ -120,6 +120,16 @@ pub fn audit() {
         }
     }
 
+    // The end-to-end check on its own (a gateway or a driver that checks or re-protects frames).
+    let mut raw: [u8; MAX_FD_PAYLOAD] = black_box([0; MAX_FD_PAYLOAD]);
+    if let Some(payload) = raw.get_mut(..len) {
+        black_box(e2e::protect(id, payload));
+        black_box(e2e::check(id, payload));
+        black_box(e2e::crc(id, payload));
+    }
+    black_box(e2e::data_id(black_box(id)));
+    black_box(Command::from_code(black_box(0x56)));
+
     // The ID plan and layout helpers.
     let raw: u16 = black_box(0x200);
     if let Some(mid) = black_box(MessageId::from_raw(raw)) {
