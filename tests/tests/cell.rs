@@ -258,3 +258,26 @@ fn the_bus_log_carries_every_control_frame_of_every_tick() {
         assert_eq!(n as u32, r.ticks_run, "{id:?}");
     }
 }
+
+/// Issue 11: a corrupted frame is dropped by the end-to-end check and counted, never taken and
+/// never faulted on — the reference still inserts with 1e-3 and 1e-2 of its frames corrupted.
+#[test]
+fn corrupted_frames_are_dropped_and_the_reference_still_inserts() {
+    let sc = reference();
+    for corruption in [1.0e-3, 1.0e-2] {
+        let r = run_in_process(
+            &sc,
+            &RunOptions::default(),
+            FaultInjection {
+                seed: sc.run.seed ^ 0xC0,
+                corruption,
+                ..FaultInjection::NONE
+            },
+        );
+        assert_eq!(r.verdict, Verdict::Inserted, "corruption {corruption}");
+        assert!(
+            r.recorder.undecodable > 0,
+            "corruption {corruption} must have hit frames the plant received"
+        );
+    }
+}

@@ -45,6 +45,11 @@ pub struct RunArgs {
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true,
           value_parser = args::closed(0.0, 1.0))]
     pub loss: f64,
+    /// Per-frame corruption on the in-process bus, a probability in [0, 1]: 1–3 bit flips over
+    /// identifier and payload, seeded from the scenario; the end-to-end check drops them.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true,
+          value_parser = args::closed(0.0, 1.0))]
+    pub corrupt: f64,
     /// Print the scenario (the reference one if none given) as TOML and exit: a starting point
     /// for your own.
     #[arg(long)]
@@ -170,6 +175,7 @@ pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
             let faults = FaultInjection {
                 seed: sc.run.seed,
                 loss: a.loss,
+                corruption: a.corrupt,
                 ..FaultInjection::NONE
             };
             inprocess::run(&sc, &opts, faults, &mut on_event)
