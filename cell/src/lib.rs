@@ -15,6 +15,7 @@
 //! - [`agent_trace`]: each agent's inputs and outputs of a run, for the firmware replay on an
 //!   emulated Cortex-M4F.
 //! - [`progress`]: the phase timeline while it runs.
+//! - [`sweep`]: Monte Carlo sweeps of many trials, judged by the plant's truth (`cell sweep`).
 #![forbid(unsafe_code)]
 
 pub mod agent_trace;
@@ -30,6 +31,7 @@ pub mod recorder;
 pub mod scenario;
 pub mod scenario_bridge;
 pub mod supervisor;
+pub mod sweep;
 pub mod timeline;
 pub mod verdict;
 
