@@ -5,6 +5,7 @@ use std::process::ExitCode;
 mod kin;
 mod map;
 mod run;
+mod sweep;
 mod trace;
 
 #[derive(Parser)]
@@ -34,6 +35,8 @@ enum Cmd {
     Agent(run::AgentArgs),
     /// Record each agent's inputs and outputs of an in-process run (the firmware replay's traces).
     Trace(trace::TraceArgs),
+    /// Monte Carlo sweep: many trials drawn from a spec, judged by the plant's truth.
+    Sweep(sweep::SweepArgs),
 }
 
 fn main() -> ExitCode {
@@ -45,5 +48,6 @@ fn main() -> ExitCode {
         Cmd::Plant(a) => run::plant(a),
         Cmd::Agent(a) => run::agent(a),
         Cmd::Trace(a) => trace::run(a),
+        Cmd::Sweep(a) => sweep::run(a),
     }
 }
