@@ -19,6 +19,11 @@ use toml::{Table, Value};
 /// section of the scenario (no scenario key has these names).
 pub const NAMES: [&str; 5] = ["uniform", "log_uniform", "normal", "choice", "planar"];
 
+/// Whether table `t` is a distribution (holds a key of [`NAMES`]) rather than a section.
+pub fn is_distribution(t: &Table) -> bool {
+    t.keys().any(|k| NAMES.contains(&k.as_str()))
+}
+
 /// Redraws allowed for a truncated normal before the trial is an error.
 const MAX_REDRAWS: u32 = 10_000;
 

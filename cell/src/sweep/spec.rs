@@ -31,7 +31,7 @@
 //! distribution and each `[derive]` key with the `[vars]` at their ends, so a bad key or range
 //! fails before any trial runs, named.
 
-use super::dist::{Dist, Factor};
+use super::dist::{Dist, Factor, is_distribution};
 use super::error::SweepError;
 use super::expr::Expr;
 use super::tree;
@@ -392,10 +392,6 @@ fn section_leaves<'t>(
     }
 }
 
-fn is_dist(t: &Table) -> bool {
-    t.keys().any(|k| super::dist::NAMES.contains(&k.as_str()))
-}
-
 fn is_identifier(s: &str) -> bool {
     let mut c = s.chars();
     c.next()
@@ -405,6 +401,13 @@ fn is_identifier(s: &str) -> bool {
 
 /// `[vars]` then `[vary]`.
 fn draws(t: &Table) -> Result<Vec<DrawSpec>, SweepError> {
+    let mut out = vars(t)?;
+    out.extend(varied(t)?);
+    Ok(out)
+}
+
+/// `[vars]`: numbers, by identifier.
+fn vars(t: &Table) -> Result<Vec<DrawSpec>, SweepError> {
     let mut out = Vec::new();
     let vars = match t.get("vars") {
         None => Table::new(),
@@ -420,7 +423,7 @@ fn draws(t: &Table) -> Result<Vec<DrawSpec>, SweepError> {
             ));
         }
         let dist = match v.as_table() {
-            Some(d) if is_dist(d) => Dist::parse(&key, d)?,
+            Some(d) if is_distribution(d) => Dist::parse(&key, d)?,
             _ => {
                 return Err(SweepError::key(
                     key,
@@ -450,11 +453,17 @@ fn draws(t: &Table) -> Result<Vec<DrawSpec>, SweepError> {
             dist,
         });
     }
+    Ok(out)
+}
+
+/// `[vary]`: scenario keys, by dotted path.
+fn varied(t: &Table) -> Result<Vec<DrawSpec>, SweepError> {
+    let mut out = Vec::new();
     let set: Vec<String> = section_leaves(t, "set", &|_| false)?
         .into_iter()
         .map(|l| l.0)
         .collect();
-    for (path, v) in section_leaves(t, "vary", &is_dist)? {
+    for (path, v) in section_leaves(t, "vary", &is_distribution)? {
         let key = format!("vary.{path}");
         let dist = match v.as_table() {
             Some(d) => Dist::parse(&key, d)?,

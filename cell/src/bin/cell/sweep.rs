@@ -10,10 +10,8 @@
 //!
 //! Exit code 0 when the outputs are written (whatever the success rate), 1 on an error.
 
-use super::run::fail;
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
-use pkm_cell::CellError;
 use pkm_cell::sweep::output::{self, SweepMeta};
 use pkm_cell::sweep::run::{self as runner, Done};
 use pkm_cell::sweep::summary::{Z95, wilson};
@@ -72,8 +70,10 @@ pub enum SweepCmd {
     },
 }
 
+/// Reports an error: exit code 1.
 fn failed(e: SweepError) -> ExitCode {
-    fail(CellError::Scenario(e.to_string()))
+    eprintln!("error: {e}");
+    ExitCode::from(1)
 }
 
 pub fn run(a: SweepArgs) -> ExitCode {
@@ -285,9 +285,10 @@ fn report(
         let busy = t.mean_trial.as_secs_f64() * n as f64;
         let _ = writeln!(
             s,
-            "wall time: {:.1} s on {} threads; {:.3} s per trial (mean, one thread); {} ticks simulated, {:.0} ticks/s per thread, {:.0} ticks/s in all",
+            "wall time: {:.1} s on {} thread{}; {:.3} s per trial (mean, one thread); {} ticks simulated, {:.0} ticks/s per thread, {:.0} ticks/s in all",
             t.elapsed.as_secs_f64(),
             t.threads,
+            if t.threads == 1 { "" } else { "s" },
             t.mean_trial.as_secs_f64(),
             t.ticks,
             t.ticks as f64 / busy.max(1e-9),
