@@ -14,6 +14,7 @@ mod kin;
 mod map;
 mod run;
 mod stdio;
+mod sweep;
 mod trace;
 
 use error::CliError;
@@ -48,6 +49,8 @@ enum Cmd {
     /// Record each agent's inputs and outputs of an in-process run (the firmware replay's traces).
     #[command(after_help = run::exit_codes_help())]
     Trace(trace::TraceArgs),
+    /// Monte Carlo sweep: many trials drawn from a spec, judged by the plant's truth.
+    Sweep(sweep::SweepArgs),
 }
 
 fn main() -> ExitCode {
@@ -62,6 +65,7 @@ fn main() -> ExitCode {
         Cmd::Plant(a) => run::plant(a),
         Cmd::Agent(a) => run::agent(a),
         Cmd::Trace(a) => trace::run(a),
+        Cmd::Sweep(a) => Ok(sweep::run(a)),
     };
     result.unwrap_or_else(|e| fail(&e))
 }
