@@ -6,8 +6,8 @@ use crate::lockstep::{self, AgentSide, Event, RunOptions, RunResult};
 use crate::scenario::Scenario;
 use crate::scenario_bridge as bridge;
 use agent_core::io::Agent;
-use firmware_cpu::{CpuAgent, CpuConfig};
-use firmware_rcc::{RccAgent, RccConfig};
+use firmware_cpu::{CpuAgent, CpuAgentConfig};
+use firmware_rcc::{RccAgent, RccAgentConfig};
 use hal_sim::{AgentHost, FaultInjection, InProcessBus, InProcessPort};
 use protocol::Node;
 use std::time::Duration;
@@ -28,8 +28,8 @@ pub struct InProcessAgents<R = RccAgent, C = CpuAgent> {
 impl InProcessAgents {
     /// Builds the bus (with `faults`), attaches the plant's port first, then the two agents.
     pub fn new(
-        rcc: RccConfig,
-        cpu: CpuConfig,
+        rcc: RccAgentConfig,
+        cpu: CpuAgentConfig,
         period_us: u32,
         faults: FaultInjection,
     ) -> (Self, InProcessPort) {

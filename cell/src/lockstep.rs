@@ -380,7 +380,7 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
     /// Records a frame seen while collecting tick k, counts it for its sender's tick, and takes
     /// an actuator command of tick k (a second one, or one of another tick, is late).
     fn take(&mut self, k: u32, frame: Frame, got: &mut [bool; 2]) {
-        let from = hal_sim::host::sender_of(frame.id());
+        let from = protocol::MessageId::sender_of_raw(frame.id());
         let msg = self.rec.frame(k, frame);
         if let (Some(m), Some(n @ (Node::Rcc | Node::Cpu))) = (&msg, from) {
             let t = m.header().tick;

@@ -4,8 +4,8 @@
 use crate::error::CellError;
 use crate::scenario::Scenario;
 use cell_config::{CellConfig, GainOverrides};
-use firmware_cpu::CpuConfig;
-use firmware_rcc::RccConfig;
+use firmware_cpu::CpuAgentConfig;
+use firmware_rcc::RccAgentConfig;
 use host_plant::{Plant, PlantParams};
 use protocol::{Header, ScenarioParams};
 
@@ -81,7 +81,7 @@ pub fn cell_config(sc: &Scenario, p: &ScenarioParams) -> CellConfig {
 }
 
 /// The agents' configurations (the shared no_std builder, [`cell_config::agent_configs`]).
-pub fn agent_configs(sc: &Scenario, params: &ScenarioParams) -> (RccConfig, CpuConfig) {
+pub fn agent_configs(sc: &Scenario, params: &ScenarioParams) -> (RccAgentConfig, CpuAgentConfig) {
     cell_config::agent_configs(&cell_config(sc, params))
 }
 

@@ -19,10 +19,12 @@ use std::fmt::Debug;
 
 /// Width of a signal on the wire \[bits\].
 fn width(s: &Signal) -> usize {
-    s.kind.bytes() * 8
+    usize::from(s.bits)
 }
 
-/// Whether a signal is one of the message's data, rather than framing.
+/// Whether a signal is one of the message's data, rather than framing. The E2E CRC is not: only
+/// frames that decode (so whose CRC checked) are written. The E2E counter (`alive`) is: a gap in
+/// it shows a lost frame.
 fn is_data(k: SignalKind) -> bool {
     match k {
         SignalKind::F32
@@ -32,7 +34,8 @@ fn is_data(k: SignalKind) -> bool {
         | SignalKind::I32
         | SignalKind::Bool
         | SignalKind::Enum(_)
-        | SignalKind::UnitU16 => true,
+        | SignalKind::UnitU8 => true,
+        SignalKind::E2eCrc => false,
     }
 }
 
@@ -111,7 +114,7 @@ fn fields(layout: &MessageLayout) -> Vec<Field> {
 
 /// The variants' names of a wire enum, with their wire codes.
 fn variants(e: EnumKind) -> Vec<(u8, String)> {
-    // The wire code is the discriminant (`as u8`).
+    // The wire code is the discriminant (`as u8`), Command's its explicit code.
     fn each<T: Debug + Copy>(all: &[T], code: fn(T) -> u8) -> Vec<(u8, String)> {
         all.iter().map(|v| (code(*v), format!("{v:?}"))).collect()
     }
@@ -120,7 +123,7 @@ fn variants(e: EnumKind) -> Vec<(u8, String)> {
         EnumKind::FaultReason => each(FaultReason::ALL, |v| v as u8),
         EnumKind::AgentState => each(AgentState::ALL, |v| v as u8),
         EnumKind::Phase => each(Phase::ALL, |v| v as u8),
-        EnumKind::Command => each(Command::ALL, |v| v as u8),
+        EnumKind::Command => each(Command::ALL, Command::code),
         EnumKind::ActivationKind => each(ActivationKind::ALL, |v| v as u8),
     }
 }
@@ -128,8 +131,12 @@ fn variants(e: EnumKind) -> Vec<(u8, String)> {
 /// The JSON schema of one signal's value.
 fn signal_schema(s: &Signal) -> Value {
     match s.kind {
-        SignalKind::F32 | SignalKind::UnitU16 => json!({"type": "number"}),
-        SignalKind::U8 | SignalKind::U16 | SignalKind::U32 | SignalKind::I32 => {
+        SignalKind::F32 | SignalKind::UnitU8 => json!({"type": "number"}),
+        SignalKind::U8
+        | SignalKind::U16
+        | SignalKind::U32
+        | SignalKind::I32
+        | SignalKind::E2eCrc => {
             json!({"type": "integer"})
         }
         SignalKind::Bool => json!({"type": "boolean"}),
@@ -209,7 +216,7 @@ pub fn schema(id: MessageId) -> Value {
 /// The little-endian unsigned value of `bits` bits from bit `start` of `data` (bit 0 is the
 /// least significant bit of byte 0); bits past the end read as zero.
 fn read_bits(data: &[u8], start: usize, bits: usize) -> u64 {
-    if start % 8 == 0 && bits % 8 == 0 && bits <= 64 {
+    if start.is_multiple_of(8) && bits.is_multiple_of(8) && bits <= 64 {
         let bytes = data.get(start / 8..).unwrap_or(&[]);
         return bytes
             .iter()
@@ -307,11 +314,13 @@ impl Encoder {
     fn value(&self, s: &Signal, raw: u64) -> Scalar<'_> {
         match s.kind {
             SignalKind::F32 => Scalar::F32(f32::from_bits(raw as u32)),
-            SignalKind::U8 | SignalKind::U16 | SignalKind::U32 => Scalar::Int(raw as i64),
+            SignalKind::U8 | SignalKind::U16 | SignalKind::U32 | SignalKind::E2eCrc => {
+                Scalar::Int(raw as i64)
+            }
             SignalKind::I32 => Scalar::Int(i64::from(raw as u32 as i32)),
             SignalKind::Bool => Scalar::Bool(raw != 0),
-            // A count of 1/65535, as the decoder computes it (in f32).
-            SignalKind::UnitU16 => Scalar::F32(f32::from(raw as u16) / 65535.0),
+            // A count of 1/255, as the decoder computes it (in f32).
+            SignalKind::UnitU8 => Scalar::F32(f32::from(raw as u8) / 255.0),
             SignalKind::Enum(e) => self
                 .enums
                 .iter()

@@ -1,6 +1,6 @@
 //! The 3-RCC agent's configuration: every gain and limit with its unit and a documented default
 //! for the reference cell (shared/spec/mechanics.md §4–5). The HIL overrides fields from the
-//! scenario: `RccConfig { drive: .., ..RccConfig::default() }`.
+//! scenario: `RccAgentConfig { moving_mass_kg: .., ..RccAgentConfig::default() }`.
 //!
 //! Why the default gains are what they are:
 //! - Reflected masses. Each ball-screw actuator reflects ≈ 33 kg onto its limb axis (rotor and
@@ -18,24 +18,9 @@
 //!   only ±1 N (Franka's examples use 150–200 N/m on much lighter arms).
 
 use crate::kinematics::{self, RccGeometry};
-use agent_core::config::{
-    ActivationParams, DriveConfig, MotionLimits, SupervisionConfig, TaskGains,
-};
-use agent_core::friction::FrictionComp;
+use agent_core::config::{ActuatorEncoders, LoopConfig, MotionLimits, TaskGains};
 use agent_core::law::LawGains;
-use agent_core::shell::TaskParams;
 use nalgebra::Vector3;
-
-/// Encoder and screw scaling of the limb actuators.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct EncoderConfig {
-    /// Screw lead \[µm\] (5 mm).
-    pub lead_um: u32,
-    /// Encoder counts per revolution as a power of two (2^14).
-    pub counts_per_rev_log2: u8,
-    /// Limb length at count 0 \[m\] (the stroke start, 0.25 m).
-    pub d_zero_m: f32,
-}
 
 /// When the insertion is complete, and when it is stuck.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -62,16 +47,13 @@ pub struct EndDetection {
 
 /// Everything the 3-RCC agent needs.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RccConfig {
+pub struct RccAgentConfig {
     /// Nominal geometry (the true calibration errors are unknown to the agent).
     pub geometry: RccGeometry,
-    pub encoder: EncoderConfig,
-    pub supervision: SupervisionConfig,
-    pub drive: DriveConfig,
-    /// Activation, insertion force and depth (the scenario's `ScenarioParams` overrides them).
-    pub task: TaskParams,
-    /// PID (gross) and impedance (fine) gains in the task frame (x, y lateral, z hole axis).
-    pub gains: LawGains,
+    /// The loop's parameters. Encoders: `zero_m` is the limb length at count 0 (the stroke
+    /// start, 0.25 m); gains in the task frame (x, y lateral, z hole axis); the velocity limit
+    /// is on the tip speed \[m/s\].
+    pub control: LoopConfig,
     /// Set-point limits in gross motion \[m/s, m/s²\].
     pub gross_limits: MotionLimits,
     /// Set-point limits of the descent from the pre-mate point to the switch distance.
@@ -101,12 +83,6 @@ pub struct RccConfig {
     pub moving_mass_kg: f32,
     /// Inertia each actuator reflects onto its limb axis \[kg\].
     pub reflected_mass_kg: f32,
-    /// Velocity filter cut-off \[Hz\].
-    pub velocity_cutoff_hz: f32,
-    /// Drive friction compensation (nominal drive friction; optional dither).
-    pub friction: FrictionComp,
-    /// Tip speed above this is a `VelocityLimit` fault \[m/s\].
-    pub velocity_limit_m_s: f32,
     pub end: EndDetection,
     /// Gross motion longer than this is a `Timeout` \[ticks\].
     pub gross_timeout_ticks: u32,
@@ -137,7 +113,7 @@ pub fn task_mass(g: &RccGeometry, p: &Vector3<f32>, m_act: f32, m_platform: f32)
     }
 }
 
-impl Default for RccConfig {
+impl Default for RccAgentConfig {
     fn default() -> Self {
         let geometry = RccGeometry::REFERENCE;
         let moving_mass_kg = 3.0;
@@ -150,23 +126,15 @@ impl Default for RccConfig {
             TaskGains::with_damping_ratio([5.0e4, 5.0e4, 1.0e3], [5.0e5, 5.0e5, 0.0], m_eq, zeta);
         Self {
             geometry,
-            encoder: EncoderConfig {
-                lead_um: 5000,
-                counts_per_rev_log2: 14,
-                d_zero_m: 0.25,
-            },
-            supervision: SupervisionConfig::default(),
-            drive: DriveConfig::default(),
-            task: TaskParams {
-                activation: ActivationParams::default(),
-                insertion_force_n: 10.0,
-                insertion_depth_m: 0.02,
-            },
-            gains: LawGains {
-                pid,
-                impedance,
-                integral_limit: [20.0, 20.0, 50.0],
-            },
+            control: LoopConfig::reference(
+                ActuatorEncoders::reference(0.25),
+                LawGains {
+                    pid,
+                    impedance,
+                    integral_limit: [20.0, 20.0, 50.0],
+                },
+                0.25,
+            ),
             gross_limits: MotionLimits {
                 v_max: 0.05,
                 a_max: 0.2,
@@ -191,9 +159,6 @@ impl Default for RccConfig {
             peg_length_m: 0.08,
             moving_mass_kg,
             reflected_mass_kg,
-            velocity_cutoff_hz: 100.0,
-            friction: FrictionComp::default(),
-            velocity_limit_m_s: 0.25,
             end: EndDetection {
                 depth_tolerance_m: 5.0e-4,
                 settle_speed_m_s: 1.0e-3,
@@ -209,12 +174,12 @@ impl Default for RccConfig {
     }
 }
 
-impl RccConfig {
+impl RccAgentConfig {
     /// True if every parameter is usable (finite, positive where it must be).
     pub fn is_valid(&self) -> bool {
         let pos = |v: f32| v.is_finite() && v > 0.0;
         let e = &self.end;
-        self.gains.is_valid()
+        self.control.is_valid()
             && self.gross_limits.is_valid()
             && self.approach_limits.is_valid()
             && self.insertion_limits.is_valid()
@@ -228,9 +193,6 @@ impl RccConfig {
             && self.peg_length_m.is_finite()
             && self.moving_mass_kg.is_finite()
             && self.moving_mass_kg >= 0.0
-            && pos(self.velocity_cutoff_hz)
-            && self.friction.is_valid()
-            && pos(self.velocity_limit_m_s)
             && pos(e.depth_tolerance_m)
             && pos(e.settle_speed_m_s)
             && pos(e.progress_min_m)
@@ -240,6 +202,5 @@ impl RccConfig {
             && e.jam_force_factor <= 5.0
             && e.settle_ticks > 0
             && e.stall_ticks > 0
-            && self.encoder.d_zero_m.is_finite()
     }
 }
