@@ -1,11 +1,11 @@
 //! Sweeps: specs that do not load name the key; draws reach the scenario and stay in range;
 //! a trial is the same whatever the threads, alone (its `--show` scenario) or in a shard;
 //! shards merge to the bytes of the unsharded run; the bundled specs cover the mission's ranges
-//! one factor at a time and all at once.
+//! one factor at a time and all at once; a kept trial's files leave out Fig. 10 and the 3-D scene.
 use pkm_cell::lockstep::RunOptions;
 use pkm_cell::sweep::output::{self, SweepMeta};
 use pkm_cell::sweep::row::{Inputs, TrialRow};
-use pkm_cell::sweep::run::{run_all, trials};
+use pkm_cell::sweep::run::{run_all, run_trial, trials};
 use pkm_cell::sweep::spec::BUNDLED_SPECS;
 use pkm_cell::sweep::table;
 use pkm_cell::sweep::{Shard, SweepSpec};
@@ -378,4 +378,43 @@ fn shards_merge_to_the_bytes_of_the_unsharded_run() {
     for d in dirs.iter().chain([&whole, &merged, &other]) {
         let _ = std::fs::remove_dir_all(d);
     }
+}
+
+/// `--keep-runs`: a trial's own files, but not the slow ones — no Fig. 10, no 3-D scene in its
+/// MCAP file.
+#[test]
+fn a_kept_trial_has_its_files_but_neither_fig10_nor_the_scene() {
+    let s = spec(TINY);
+    let t = trials(&s, 7, 0..1).unwrap();
+    let keep = std::env::temp_dir().join(format!("pkm-sweep-keep-{}", std::process::id()));
+    run_trial(&s, &t[0], Some(&keep)).unwrap();
+    let dir = keep.join("000000");
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    for want in [
+        "trajectory.mcap",
+        "trajectory.csv",
+        "scenario.toml",
+        "fig11_mutual_position_errors.png",
+    ] {
+        assert!(names.iter().any(|n| n == want), "no {want} in {names:?}");
+    }
+    assert!(!names.iter().any(|n| n.starts_with("fig10")), "{names:?}");
+    let bytes = std::fs::read(dir.join("trajectory.mcap")).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    let topics: Vec<&str> = summary
+        .channels
+        .values()
+        .map(|c| c.topic.as_str())
+        .collect();
+    assert!(topics.contains(&"/plant/state"), "{topics:?}");
+    assert!(
+        topics
+            .iter()
+            .all(|t| !t.starts_with("/scene") && !t.starts_with("/tf")),
+        "{topics:?}"
+    );
+    std::fs::remove_dir_all(&keep).unwrap();
 }
