@@ -6,9 +6,9 @@
 //!
 //! Each frame: (a) both machines through the whole run; (b) a section through the hole axis, to
 //! scale, in the hole frame; (c) the same section with the lateral deviations exaggerated (the
-//! clearance and the tilt inside it drawn ×X, [`section`]); the contacts and the force on the peg
-//! at each, coloured by phase; the simulated time, the phase and the mutual tilt, offset, depth
-//! and contact force. The animation spends a few frames on the gross motion and most on the final
+//! clearance and the tilt inside it drawn ×X; `section.rs`); the contacts and the force on the
+//! peg at each, coloured by phase; the simulated time, the phase and the mutual tilt, offset,
+//! depth and contact force. The animation spends a few frames on the gross motion and most on the final
 //! phases (from shortly before the first contact), holding each key moment; the stills are drawn
 //! at twice the resolution.
 //!
