@@ -1,11 +1,17 @@
 //! The files a run leaves: the paper's figures, the candump log, the trajectory CSV, the whole
 //! run as MCAP (Foxglove) and a JSON summary; and the summary printed at the end.
 
+pub mod can_json;
 pub mod candump;
 pub mod csv;
+pub mod fig10;
 pub mod fonts;
+pub mod foxglove;
 pub mod mcap_out;
+pub mod palette;
+pub mod parts;
 pub mod plots;
+pub mod scene3d;
 
 use crate::lockstep::RunResult;
 use crate::verdict::node_name;
@@ -100,6 +106,20 @@ pub fn summary_json(r: &RunResult) -> serde_json::Value {
     })
 }
 
+/// What [`write_all`] writes besides the always-written files.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct OutputOptions {
+    /// Fig. 10: the animation and its stills, and the MCAP file's 3-D scene (the slow part of
+    /// the outputs; a sweep skips it).
+    pub scene: bool,
+}
+
+impl Default for OutputOptions {
+    fn default() -> Self {
+        OutputOptions { scene: true }
+    }
+}
+
 /// An output file could not be written: which one, and why.
 #[derive(Debug, thiserror::Error)]
 pub enum OutputError {
@@ -118,6 +138,13 @@ pub enum OutputError {
     /// A figure could not be drawn or written (plotters' message).
     #[error("{}: {message}", path.display())]
     Draw { path: PathBuf, message: String },
+    /// Fig. 10 could not be drawn or written into the directory `dir`.
+    #[error("{}: Fig. 10: {source}", dir.display())]
+    Fig10 {
+        dir: PathBuf,
+        #[source]
+        source: fig10::Fig10Error,
+    },
 }
 
 impl OutputError {
@@ -140,7 +167,12 @@ pub fn prepare_dir(dir: &Path) -> Result<PathBuf, OutputError> {
 
 /// Writes everything into `dir` (created if needed). Returns the file names written; any file
 /// that cannot be written, a figure included, is an error naming it.
-pub fn write_all(dir: &Path, r: &RunResult, iface: &str) -> Result<Vec<String>, OutputError> {
+pub fn write_all(
+    dir: &Path,
+    r: &RunResult,
+    iface: &str,
+    opts: &OutputOptions,
+) -> Result<Vec<String>, OutputError> {
     let dir = prepare_dir(dir)?;
     let mut written = Vec::new();
     let put = |name: &str, text: &str| {
@@ -159,7 +191,8 @@ pub fn write_all(dir: &Path, r: &RunResult, iface: &str) -> Result<Vec<String>, 
     written.push("bus.log".to_owned());
     let name = "trajectory.mcap";
     let path = dir.join(name);
-    mcap_out::write_file(&path, r).map_err(|source| OutputError::Mcap { path, source })?;
+    mcap_out::write_file(&path, r, opts.scene)
+        .map_err(|source| OutputError::Mcap { path, source })?;
     written.push(name.to_owned());
     let json = serde_json::to_string_pretty(&summary_json(r)).unwrap_or_default();
     put("summary.json", &json)?;
@@ -169,5 +202,13 @@ pub fn write_all(dir: &Path, r: &RunResult, iface: &str) -> Result<Vec<String>, 
         &r.recorder.ticks,
         r.period_us,
     )?);
+    if opts.scene {
+        written.append(
+            &mut fig10::write(&dir, r).map_err(|source| OutputError::Fig10 {
+                dir: dir.clone(),
+                source,
+            })?,
+        );
+    }
     Ok(written)
 }

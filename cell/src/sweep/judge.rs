@@ -124,6 +124,7 @@ mod tests {
                 peak_tick: 0.0,
                 frames_per_tick: 0.0,
             },
+            geometry: None,
         }
     }
 

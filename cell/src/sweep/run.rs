@@ -49,7 +49,8 @@ pub fn run_trial(spec: &SweepSpec, trial: &Trial, keep: Option<&Path>) -> Result
             path: dir.display().to_string(),
             message: e,
         };
-        outputs::write_all(&dir, &r, "can0")?;
+        // A trial's own files, without Fig. 10 and the 3-D scene: the slow part of the outputs.
+        outputs::write_all(&dir, &r, "can0", &outputs::OutputOptions { scene: false })?;
         std::fs::write(dir.join("scenario.toml"), sc.to_toml_string())
             .map_err(|e| out(e.to_string()))?;
     }

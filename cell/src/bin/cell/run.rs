@@ -40,6 +40,8 @@ pub struct RunArgs {
     pub can: Option<String>,
     #[command(flatten)]
     pub ticks: TickArgs,
+    #[command(flatten)]
+    pub outputs: OutputArgs,
     /// Random frame loss on the in-process bus, a probability in [0, 1], seeded from the
     /// scenario.
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true,
@@ -54,6 +56,23 @@ pub struct RunArgs {
     /// for your own.
     #[arg(long)]
     pub print_scenario: bool,
+}
+
+/// Which outputs to write (`cell run` and `cell plant`).
+#[derive(Args)]
+pub struct OutputArgs {
+    /// Skip Fig. 10 (the animation and its stills) and the MCAP file's 3-D scene: faster, for
+    /// sweeps.
+    #[arg(long)]
+    pub no_scene: bool,
+}
+
+impl OutputArgs {
+    fn options(&self) -> outputs::OutputOptions {
+        outputs::OutputOptions {
+            scene: !self.no_scene,
+        }
+    }
 }
 
 /// How the plant runs its ticks (`cell run` and `cell plant`).
@@ -100,6 +119,8 @@ pub struct PlantArgs {
     pub can: String,
     #[command(flatten)]
     pub ticks: TickArgs,
+    #[command(flatten)]
+    pub outputs: OutputArgs,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -145,13 +166,14 @@ fn finish(
     result: Result<RunResult, CellError>,
     out: &Path,
     iface: &str,
+    opts: &outputs::OutputOptions,
     progress: &mut Progress,
 ) -> Result<ExitCode, CliError> {
     progress.finish();
     let r = result?;
     // The files are written even if stdout fails; that failure is reported after them.
     let printed = stdio::print(&outputs::summary_text(&r));
-    let files = outputs::write_all(out, &r, iface)?;
+    let files = outputs::write_all(out, &r, iface, opts)?;
     printed?;
     stdio::print(&format!(
         "files in {}: {}\n",
@@ -183,7 +205,7 @@ pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
         Some(iface) => over_can(&sc, iface, a.scenario.as_deref(), &opts, &mut on_event),
     };
     let iface = a.can.as_deref().unwrap_or("can0");
-    finish(result, &out, iface, &mut progress)
+    finish(result, &out, iface, &a.outputs.options(), &mut progress)
 }
 
 /// The plant here, each agent in its own process on `iface`.
@@ -223,7 +245,7 @@ pub fn plant(a: PlantArgs) -> Result<ExitCode, CliError> {
         &opts,
         &mut on_event,
     );
-    finish(result, &out, &a.can, &mut progress)
+    finish(result, &out, &a.can, &a.outputs.options(), &mut progress)
 }
 
 pub fn agent(a: AgentArgs) -> Result<ExitCode, CliError> {
