@@ -10,7 +10,7 @@ use crate::plant_model::{PlantModel, PlantSample};
 use crate::recorder::{BusLoad, Recorder};
 use crate::supervisor::CellSupervisor;
 use crate::timeline::{CellPhase, Timeline};
-use crate::verdict::Verdict;
+use crate::verdict::{self, AgentReport, Belief, Criteria, Ending, Truth, Verdict};
 use agent_core::tx::TxCounters;
 use hal_sim::{BusPort, TickTally};
 use host_plant::DriveCommands;
@@ -79,6 +79,14 @@ pub enum Event {
 #[derive(Debug)]
 pub struct RunResult {
     pub verdict: Verdict,
+    /// How the run ended, before it was judged.
+    pub ending: Ending,
+    /// The plant's ground truth when the run was decided.
+    pub truth: Truth,
+    /// What the agents believed then.
+    pub belief: Belief,
+    /// What the verdict judged the truth against.
+    pub criteria: Criteria,
     pub recorder: Recorder,
     pub timeline: Timeline,
     pub period_us: u32,
@@ -164,41 +172,43 @@ struct Outcome {
     silent: Option<(Node, u32)>,
     /// An agent process that exited, and how.
     exited: Option<(Node, String)>,
-    /// The first agent to report a fault, and why.
-    first_fault: Option<(Node, FaultReason)>,
+    /// The first agent seen in `Fault` (by any of its frames).
+    first_fault: Option<Node>,
+    /// Each agent's first fault reason from a status frame (rcc, cpu): only the status frame
+    /// carries it, and it may come after a heartbeat or cooperation frame already said `Fault`.
+    reasons: [Option<FaultReason>; 2],
     /// Both agents report the insertion complete.
     inserted_tick: Option<u32>,
     /// The tick the outcome was known.
     at: Option<u32>,
+    /// The truth and the belief at that tick.
+    truth: Option<Truth>,
+    belief: Option<Belief>,
 }
 
 impl Outcome {
-    /// The verdict, most severe cause first; `stuck`: the agent the supervisor gave up on.
-    fn verdict(&self, stuck: Option<Node>) -> Verdict {
+    /// The first fault, with its reason (`None` if no status frame gave it).
+    fn fault(&self) -> Option<(Node, FaultReason)> {
+        self.first_fault
+            .map(|n| (n, self.reasons[idx(n)].unwrap_or(FaultReason::None)))
+    }
+
+    /// How the run ended, most severe cause first; `stuck`: the agent the supervisor gave up on.
+    fn ending(&self, stuck: Option<Node>) -> Ending {
         if self.non_finite {
-            Verdict::Fault {
-                node: Node::Plant,
-                reason: FaultReason::NonFinite,
-            }
+            Ending::PlantNonFinite
         } else if let Some((node, _)) = self.silent {
-            Verdict::AgentSilent { node }
+            Ending::Silent(node)
         } else if let Some((node, _)) = &self.exited {
-            Verdict::AgentSilent { node: *node }
-        } else if let Some((node, reason)) = self.first_fault {
-            if reason == FaultReason::HoleNotFound {
-                Verdict::HoleNotFound
-            } else {
-                Verdict::Fault { node, reason }
-            }
+            Ending::Silent(*node)
+        } else if let Some((node, reason)) = self.fault() {
+            Ending::Fault { node, reason }
         } else if self.inserted_tick.is_some() {
-            Verdict::Inserted
+            Ending::Inserted
         } else if let Some(node) = stuck {
-            Verdict::Fault {
-                node,
-                reason: FaultReason::Timeout,
-            }
+            Ending::NeverStarted(node)
         } else {
-            Verdict::Timeout
+            Ending::TimeRanOut
         }
     }
 }
@@ -231,6 +241,10 @@ struct Lockstep<'r, P, B, A> {
     run_of_misses: [u32; 2],
     silenced_at: Option<u32>,
     outcome: Outcome,
+    /// What "inserted" means for this run.
+    criteria: Criteria,
+    /// The translator's believed insertion depth, from its latest `PegState`.
+    believed_depth: Option<f64>,
     peak_force: f64,
     wall_start: Instant,
     ticks_run: u32,
@@ -246,8 +260,11 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
         opts: &'r RunOptions,
         on_event: &'r mut dyn FnMut(Event),
     ) -> Self {
+        let criteria = Criteria::new(f64::from(params.insertion_depth_m), plant.bore());
         Self {
             period_us: plant.period_us(),
+            criteria,
+            believed_depth: None,
             plant,
             port,
             agents,
@@ -380,6 +397,17 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
     fn take(&mut self, k: u32, frame: Frame, got: &mut [bool; 2]) {
         let from = protocol::MessageId::sender_of_raw(frame.id());
         let msg = self.rec.frame(k, frame);
+        match &msg {
+            Some(Message::Status(n @ (Node::Rcc | Node::Cpu), st))
+                if st.state == AgentState::Fault =>
+            {
+                self.outcome.reasons[idx(*n)].get_or_insert(st.fault);
+            }
+            Some(Message::PegState(p)) => {
+                self.believed_depth = Some(Belief::depth_from_distance(p.distance_z));
+            }
+            _ => {}
+        }
         if let (Some(m), Some(n @ (Node::Rcc | Node::Cpu))) = (&msg, from) {
             let t = m.header().tick;
             match m {
@@ -471,7 +499,7 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
         let o = &mut self.outcome;
         for (node, v) in [(Node::Rcc, self.rec.rcc), (Node::Cpu, self.rec.cpu)] {
             if v.state == AgentState::Fault && o.first_fault.is_none() {
-                o.first_fault = Some((node, v.fault));
+                o.first_fault = Some(node);
             }
         }
         if o.inserted_tick.is_none()
@@ -488,16 +516,35 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
                 || self.sup.stuck.is_some())
         {
             o.at = Some(k);
+            self.snapshot(k);
         }
-        let linger = if o
-            .first_fault
-            .is_some_and(|f| f.1 == FaultReason::PeerSilent)
-        {
+        let o = &self.outcome;
+        let linger = if o.fault().is_some_and(|f| f.1 == FaultReason::PeerSilent) {
             self.opts.linger_ticks.max(2 * self.watchdog)
         } else {
             self.opts.linger_ticks
         };
         o.at.is_some_and(|t| k >= t + linger)
+    }
+
+    /// The plant's truth and the agents' belief after tick k (the tick the run was decided).
+    fn snapshot(&mut self, k: u32) {
+        let sample = self.rec.ticks.last().map(|t| t.plant).unwrap_or_default();
+        self.outcome.truth = Some(Truth::of(k, &sample, self.peak_force));
+        self.outcome.belief = Some(self.belief());
+    }
+
+    /// What the agents report and believe now.
+    fn belief(&self) -> Belief {
+        let report = |v: &crate::timeline::AgentView, n: Node| AgentReport {
+            state: v.state,
+            fault: self.outcome.reasons[idx(n)].unwrap_or(FaultReason::None),
+        };
+        Belief {
+            rcc: report(&self.rec.rcc, Node::Rcc),
+            cpu: report(&self.rec.cpu, Node::Cpu),
+            depth_m: self.believed_depth,
+        }
     }
 
     /// With `opts.paced`, sleeps until tick k + 1 is due on the wall clock.
@@ -512,12 +559,30 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
     }
 
     /// The verdict and everything recorded.
-    fn finish(self) -> RunResult {
-        let verdict = self.outcome.verdict(self.sup.stuck);
+    fn finish(mut self) -> RunResult {
+        if self.outcome.truth.is_none() {
+            self.snapshot(self.ticks_run.saturating_sub(1));
+        }
+        let ending = self.outcome.ending(self.sup.stuck);
+        let truth = self
+            .outcome
+            .truth
+            .unwrap_or_else(|| Truth::of(0, &PlantSample::default(), 0.0));
+        // The states when it was decided; the reasons as the status frames gave them, also
+        // those that came in after.
+        let mut belief = self.outcome.belief.unwrap_or_default();
+        for (r, n) in [(&mut belief.rcc, Node::Rcc), (&mut belief.cpu, Node::Cpu)] {
+            r.fault = self.outcome.reasons[idx(n)].unwrap_or(FaultReason::None);
+        }
+        let verdict = verdict::judge(&self.criteria, ending, &truth, &belief);
         let digest = self.rec.digest();
         let bus = self.rec.bus_load(self.period_us);
         RunResult {
             verdict,
+            ending,
+            truth,
+            belief,
+            criteria: self.criteria,
             timeline: self.timeline,
             period_us: self.period_us,
             ticks_run: self.ticks_run,
@@ -590,11 +655,19 @@ mod tests {
         fn digest(&self) -> u64 {
             self.counts.iter().sum::<i64>() as u64
         }
+        fn bore(&self) -> verdict::Bore {
+            verdict::Bore {
+                radius_m: 1.0,
+                entry_depth_m: 0.0,
+            }
+        }
     }
 
     /// Idle → Ready on Arm → GrossMotion on Start → FineMotion after 20 ticks → Inserted after
     /// 100; duty 0.1 while moving; status every tick; faults PeerSilent when the peer's status
-    /// is missing for `watchdog` ticks.
+    /// is missing for `watchdog` ticks, or `fault_at`'s reason at its tick — then, with
+    /// `reason_late`, it says so first in a heartbeat and gives the reason in the next tick's
+    /// status.
     struct Echo {
         node: Node,
         state: AgentState,
@@ -603,6 +676,8 @@ mod tests {
         last_peer: Option<u32>,
         alive: u8,
         watchdog: u32,
+        fault_at: Option<(u32, FaultReason)>,
+        reason_late: bool,
     }
 
     impl Echo {
@@ -615,6 +690,8 @@ mod tests {
                 last_peer: None,
                 alive: 0,
                 watchdog: 20,
+                fault_at: None,
+                reason_late: false,
             }
         }
     }
@@ -642,6 +719,15 @@ mod tests {
                 self.state = AgentState::Fault;
                 self.fault = FaultReason::PeerSilent;
             }
+            let mut faulted_now = false;
+            if let Some((t, reason)) = self.fault_at
+                && k == t
+                && self.state != AgentState::Fault
+            {
+                self.state = AgentState::Fault;
+                self.fault = reason;
+                faulted_now = true;
+            }
             match self.state {
                 AgentState::GrossMotion if k >= self.since + 20 => {
                     self.state = AgentState::FineMotion
@@ -655,6 +741,21 @@ mod tests {
             if matches!(self.state, AgentState::GrossMotion | AgentState::FineMotion) {
                 out.duty = [0.1; 3];
                 out.enable = true;
+            }
+            let header = Header {
+                tick: k,
+                alive: self.alive,
+            };
+            if faulted_now && self.reason_late {
+                let hb = Message::Heartbeat(
+                    self.node,
+                    protocol::Heartbeat {
+                        header,
+                        state: self.state,
+                    },
+                );
+                let _ = out.tx.push(hb.encode().unwrap());
+                return out;
             }
             let status = Message::Status(
                 self.node,
@@ -718,18 +819,23 @@ mod tests {
             switch_distance_m: 0.01,
             blend_width_m: 0.004,
             insertion_force_n: 10.0,
-            insertion_depth_m: 0.02,
+            // the toy plant's depth when the echoes report inserted
+            insertion_depth_m: 0.01,
             activation: ActivationKind::Step,
             watchdog_ticks: 20,
         }
     }
 
     fn run_echo(opts: &RunOptions, faults: FaultInjection) -> RunResult {
+        run_echoes(opts, faults, Echo::new(Node::Rcc), Echo::new(Node::Cpu))
+    }
+
+    fn run_echoes(opts: &RunOptions, faults: FaultInjection, rcc: Echo, cpu: Echo) -> RunResult {
         let bus = InProcessBus::new(faults);
         let mut port = bus.attach("plant");
         let hosts = [
-            AgentHost::new(Node::Rcc, Echo::new(Node::Rcc), bus.attach("rcc"), 1000),
-            AgentHost::new(Node::Cpu, Echo::new(Node::Cpu), bus.attach("cpu"), 1000),
+            AgentHost::new(Node::Rcc, rcc, bus.attach("rcc"), 1000),
+            AgentHost::new(Node::Cpu, cpu, bus.attach("cpu"), 1000),
         ];
         let mut side = EchoSide { bus, hosts };
         let mut plant = Toy::default();
@@ -748,7 +854,8 @@ mod tests {
     #[test]
     fn lockstep_runs_the_supervisor_sequence_to_a_verdict_with_no_missed_commands() {
         let r = run_echo(&RunOptions::default(), FaultInjection::NONE);
-        assert_eq!(r.verdict, Verdict::Inserted);
+        assert_eq!(r.verdict, Verdict::Inserted { depth_m: 0.01 });
+        assert_eq!(r.ending, Ending::Inserted);
         assert_eq!(r.missed, [0, 0]);
         assert_eq!(r.late, [0, 0]);
         // Arm at 0 → the agents are Ready in their tick 0 (plant frames of tick k reach them at
@@ -806,6 +913,31 @@ mod tests {
         );
         // The peer noticed: its status says PeerSilent.
         assert_eq!(r.recorder.cpu.fault, FaultReason::PeerSilent);
+    }
+
+    /// Issue 11: the verdict's reason was `None` when a frame other than the status (a
+    /// heartbeat, a cooperation frame) said `Fault` before the status frame with the reason.
+    #[test]
+    fn the_fault_reason_comes_from_the_status_frame_not_an_earlier_heartbeat() {
+        let mut cpu = Echo::new(Node::Cpu);
+        cpu.fault_at = Some((40, FaultReason::ForceLimit));
+        cpu.reason_late = true;
+        let r = run_echoes(
+            &RunOptions::default(),
+            FaultInjection::NONE,
+            Echo::new(Node::Rcc),
+            cpu,
+        );
+        assert_eq!(
+            r.verdict,
+            Verdict::Fault {
+                node: Node::Cpu,
+                reason: FaultReason::ForceLimit
+            }
+        );
+        assert_eq!(r.belief.cpu.fault, FaultReason::ForceLimit);
+        // Decided at the heartbeat's tick.
+        assert_eq!(r.truth.tick, 40);
     }
 
     #[test]

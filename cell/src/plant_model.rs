@@ -1,6 +1,8 @@
 //! What the lockstep runner needs from the plant, as a small trait, so the runner is tested on
 //! its own (with a toy plant) and the real plant is one adapter (`impl PlantModel for Plant`).
 
+use crate::verdict::Bore;
+use host_plant::contact::profile::Solid;
 use host_plant::{ContactState, DriveCommands, Plant, PlantSensors};
 
 /// What the recorder keeps of the plant's state after a tick.
@@ -60,6 +62,8 @@ pub trait PlantModel {
     fn sample(&self) -> PlantSample;
     /// Running checksum of the plant's state bits.
     fn digest(&self) -> u64;
+    /// The true bore (what the verdict judges the peg's place by).
+    fn bore(&self) -> Bore;
 }
 
 impl PlantModel for Plant {
@@ -94,5 +98,19 @@ impl PlantModel for Plant {
 
     fn digest(&self) -> u64 {
         Plant::digest(self)
+    }
+
+    fn bore(&self) -> Bore {
+        match self.contact_geometry().hole.solid {
+            Solid::Hole { r, h, .. } => Bore {
+                radius_m: r,
+                entry_depth_m: h,
+            },
+            // The hole profile is always a hole; a peg's would be a bug, judged as no bore.
+            Solid::Peg { .. } => Bore {
+                radius_m: 0.0,
+                entry_depth_m: f64::INFINITY,
+            },
+        }
     }
 }

@@ -29,10 +29,10 @@ fn reference_scenario_assembles_in_process() {
         r.bus.mean * 100.0,
         r.digest
     );
-    assert_eq!(
+    assert!(
+        r.verdict.is_inserted(),
+        "{} timeline {:?}",
         r.verdict,
-        Verdict::Inserted,
-        "timeline {:?}",
         r.timeline.first_entries()
     );
     let end = r.final_sample().unwrap();
@@ -190,7 +190,7 @@ fn five_percent_frame_loss_completes_or_stops_safely_and_never_diverges() {
         }
     }
     match r.verdict {
-        Verdict::Inserted => {}
+        Verdict::Inserted { .. } => {}
         Verdict::Timeout => panic!(
             "neither completed nor stopped: {:?}",
             r.timeline.first_entries()
@@ -274,7 +274,11 @@ fn corrupted_frames_are_dropped_and_the_reference_still_inserts() {
                 ..FaultInjection::NONE
             },
         );
-        assert_eq!(r.verdict, Verdict::Inserted, "corruption {corruption}");
+        assert!(
+            r.verdict.is_inserted(),
+            "{} at corruption {corruption}",
+            r.verdict
+        );
         assert!(
             r.recorder.undecodable > 0,
             "corruption {corruption} must have hit frames the plant received"

@@ -16,6 +16,28 @@ use std::path::{Path, PathBuf};
 pub fn summary_text(r: &RunResult) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "verdict:            {}", r.verdict);
+    let t = &r.truth;
+    let _ = writeln!(
+        s,
+        "plant's truth:      depth {:.3} mm (programmed {:.3} mm), {:.1} µm off the hole axis, {:?}, {:.1} N, at {:.3} s",
+        t.depth_m * 1e3,
+        r.criteria.programmed_depth_m * 1e3,
+        t.lateral_m * 1e6,
+        t.contact,
+        t.contact_force_n,
+        f64::from(t.tick + 1) * f64::from(r.period_us) * 1e-6
+    );
+    let b = &r.belief;
+    let _ = writeln!(
+        s,
+        "agents' belief:     depth {}, rcc {:?} ({:?}), cpu {:?} ({:?})",
+        b.depth_m
+            .map_or("?".to_owned(), |d| format!("{:.3} mm", d * 1e3)),
+        b.rcc.state,
+        b.rcc.fault,
+        b.cpu.state,
+        b.cpu.fault
+    );
     match r.insertion_time_s() {
         Some(t) => {
             let _ = writeln!(s, "insertion time:     {t:.3} s (start → inserted)");
@@ -77,6 +99,21 @@ pub fn summary_json(r: &RunResult) -> serde_json::Value {
         "verdict": r.verdict.label(),
         "verdict_detail": r.verdict.to_string(),
         "exit_code": r.verdict.exit_code(),
+        "truth": {
+            "tick": r.truth.tick,
+            "depth_m": r.truth.depth_m,
+            "programmed_depth_m": r.criteria.programmed_depth_m,
+            "lateral_m": r.truth.lateral_m,
+            "tilt_rad": r.truth.tilt_rad,
+            "contact": format!("{:?}", r.truth.contact),
+            "contact_force_n": r.truth.contact_force_n,
+            "peak_force_n": r.truth.peak_force_n,
+        },
+        "belief": {
+            "depth_m": r.belief.depth_m,
+            "rcc": { "state": format!("{:?}", r.belief.rcc.state), "fault": format!("{:?}", r.belief.rcc.fault) },
+            "cpu": { "state": format!("{:?}", r.belief.cpu.state), "fault": format!("{:?}", r.belief.cpu.fault) },
+        },
         "insertion_time_s": r.insertion_time_s(),
         "peak_contact_force_n": r.peak_force_n,
         "final_error_x_m": p.tip_task[0],

@@ -1,22 +1,13 @@
-//! How a trial ended, judged from the plant's truth — never from the agents' reports alone.
-//!
-//! Interim: until the cell's own truth-based verdicts (issue 11) land, this one function
-//! decides, from the plant's final sample (its true insertion depth) and the run's verdict; it
-//! is the only place to change when they do.
+//! How a trial ended: the cell's own verdict ([`crate::verdict::judge`], from the plant's
+//! ground truth compared with the agents' belief), so a sweep's row says what `cell run` says.
 
 use crate::lockstep::RunResult;
-use crate::scenario::Scenario;
 use crate::verdict::Verdict;
 
-/// A trial counts as inserted when the plant's true depth is within this of the programmed
-/// insertion depth (`control.insertion_depth_m`).
-pub const DEPTH_TOLERANCE_M: f64 = 0.5e-3;
-
-/// Below the hole chamfer's bottom by more than this, the peg is in the bore.
-pub const IN_BORE_MARGIN_M: f64 = 50e-6;
+pub use crate::verdict::DEPTH_TOLERANCE_M;
 
 /// What the one sentence in `summary.json` says of the judge.
-pub const JUDGE: &str = "interim (until the cell's truth-based verdicts): inserted = the plant's final true depth within 0.5 mm of control.insertion_depth_m and the agents' verdict inserted; jammed = in the bore short of it; on-face = never entered the bore; disagree = the agents' verdict and the plant's depth disagree; fault, silent = the cell's verdicts";
+pub const JUDGE: &str = "the cell's verdict (as cell run): inserted = the agents report inserted and the plant's true depth is within 0.5 mm of control.insertion_depth_m; jammed = the peg stuck in the bore; on-face = the agents gave up and the peg is not in the bore; disagree = the agents' claim and the plant's truth disagree; fault, silent, timeout = the cell's verdicts";
 
 /// The outcome of a trial.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -27,15 +18,30 @@ pub enum TrialOutcome {
     Jammed { depth_m: f64 },
     /// Never entered the bore: on the face, hole not found.
     OnFace,
-    /// The agents report inserted and the plant is not at depth, or the other way round.
+    /// The agents' claim and the plant's truth disagree.
     Disagree,
-    /// An agent faulted (other than giving up the search).
+    /// An agent (or the plant) faulted.
     Fault,
     /// An agent went silent.
     Silent,
+    /// The scenario's time ran out.
+    Timeout,
 }
 
 impl TrialOutcome {
+    /// The outcome a verdict stands for.
+    pub fn of(verdict: &Verdict) -> TrialOutcome {
+        match *verdict {
+            Verdict::Inserted { .. } => TrialOutcome::Inserted,
+            Verdict::Jammed { depth_m } => TrialOutcome::Jammed { depth_m },
+            Verdict::HoleNotFound { .. } => TrialOutcome::OnFace,
+            Verdict::Disagree { .. } => TrialOutcome::Disagree,
+            Verdict::Fault { .. } => TrialOutcome::Fault,
+            Verdict::AgentSilent { .. } => TrialOutcome::Silent,
+            Verdict::Timeout => TrialOutcome::Timeout,
+        }
+    }
+
     /// The word in trials.csv and summary.json.
     pub fn label(&self) -> &'static str {
         match self {
@@ -45,129 +51,56 @@ impl TrialOutcome {
             TrialOutcome::Disagree => "disagree",
             TrialOutcome::Fault => "fault",
             TrialOutcome::Silent => "silent",
+            TrialOutcome::Timeout => "timeout",
         }
     }
 
     /// Every label, in the order summary.json lists them.
-    pub const LABELS: [&'static str; 6] = [
-        "inserted", "jammed", "on-face", "disagree", "fault", "silent",
+    pub const LABELS: [&'static str; 7] = [
+        "inserted", "jammed", "on-face", "disagree", "fault", "silent", "timeout",
     ];
 }
 
-/// Whether the plant's true depth `depth_m` is the programmed one.
-pub fn at_depth(depth_m: f64, sc: &Scenario) -> bool {
-    (depth_m - sc.control.insertion_depth_m).abs() <= DEPTH_TOLERANCE_M
-}
-
-/// The trial's outcome from the plant's final sample and the run's verdict.
-pub fn judge(result: &RunResult, sc: &Scenario) -> TrialOutcome {
-    let depth = result.final_sample().map_or(0.0, |s| s.depth_m);
-    let plant_inserted = at_depth(depth, sc);
-    match result.verdict {
-        Verdict::AgentSilent { .. } => TrialOutcome::Silent,
-        Verdict::Fault { .. } => TrialOutcome::Fault,
-        Verdict::Inserted if plant_inserted => TrialOutcome::Inserted,
-        Verdict::Inserted => TrialOutcome::Disagree,
-        _ if plant_inserted => TrialOutcome::Disagree,
-        _ if depth > sc.parts.hole_chamfer.width_height().1 + IN_BORE_MARGIN_M => {
-            TrialOutcome::Jammed { depth_m: depth }
-        }
-        _ => TrialOutcome::OnFace,
-    }
+/// The trial's outcome: the run's verdict.
+pub fn judge(result: &RunResult) -> TrialOutcome {
+    TrialOutcome::of(&result.verdict)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::plant_model::PlantSample;
-    use crate::recorder::TelemetryView;
-    use crate::recorder::{BusLoad, Recorder, TickRecord};
-    use crate::timeline::{AgentView, Timeline};
-    use host_plant::DriveCommands;
+    use crate::verdict::{Claim, Place};
     use protocol::{FaultReason, Node};
 
-    /// A run that ended with `verdict` and the peg's true depth at `depth_m`.
-    fn ended(verdict: Verdict, depth_m: f64) -> RunResult {
-        let mut recorder = Recorder::default();
-        recorder.ticks.push(TickRecord {
-            tick: 0,
-            plant: PlantSample {
-                depth_m,
-                ..PlantSample::default()
-            },
-            cmd: DriveCommands::default(),
-            arrived: [true; 2],
-            rcc: AgentView::default(),
-            cpu: AgentView::default(),
-            rcc_tel: TelemetryView::default(),
-            cpu_tel: TelemetryView::default(),
-        });
-        RunResult {
-            verdict,
-            recorder,
-            timeline: Timeline::default(),
-            period_us: 1000,
-            ticks_run: 1,
-            start_tick: None,
-            inserted_tick: None,
-            missed: [0; 2],
-            late: [0; 2],
-            silent: None,
-            silenced_at: None,
-            exited: None,
-            peak_force_n: 0.0,
-            digest: 0,
-            bus: BusLoad {
-                frames: 0,
-                mean: 0.0,
-                mean_worst_case: 0.0,
-                peak_tick: 0.0,
-                frames_per_tick: 0.0,
-            },
-        }
-    }
-
     #[test]
-    fn the_plants_depth_decides_and_the_agents_cannot_claim_an_insertion_alone() {
-        // the reference: 20 mm programmed, a 0.5 mm deep chamfer
-        let sc = Scenario::reference();
-        let fault = Verdict::Fault {
-            node: Node::Rcc,
-            reason: FaultReason::ForceLimit,
-        };
+    fn each_verdict_is_its_own_outcome_and_every_label_is_listed() {
         let cases = [
-            (Verdict::Inserted, 20.0e-3, TrialOutcome::Inserted),
-            (Verdict::Inserted, 19.6e-3, TrialOutcome::Inserted),
-            (Verdict::Inserted, 19.4e-3, TrialOutcome::Disagree),
-            (Verdict::Inserted, 24.0e-3, TrialOutcome::Disagree),
-            (Verdict::Timeout, 20.0e-3, TrialOutcome::Disagree),
+            (Verdict::Inserted { depth_m: 0.02 }, "inserted"),
+            (Verdict::Jammed { depth_m: 0.005 }, "jammed"),
+            (Verdict::HoleNotFound { lateral_m: 1e-3 }, "on-face"),
             (
-                Verdict::Timeout,
-                5.0e-3,
-                TrialOutcome::Jammed { depth_m: 5.0e-3 },
+                Verdict::Disagree {
+                    claim: Claim::Inserted,
+                    believed_depth_m: Some(0.02),
+                    place: Place::Clear,
+                    depth_m: 0.0,
+                },
+                "disagree",
             ),
             (
-                Verdict::HoleNotFound,
-                2.0e-3,
-                TrialOutcome::Jammed { depth_m: 2.0e-3 },
+                Verdict::Fault {
+                    node: Node::Rcc,
+                    reason: FaultReason::ForceLimit,
+                },
+                "fault",
             ),
-            (Verdict::HoleNotFound, 0.0, TrialOutcome::OnFace),
-            // resting on the chamfer is not in the bore
-            (Verdict::HoleNotFound, 0.5e-3, TrialOutcome::OnFace),
-            (Verdict::Timeout, 0.0, TrialOutcome::OnFace),
-            (fault, 20.0e-3, TrialOutcome::Fault),
-            (
-                Verdict::AgentSilent { node: Node::Cpu },
-                20.0e-3,
-                TrialOutcome::Silent,
-            ),
+            (Verdict::AgentSilent { node: Node::Cpu }, "silent"),
+            (Verdict::Timeout, "timeout"),
         ];
-        for (verdict, depth, want) in cases {
-            assert_eq!(
-                judge(&ended(verdict, depth), &sc),
-                want,
-                "{verdict} at {depth} m"
-            );
+        for (v, want) in cases {
+            assert_eq!(TrialOutcome::of(&v).label(), want, "{v}");
         }
+        let labels: Vec<_> = cases.iter().map(|(_, l)| *l).collect();
+        assert_eq!(labels, TrialOutcome::LABELS);
     }
 }

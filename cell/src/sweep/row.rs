@@ -57,7 +57,7 @@ pub struct TrialRow {
     pub inputs: Inputs,
     /// [`super::judge::TrialOutcome::label`].
     pub outcome: String,
-    /// The cell's verdict (from the agents' reports).
+    /// The cell's verdict's label ([`crate::verdict::Verdict::label`]).
     pub verdict: String,
     /// First tick the plant saw any contact \[s\].
     pub first_contact_s: Option<f64>,
@@ -96,7 +96,7 @@ impl TrialRow {
             index,
             draws,
             inputs: Inputs::of(sc),
-            outcome: judge(r, sc).label().to_owned(),
+            outcome: judge(r).label().to_owned(),
             verdict: r.verdict.label().to_owned(),
             first_contact_s,
             inserted_s,
