@@ -37,5 +37,16 @@ pub use agent_core::conditioning::{inverse_condition, singular_values_3x3};
 pub use direct::{NEWTON_MAX_ITER, forward, forward_any, forward_warm};
 pub use error::KinError;
 pub use geometry::{LegFrame, RccGeometry};
+
+/// How far a limb length may read outside the stroke before it is `StrokeLimit` \[m\]: one
+/// count of the reference encoder (5 mm lead, 2^14 counts/rev = 0.305 µm). The encoder's count 0
+/// is the stroke start, 0.25 m, which reads 0.24999999 in f32: without the tolerance the machine
+/// at its stroke start would be outside its stroke.
+pub const STROKE_TOLERANCE_M: f32 = 5.0e-3 / 16384.0;
+
+/// Whether limb length `d` is inside `g`'s stroke, within [`STROKE_TOLERANCE_M`] (false for NaN).
+pub(crate) fn in_stroke(g: &RccGeometry, d: f32) -> bool {
+    d >= g.stroke.0 - STROKE_TOLERANCE_M && d <= g.stroke.1 + STROKE_TOLERANCE_M
+}
 pub use inverse::{RccJoints, actuator_forces, inverse, inverse_any, jacobian, jacobian_det};
 pub use workspace::check_workspace;

@@ -375,6 +375,23 @@ fn arm_is_refused_without_sensor_frames() {
     assert_eq!(c.agent.state(), AgentState::Idle);
 }
 
+/// Issue 11: a lost or late first sensor frame left the encoder registers at their reset value
+/// and the agent faulted on it (`StrokeLimit` at t = 0); it measures only once a reading came.
+#[test]
+fn lost_first_sensor_frames_are_no_stroke_limit() {
+    // The platform so low its limbs are outside the stroke: any measurement of it faults.
+    let mut c = cell(RccAgentConfig::default(), [0.0, 0.0, 0.14]);
+    c.plant_silent = true;
+    c.run(5);
+    assert_eq!(c.agent.state(), AgentState::Idle);
+    assert_eq!(c.agent.fault(), FaultReason::None);
+    assert!(!c.last.enable);
+    // The first reading is measured, and this one is outside the stroke.
+    c.plant_silent = false;
+    c.tick();
+    assert_eq!(c.agent.fault(), FaultReason::StrokeLimit);
+}
+
 #[test]
 fn emergency_stop_disables_on_the_same_tick() {
     let mut c = armed(RccAgentConfig::default(), HOME);

@@ -193,3 +193,24 @@ fn errors_display() {
     let s = format!("{}", KinError::StrokeLimit { leg: 2 });
     assert!(s.contains('3'), "{s}");
 }
+
+/// Issue 11: the encoder's count 0 is the stroke start, 0.25 m, which reads 0.24999999 in f32
+/// and tripped `StrokeLimit`; the stroke holds within one encoder count.
+#[test]
+fn stroke_start_read_at_count_zero_is_inside_the_stroke() {
+    let scale = agent_core::units::CountScale::reference(G.stroke.0).unwrap();
+    let count = scale.resolution_m();
+    assert!(k::STROKE_TOLERANCE_M >= count && k::STROKE_TOLERANCE_M < 1.01 * count);
+    let d0 = scale.position_m(0);
+    let r = k::forward(&G, &[d0; 3]);
+    assert!(
+        !matches!(r, Err(KinError::StrokeLimit { .. })),
+        "{d0} m: {r:?}"
+    );
+    // Two counts short is outside.
+    let short = G.stroke.0 - 2.0 * count;
+    assert_eq!(
+        k::forward(&G, &[short, d0, d0]),
+        Err(KinError::StrokeLimit { leg: 0 })
+    );
+}

@@ -18,7 +18,7 @@ fn check_lengths(g: &RccGeometry, d: &[f32; 3]) -> Result<(), KinError> {
         return Err(KinError::NonFinite);
     }
     for (leg, di) in (0u8..).zip(d.iter()) {
-        if !(*di >= g.stroke.0 && *di <= g.stroke.1) {
+        if !super::in_stroke(g, *di) {
             return Err(KinError::StrokeLimit { leg });
         }
     }

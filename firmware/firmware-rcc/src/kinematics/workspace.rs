@@ -25,7 +25,7 @@ pub(super) fn guarded_inverse(g: &RccGeometry, p: &Vector3<f32>) -> Result<RccJo
     let legs = g.legs();
     let j = inverse_with(g, &legs, p)?;
     for (leg, d) in (0u8..).zip(j.d.iter()) {
-        if !(*d >= g.stroke.0 && *d <= g.stroke.1) {
+        if !super::in_stroke(g, *d) {
             return Err(KinError::StrokeLimit { leg });
         }
     }
