@@ -323,8 +323,12 @@ impl<M: Planner> Agent for AgentLoop<M> {
             .begin(input, &inbox, arrived.map(|p| p.header()))
             .prev;
 
-        // Measure.
-        let rate = self.measure(&input.counts);
+        // Measure (once there is a reading: a lost or late first sensor frame is no fault).
+        let rate = if self.supervision.has_reading() {
+            self.measure(&input.counts)
+        } else {
+            None
+        };
         let measured = rate.is_some();
         let rate = rate.unwrap_or_else(Vector3::zeros);
         let state = self.supervision.state();

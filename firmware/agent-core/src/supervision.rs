@@ -247,6 +247,12 @@ impl Supervision {
         self.tx.push(tx, &m);
     }
 
+    /// A sensor frame has arrived: the encoder registers hold a reading (before it, they hold
+    /// the reset value, not a measurement).
+    pub fn has_reading(&self) -> bool {
+        self.sensor.last().is_some()
+    }
+
     /// The plant's stream is alive and in sequence.
     pub fn plant_ok(&self, now_us: u64) -> bool {
         self.sensor
