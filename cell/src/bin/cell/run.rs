@@ -50,6 +50,11 @@ pub struct RunArgs {
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true,
           value_parser = args::closed(0.0, 1.0))]
     pub corrupt: f64,
+    /// Extra delivery rounds a frame may wait on the in-process bus, drawn uniformly from
+    /// 0..=ROUNDS per frame and receiver, seeded from the scenario.
+    #[arg(long, default_value_t = 0, value_name = "ROUNDS",
+          value_parser = clap::value_parser!(u32).range(0..=100))]
+    pub latency: u32,
     /// Print the scenario (the reference one if none given) as TOML and exit: a starting point
     /// for your own.
     #[arg(long)]
@@ -176,6 +181,7 @@ pub fn run(a: RunArgs) -> Result<ExitCode, CliError> {
                 seed: sc.run.seed,
                 loss: a.loss,
                 corruption: a.corrupt,
+                max_latency_rounds: a.latency,
                 ..FaultInjection::NONE
             };
             inprocess::run(&sc, &opts, faults, &mut on_event)
