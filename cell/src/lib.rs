@@ -20,6 +20,7 @@
 
 pub mod agent_trace;
 pub mod digest;
+pub mod drive_watchdog;
 pub mod error;
 pub mod inprocess;
 pub mod lockstep;

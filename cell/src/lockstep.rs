@@ -2,9 +2,11 @@
 //! the supervisor's commands), the agents run tick k, the plant waits for both actuator commands
 //! of tick k (in-process they are already there; over a real bus with a wall-clock deadline),
 //! then integrates one tick. A command that misses the deadline is counted and the last one kept,
-//! as a real drive would; after `watchdog_ticks` misses in a row the drive's own command
-//! watchdog disables it and the plant reports the agent silent.
+//! as a real drive would; after `watchdog_ms` of misses in a row the drive's own command
+//! watchdog ([`DriveWatchdog`]) disables it, latched until the supervisor re-arms it, and the
+//! plant reports the agent silent.
 
+use crate::drive_watchdog::DriveWatchdog;
 use crate::error::CellError;
 use crate::plant_model::{PlantModel, PlantSample};
 use crate::recorder::{BusLoad, Recorder};
@@ -225,8 +227,10 @@ struct Lockstep<'r, P, B, A> {
     on_event: &'r mut dyn FnMut(Event),
     period_us: u32,
     max_ticks: u32,
-    /// Misses in a row after which a drive's command watchdog de-energises it.
+    /// The watchdog limit \[ticks\] (`watchdog_ms` at this period).
     watchdog: u32,
+    /// Each machine's drive command watchdog (rcc, cpu).
+    drive_watchdogs: [DriveWatchdog; 2],
     sup: CellSupervisor,
     rec: Recorder,
     timeline: Timeline,
@@ -235,10 +239,9 @@ struct Lockstep<'r, P, B, A> {
     cmd: DriveCommands,
     /// Each agent's frames per tick, to know when a tick's are all in (rcc, cpu).
     tally: [TickTally; 2],
-    /// Commands that missed their tick, that came after it, and the current run of misses.
+    /// Commands that missed their tick, and that came after it.
     missed: [u64; 2],
     late: [u64; 2],
-    run_of_misses: [u32; 2],
     silenced_at: Option<u32>,
     outcome: Outcome,
     /// What "inserted" means for this run.
@@ -261,8 +264,11 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
         on_event: &'r mut dyn FnMut(Event),
     ) -> Self {
         let criteria = Criteria::new(f64::from(params.insertion_depth_m), plant.bore());
+        let period_us = plant.period_us();
+        let watchdog =
+            agent_core::config::ticks_in(u32::from(params.watchdog_ms) * 1000, period_us);
         Self {
-            period_us: plant.period_us(),
+            period_us,
             criteria,
             believed_depth: None,
             plant,
@@ -271,8 +277,9 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
             opts,
             on_event,
             max_ticks,
-            watchdog: u32::from(params.watchdog_ticks.max(1)),
-            sup: CellSupervisor::new(params),
+            watchdog,
+            drive_watchdogs: [DriveWatchdog::new(watchdog); 2],
+            sup: CellSupervisor::new(params, period_us),
             rec: Recorder::default(),
             timeline: Timeline::default(),
             tx: TxCounters::default(),
@@ -280,7 +287,6 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
             tally: [TickTally::default(), TickTally::default()],
             missed: [0; 2],
             late: [0; 2],
-            run_of_misses: [0; 2],
             silenced_at: None,
             outcome: Outcome::default(),
             peak_force: 0.0,
@@ -296,6 +302,14 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
     fn publish(&mut self, k: u32) -> Result<(), CellError> {
         let s = self.plant.sensors();
         let mut msgs = self.sup.messages(k, &self.rec.rcc, &self.rec.cpu);
+        if msgs.iter().any(
+            |m| matches!(m, Message::SupervisorCommand(c) if c.command == protocol::Command::Arm),
+        ) {
+            // Arming is the supervisor's explicit re-arm of the drive watchdogs.
+            self.drive_watchdogs
+                .iter_mut()
+                .for_each(DriveWatchdog::rearm);
+        }
         msgs.extend([
             Message::Sensor(
                 Node::Rcc,
@@ -375,7 +389,7 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
         }
         let first_miss = NODES
             .iter()
-            .any(|n| !got[idx(*n)] && self.run_of_misses[idx(*n)] == 0);
+            .any(|n| !got[idx(*n)] && self.drive_watchdogs[idx(*n)].run_of_misses() == 0);
         let limit = if both || first_miss {
             deadline
         } else {
@@ -425,14 +439,16 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
         }
         got[i] = true;
         let duty = a.duty.map(f64::from);
+        // A tripped drive watchdog keeps the drives off until the supervisor re-arms it.
+        let enable = self.drive_watchdogs[i].command() && a.enable;
         match node {
             Node::Cpu => {
                 self.cmd.cpu = duty;
-                self.cmd.cpu_enable = a.enable;
+                self.cmd.cpu_enable = enable;
             }
             _ => {
                 self.cmd.rcc = duty;
-                self.cmd.rcc_enable = a.enable;
+                self.cmd.rcc_enable = enable;
             }
         }
     }
@@ -444,12 +460,10 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
         for node in NODES {
             let i = idx(node);
             if got[i] {
-                self.run_of_misses[i] = 0;
                 continue;
             }
             self.missed[i] += 1;
-            self.run_of_misses[i] += 1;
-            if self.run_of_misses[i] >= self.watchdog {
+            if self.drive_watchdogs[i].miss() {
                 match node {
                     Node::Cpu => self.cmd.cpu_enable = false,
                     _ => self.cmd.rcc_enable = false,
@@ -790,10 +804,16 @@ mod tests {
     struct EchoSide {
         bus: InProcessBus,
         hosts: [AgentHost<Echo, InProcessPort>; 2],
+        /// The tick a silenced agent speaks again.
+        resume_at: Option<u32>,
     }
 
     impl AgentSide for EchoSide {
         fn run_agents(&mut self, tick: u32) -> Result<(), CellError> {
+            if self.resume_at == Some(tick) {
+                self.bus.set_silenced("rcc", false);
+                self.bus.set_silenced("cpu", false);
+            }
             self.bus.deliver();
             for h in &mut self.hosts {
                 h.tick(tick)?;
@@ -822,7 +842,7 @@ mod tests {
             // the toy plant's depth when the echoes report inserted
             insertion_depth_m: 0.01,
             activation: ActivationKind::Step,
-            watchdog_ticks: 20,
+            watchdog_ms: 20,
         }
     }
 
@@ -831,13 +851,27 @@ mod tests {
     }
 
     fn run_echoes(opts: &RunOptions, faults: FaultInjection, rcc: Echo, cpu: Echo) -> RunResult {
+        run_echoes_resuming(opts, faults, rcc, cpu, None)
+    }
+
+    fn run_echoes_resuming(
+        opts: &RunOptions,
+        faults: FaultInjection,
+        rcc: Echo,
+        cpu: Echo,
+        resume_at: Option<u32>,
+    ) -> RunResult {
         let bus = InProcessBus::new(faults);
         let mut port = bus.attach("plant");
         let hosts = [
             AgentHost::new(Node::Rcc, rcc, bus.attach("rcc"), 1000),
             AgentHost::new(Node::Cpu, cpu, bus.attach("cpu"), 1000),
         ];
-        let mut side = EchoSide { bus, hosts };
+        let mut side = EchoSide {
+            bus,
+            hosts,
+            resume_at,
+        };
         let mut plant = Toy::default();
         run(
             &mut plant,
@@ -913,6 +947,35 @@ mod tests {
         );
         // The peer noticed: its status says PeerSilent.
         assert_eq!(r.recorder.cpu.fault, FaultReason::PeerSilent);
+    }
+
+    /// Issue 11: the plant's drive watchdog did not latch: after "agent silent" the next timely
+    /// command re-energised the drives.
+    #[test]
+    fn the_drive_watchdog_stays_latched_when_a_silent_agent_speaks_again() {
+        let opts = RunOptions {
+            silence: Some((Node::Rcc, SilenceTrigger::AtTick(30))),
+            linger_ticks: 100,
+            ..RunOptions::default()
+        };
+        let r = run_echoes_resuming(
+            &opts,
+            FaultInjection::NONE,
+            Echo::new(Node::Rcc),
+            Echo::new(Node::Cpu),
+            Some(60),
+        );
+        assert_eq!(r.silent, Some((Node::Rcc, 49)));
+        let t = &r.recorder.ticks;
+        assert!(t[48].cmd.rcc_enable);
+        // Commands arrive again from tick 60 (tallied as the translator's, not missed) ...
+        assert!(r.ticks_run > 100, "{}", r.ticks_run);
+        assert!(r.missed[0] < 40, "missed {}", r.missed[0]);
+        // ... and the drives stay off to the end: no re-arm was sent.
+        for k in 49..t.len() {
+            assert!(!t[k].cmd.rcc_enable, "re-energised at tick {k}");
+        }
+        assert_eq!(r.verdict, Verdict::AgentSilent { node: Node::Rcc });
     }
 
     /// Issue 11: the verdict's reason was `None` when a frame other than the status (a

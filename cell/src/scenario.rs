@@ -127,8 +127,10 @@ pub struct ControlSection {
     pub insertion_force_n: f64,
     /// target insertion depth (below the mouth)
     pub insertion_depth_m: f64,
-    /// ticks without a peer frame before the watchdog trips
-    pub watchdog_ticks: u32,
+    /// silence of the plant or the peer longer than this is a fault, and the plant's drive
+    /// watchdog cuts an agent's drives after its commands missed this long \[ms\] (each side
+    /// converts it to ticks of `run.period_us`)
+    pub watchdog_ms: u32,
     /// optional gain overrides
     #[serde(default)]
     pub gains: GainsSection,
@@ -211,6 +213,12 @@ impl Scenario {
             .validate(&self.parts)
             .map_err(within("control"))?;
         self.run.validate().map_err(within("run"))?;
+        if u64::from(self.control.watchdog_ms) * 1000 < u64::from(self.run.period_us) {
+            invalid(
+                "control.watchdog_ms",
+                "must be at least one tick (run.period_us)",
+            )?;
+        }
         self.integrator.validate().map_err(within("integrator"))?;
         Ok(())
     }
@@ -247,8 +255,8 @@ impl ControlSection {
             return invalid("insertion_depth_m", "must not exceed parts.hole_depth_m");
         }
         integer(
-            "watchdog_ticks",
-            u64::from(self.watchdog_ticks),
+            "watchdog_ms",
+            u64::from(self.watchdog_ms),
             1,
             u64::from(u8::MAX),
             "[1, 255] (a u8 in the ScenarioParams frame)",

@@ -17,15 +17,15 @@ pub const STATUS_EVERY: u16 = 50;
 /// The scenario's `ScenarioParams` frame (sent by the supervisor before `Arm`).
 pub fn scenario_params(sc: &Scenario) -> Result<ScenarioParams, CellError> {
     let c = &sc.control;
-    let watchdog_ticks = u8::try_from(c.watchdog_ticks).map_err(|_| {
+    let watchdog_ms = u8::try_from(c.watchdog_ms).map_err(|_| {
         CellError::Scenario(format!(
-            "control.watchdog_ticks = {} does not fit the bus frame (1..=255)",
-            c.watchdog_ticks
+            "control.watchdog_ms = {} does not fit the bus frame (1..=255)",
+            c.watchdog_ms
         ))
     })?;
-    if watchdog_ticks == 0 {
+    if watchdog_ms == 0 {
         return Err(CellError::Scenario(
-            "control.watchdog_ticks must be at least 1".to_owned(),
+            "control.watchdog_ms must be at least 1".to_owned(),
         ));
     }
     Ok(ScenarioParams {
@@ -35,7 +35,7 @@ pub fn scenario_params(sc: &Scenario) -> Result<ScenarioParams, CellError> {
         insertion_force_n: c.insertion_force_n as f32,
         insertion_depth_m: c.insertion_depth_m as f32,
         activation: c.activation,
-        watchdog_ticks,
+        watchdog_ms,
     })
 }
 
@@ -53,7 +53,7 @@ pub fn cell_config(sc: &Scenario, p: &ScenarioParams) -> CellConfig {
     let f = |v: Option<f64>| v.map(|x| x as f32);
     CellConfig {
         period_us: sc.run.period_us,
-        watchdog_ticks: p.watchdog_ticks,
+        watchdog_ms: p.watchdog_ms,
         activation: p.activation,
         switch_distance_m: p.switch_distance_m,
         blend_width_m: p.blend_width_m,

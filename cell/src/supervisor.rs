@@ -7,10 +7,10 @@ use crate::timeline::AgentView;
 use agent_core::tx::TxCounters;
 use protocol::{AgentState, Command, Message, MessageId, Node, ScenarioParams, SupervisorCommand};
 
-/// Ticks between re-sends of a command that was not acted on.
-const RESEND_EVERY: u32 = 50;
-/// Ticks allowed for arming and for starting before the supervisor gives up.
-const STEP_TIMEOUT: u32 = 1000;
+/// Time between re-sends of a command that was not acted on \[µs\].
+const RESEND_EVERY_US: u32 = 50_000;
+/// Time allowed for arming and for starting before the supervisor gives up \[µs\].
+const STEP_TIMEOUT_US: u32 = 1_000_000;
 
 /// Where the sequence is, and since which tick.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -24,6 +24,9 @@ enum Sequence {
 #[derive(Debug, Clone)]
 pub struct CellSupervisor {
     params: ScenarioParams,
+    /// [`RESEND_EVERY_US`] and [`STEP_TIMEOUT_US`] in ticks of the run's period.
+    resend_every: u32,
+    step_timeout: u32,
     sequence: Sequence,
     tx: TxCounters,
     /// Set when the sequence gave up: the agent that did not get ready.
@@ -42,9 +45,13 @@ fn started(s: AgentState) -> bool {
 }
 
 impl CellSupervisor {
-    pub fn new(params: ScenarioParams) -> Self {
+    /// The supervisor of a run at `period_us`.
+    pub fn new(params: ScenarioParams, period_us: u32) -> Self {
+        let ticks = |us| agent_core::config::ticks_in(us, period_us);
         Self {
             params,
+            resend_every: ticks(RESEND_EVERY_US),
+            step_timeout: ticks(STEP_TIMEOUT_US),
             sequence: Sequence::Arming { since: 0 },
             tx: TxCounters::default(),
             stuck: None,
@@ -80,11 +87,11 @@ impl CellSupervisor {
                 if ready_or_beyond(rcc.state) && ready_or_beyond(cpu.state) {
                     self.sequence = Sequence::Starting { since: tick };
                     out.push(self.cmd(tick, Command::Start));
-                } else if tick == since || (tick - since).is_multiple_of(RESEND_EVERY) {
+                } else if tick == since || (tick - since).is_multiple_of(self.resend_every) {
                     out.push(self.params_msg(tick));
                     out.push(self.cmd(tick, Command::Arm));
                 }
-                if tick.saturating_sub(since) > STEP_TIMEOUT && self.stuck.is_none() {
+                if tick.saturating_sub(since) > self.step_timeout && self.stuck.is_none() {
                     self.stuck = Some(if ready_or_beyond(rcc.state) {
                         Node::Cpu
                     } else {
@@ -95,10 +102,10 @@ impl CellSupervisor {
             Sequence::Starting { since } => {
                 if started(rcc.state) && started(cpu.state) {
                     self.sequence = Sequence::Running { since };
-                } else if (tick - since).is_multiple_of(RESEND_EVERY) && tick != since {
+                } else if (tick - since).is_multiple_of(self.resend_every) && tick != since {
                     out.push(self.cmd(tick, Command::Start));
                 }
-                if tick.saturating_sub(since) > STEP_TIMEOUT && self.stuck.is_none() {
+                if tick.saturating_sub(since) > self.step_timeout && self.stuck.is_none() {
                     self.stuck = Some(if started(rcc.state) {
                         Node::Cpu
                     } else {
@@ -125,7 +132,7 @@ mod tests {
             insertion_force_n: 20.0,
             insertion_depth_m: 0.02,
             activation: ActivationKind::Step,
-            watchdog_ticks: 20,
+            watchdog_ms: 20,
         }
     }
 
@@ -153,7 +160,7 @@ mod tests {
 
     #[test]
     fn sequence_is_params_and_arm_then_start_once_both_are_ready() {
-        let mut s = CellSupervisor::new(params());
+        let mut s = CellSupervisor::new(params(), 1000);
         let idle = v(AgentState::Idle);
         assert_eq!(kinds(&s.messages(0, &idle, &idle)), ["params", "arm"]);
         assert!(s.messages(1, &idle, &idle).is_empty());
@@ -168,27 +175,27 @@ mod tests {
 
     #[test]
     fn unanswered_commands_are_resent_and_a_stuck_agent_is_named() {
-        let mut s = CellSupervisor::new(params());
+        let mut s = CellSupervisor::new(params(), 1000);
         let idle = v(AgentState::Idle);
         let ready = v(AgentState::Ready);
         let mut arms = 0;
-        for k in 0..=STEP_TIMEOUT + 1 {
+        for k in 0..=s.step_timeout + 1 {
             arms += kinds(&s.messages(k, &ready, &idle))
                 .iter()
                 .filter(|&&m| m == "arm")
                 .count();
         }
-        assert_eq!(arms as u32, STEP_TIMEOUT / RESEND_EVERY + 1);
+        assert_eq!(arms as u32, s.step_timeout / s.resend_every + 1);
         assert_eq!(s.stuck, Some(Node::Cpu));
     }
 
     #[test]
     fn alive_counters_advance_per_message_id() {
-        let mut s = CellSupervisor::new(params());
+        let mut s = CellSupervisor::new(params(), 1000);
         let idle = v(AgentState::Idle);
         let a = s.messages(0, &idle, &idle);
-        let b = s.messages(RESEND_EVERY, &idle, &idle);
+        let b = s.messages(s.resend_every, &idle, &idle);
         assert_eq!(a[1].header().alive + 1, b[1].header().alive);
-        assert_eq!(b[1].header().tick, RESEND_EVERY);
+        assert_eq!(b[1].header().tick, s.resend_every);
     }
 }

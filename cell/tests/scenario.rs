@@ -118,11 +118,7 @@ fn range_errors_name_their_keys() {
             "rcc_platform_m = [0.3, 0.0, 0.25]",
             "initial.rcc_platform_m",
         ),
-        (
-            "watchdog_ticks = 20",
-            "watchdog_ticks = 0",
-            "control.watchdog_ticks",
-        ),
+        ("watchdog_ms = 20", "watchdog_ms = 0", "control.watchdog_ms"),
         (
             "insertion_depth_m = 0.020",
             "insertion_depth_m = 0.05",
@@ -311,14 +307,14 @@ fn a_smooth_activation_without_a_blend_is_rejected() {
     Scenario::from_toml_str(&step).expect("the step activation has no blend");
 }
 
-/// `watchdog_ticks = 300` passed validation and failed only when the run built the bus frame
+/// `watchdog_ms = 300` passed validation and failed only when the run built the bus frame
 /// (whose field is a u8).
 #[test]
 fn a_watchdog_beyond_the_bus_frame_is_rejected_by_validation() {
-    let text = REFERENCE.replacen("watchdog_ticks = 20", "watchdog_ticks = 300", 1);
+    let text = REFERENCE.replacen("watchdog_ms = 20", "watchdog_ms = 300", 1);
     let err = Scenario::from_toml_str(&text).unwrap_err().to_string();
-    assert!(err.starts_with("control.watchdog_ticks = 300"), "{err}");
-    let text = REFERENCE.replacen("watchdog_ticks = 20", "watchdog_ticks = 255", 1);
+    assert!(err.starts_with("control.watchdog_ms = 300"), "{err}");
+    let text = REFERENCE.replacen("watchdog_ms = 20", "watchdog_ms = 255", 1);
     Scenario::from_toml_str(&text).expect("255 fits the frame");
 }
 

@@ -22,7 +22,7 @@
 //! |--------------------------------|------:|-------:|------------------------------------------------------------------------------|
 //! | EmergencyStop (0x000)          | 9     | 12     | crc u16 (0), alive u8 (2), tick u32 (3), source (7), reason (8)              |
 //! | SupervisorCommand (0x010)      | 8     | 8      | E2E + header (0..7), command code (7)                                        |
-//! | ScenarioParams (0x020)         | 25    | 32     | E2E + header, switch_distance f32 (7), blend_width (11), insertion_force (15), insertion_depth (19), activation (23), watchdog_ticks u8 (24) |
+//! | ScenarioParams (0x020)         | 25    | 32     | E2E + header, switch_distance f32 (7), blend_width (11), insertion_force (15), insertion_depth (19), activation (23), watchdog_ms u8 (24) |
 //! | SensorReadings (0x100, 0x101)  | 20    | 20     | E2E + header, counts i32×3 (7, 11, 15), drive_fault bool (19)                |
 //! | ActuatorCommand (0x110, 0x111) | 20    | 20     | E2E + header, duty f32×3 (7, 11, 15), enable bit 0 + frames bits 1..8 (19)   |
 //! | HolePose (0x200)               | 32    | 32     | E2E + header, mouth f32×3 (7..19), axis f32×3 (19..31), state bits 0..7 + aligned bit 7 (31) |
@@ -264,10 +264,10 @@ impl WireSize for ScenarioParams {
             "Activation-function shape",
         ),
         Signal::new(
-            "watchdog_ticks",
+            "watchdog_ms",
             K::U8,
-            "tick",
-            "Silence longer than this is a fault",
+            "ms",
+            "Silence longer than this is a fault (each agent converts it with its period)",
         ),
     ];
 }

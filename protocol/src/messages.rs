@@ -131,8 +131,9 @@ pub struct ScenarioParams {
     /// Depth at which the insertion is complete \[m\].
     pub insertion_depth_m: f32,
     pub activation: ActivationKind,
-    /// Watchdog limit: silence longer than this many ticks is a fault.
-    pub watchdog_ticks: u8,
+    /// Watchdog limit \[ms\]: silence longer than this is a fault (each agent converts it to
+    /// ticks of its own period).
+    pub watchdog_ms: u8,
 }
 
 /// 0x100 / 0x101: plant → agent, the actuators' encoder counts.

@@ -453,7 +453,7 @@ fn encode_rejects_bad_messages() {
         insertion_force_n: 20.0,
         insertion_depth_m: 0.02,
         activation: ActivationKind::Step,
-        watchdog_ticks: 10,
+        watchdog_ms: 10,
     });
     assert_eq!(params.encode(), Err(EncodeError::NonFinite));
 }

@@ -108,7 +108,7 @@ fn first_fault(r: &RunResult, node: Node) -> Option<(u32, FaultReason)> {
 #[test]
 fn agent_silenced_mid_insertion_the_other_safe_stops_within_two_ticks_of_its_watchdog() {
     let sc = reference();
-    let watchdog = sc.control.watchdog_ticks;
+    let watchdog = sc.control.watchdog_ms;
     // Mid-insertion: the first contact of the reference run, plus 20 ticks.
     let base = reference_run();
     let contact = [
@@ -216,11 +216,11 @@ fn bad_scenario_error_names_the_key() {
     assert!(e.contains("switch_distanse_m"), "{e}");
     // A value the bus cannot carry is named too.
     let mut sc = Scenario::reference();
-    sc.control.watchdog_ticks = 300;
+    sc.control.watchdog_ms = 300;
     let e = scenario_bridge::scenario_params(&sc)
         .unwrap_err()
         .to_string();
-    assert!(e.contains("control.watchdog_ticks"), "{e}");
+    assert!(e.contains("control.watchdog_ms"), "{e}");
 }
 
 #[test]

@@ -10,7 +10,7 @@
 //!         version u16 (= VERSION)
 //!         node    u8  (0 = 3-RCC, 1 = 3-CPU)
 //!         cell configuration (see CellConfig):
-//!           period_us u32, watchdog_ticks u8, activation u8 (0 step, 1 smoothstep, 2 cosine),
+//!           period_us u32, watchdog_ms u8, activation u8 (0 step, 1 smoothstep, 2 cosine),
 //!           switch_distance_m f32, blend_width_m f32, insertion_force_n f32,
 //!           insertion_depth_m f32, telemetry_every u16, status_every u16, heartbeat_every u16,
 //!           8 gain overrides, each: present u8 (0/1) + value f32 (0 when absent), in the order
@@ -100,7 +100,7 @@ pub fn write_header(h: &Header, out: &mut impl FnMut(&[u8])) {
     }]);
     let c = &h.config;
     out(&c.period_us.to_le_bytes());
-    out(&[c.watchdog_ticks, c.activation as u8]);
+    out(&[c.watchdog_ms, c.activation as u8]);
     for v in [
         c.switch_distance_m,
         c.blend_width_m,
@@ -244,7 +244,7 @@ impl<'a> TraceReader<'a> {
             _ => return Err(TraceError::BadValue { at }),
         };
         let period_us = cur.u32()?;
-        let watchdog_ticks = cur.u8()?;
+        let watchdog_ms = cur.u8()?;
         let at = cur.pos;
         let activation = match cur.u8()? {
             0 => ActivationKind::Step,
@@ -280,7 +280,7 @@ impl<'a> TraceReader<'a> {
             node,
             config: CellConfig {
                 period_us,
-                watchdog_ticks,
+                watchdog_ms,
                 activation,
                 switch_distance_m,
                 blend_width_m,

@@ -26,7 +26,7 @@ fn encode(node: TraceNode, config: CellConfig, records: &[Record]) -> Vec<u8> {
 fn config() -> CellConfig {
     CellConfig {
         period_us: 1000,
-        watchdog_ticks: 20,
+        watchdog_ms: 20,
         activation: ActivationKind::Smoothstep,
         switch_distance_m: 0.01,
         blend_width_m: 0.004,

@@ -29,7 +29,7 @@ fn messages() -> [Message; 10] {
             insertion_force_n: super::f(10.0),
             insertion_depth_m: super::f(0.02),
             activation: black_box(ActivationKind::Step),
-            watchdog_ticks: black_box(10),
+            watchdog_ms: black_box(10),
         }),
         Message::Sensor(
             node,

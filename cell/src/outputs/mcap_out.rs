@@ -459,7 +459,7 @@ fn write_message(buf: &mut Vec<u8>, m: &Message) -> Result<(), serde_json::Error
         insertion_force_n: f32,
         insertion_depth_m: f32,
         activation: ActivationKind,
-        watchdog_ticks: u8,
+        watchdog_ms: u8,
     }
     #[derive(Serialize)]
     struct Sensor {
@@ -540,7 +540,7 @@ fn write_message(buf: &mut Vec<u8>, m: &Message) -> Result<(), serde_json::Error
                 insertion_force_n: p.insertion_force_n,
                 insertion_depth_m: p.insertion_depth_m,
                 activation: p.activation,
-                watchdog_ticks: p.watchdog_ticks,
+                watchdog_ms: p.watchdog_ms,
             },
         ),
         Message::Sensor(_, s) => put(
@@ -750,7 +750,7 @@ fn message_schema(id: MessageId) -> (&'static str, Value) {
                 ("insertion_force_n", num()),
                 ("insertion_depth_m", num()),
                 ("activation", variants(ActivationKind::ALL)),
-                ("watchdog_ticks", int()),
+                ("watchdog_ms", int()),
             ],
         ),
         I::SensorRcc | I::SensorCpu => (

@@ -125,8 +125,9 @@ pub enum SafeStop {
 pub struct SupervisionConfig {
     /// Control period \[µs\] (the plant's tick).
     pub period_us: u32,
-    /// Plant or peer silence longer than this many ticks is a fault (Franka: 20 ms at 1 kHz).
-    pub watchdog_ticks: u8,
+    /// Plant or peer silence longer than this is a fault \[ms\] (Franka: 20 ms), converted to
+    /// ticks of `period_us` ([`SupervisionConfig::watchdog_ticks`]).
+    pub watchdog_ms: u8,
     /// This many consecutive ticks whose sensor frame is stale or repeated is a fault.
     pub max_stale_ticks: u8,
     /// What the drives do in fault.
@@ -143,7 +144,7 @@ impl Default for SupervisionConfig {
     fn default() -> Self {
         Self {
             period_us: 1000,
-            watchdog_ticks: 20,
+            watchdog_ms: 20,
             max_stale_ticks: 3,
             safe_stop: SafeStop::Disable,
             status_every: 10,
@@ -156,7 +157,8 @@ impl Default for SupervisionConfig {
 impl SupervisionConfig {
     pub fn is_valid(&self) -> bool {
         self.period_us > 0
-            && self.watchdog_ticks > 0
+            && self.watchdog_ms > 0
+            && u32::from(self.watchdog_ms) * 1000 >= self.period_us
             && self.max_stale_ticks > 0
             && self.status_every > 0
             && self.heartbeat_every > 0
@@ -166,6 +168,17 @@ impl SupervisionConfig {
     pub fn dt(&self) -> f32 {
         self.period_us as f32 * 1e-6
     }
+
+    /// The watchdog limit in ticks of this period.
+    pub fn watchdog_ticks(&self) -> u32 {
+        ticks_in(u32::from(self.watchdog_ms) * 1000, self.period_us)
+    }
+}
+
+/// Whole ticks of `period_us` in `duration_us`, at least 1: how a limit given in time becomes
+/// the tick count the loop counts, so it means the same time at any period.
+pub fn ticks_in(duration_us: u32, period_us: u32) -> u32 {
+    (duration_us / period_us.max(1)).max(1)
 }
 
 /// The drives: force ↔ duty scaling and the force limit.
@@ -175,8 +188,8 @@ pub struct DriveConfig {
     pub peak_force_n: f32,
     /// Commands above this are clamped \[N\].
     pub force_limit_n: f32,
-    /// Clamped for this many consecutive ticks is a `ForceLimit` fault.
-    pub force_saturation_ticks: u16,
+    /// Clamped for this long \[ms\] (consecutive ticks) is a `ForceLimit` fault.
+    pub force_saturation_ms: u16,
 }
 
 impl Default for DriveConfig {
@@ -184,7 +197,7 @@ impl Default for DriveConfig {
         Self {
             peak_force_n: 2160.0,
             force_limit_n: 1500.0,
-            force_saturation_ticks: 50,
+            force_saturation_ms: 50,
         }
     }
 }

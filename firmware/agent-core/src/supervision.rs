@@ -199,9 +199,15 @@ impl Supervision {
         self.cfg.safe_stop
     }
 
-    /// The watchdog limit in effect \[ticks\] (the config's, then the scenario's).
-    pub fn watchdog_ticks(&self) -> u8 {
-        self.cfg.watchdog_ticks
+    /// The watchdog limit in effect \[ticks\]: the config's, then the scenario's, given in ms
+    /// and converted with the period.
+    pub fn watchdog_ticks(&self) -> u32 {
+        self.cfg.watchdog_ticks()
+    }
+
+    /// The watchdog limit in effect \[ms\].
+    pub fn watchdog_ms(&self) -> u8 {
+        self.cfg.watchdog_ms
     }
 
     /// Task parameters in effect (the config's defaults, then the scenario's).
@@ -313,9 +319,12 @@ impl Supervision {
             if motion {
                 // Never change the task under way.
                 self.rejected = self.rejected.saturating_add(1);
-            } else if task.is_valid() && p.watchdog_ticks > 0 {
+            } else if task.is_valid()
+                && p.watchdog_ms > 0
+                && u32::from(p.watchdog_ms) * 1000 >= self.cfg.period_us
+            {
                 self.task = task;
-                self.cfg.watchdog_ticks = p.watchdog_ticks;
+                self.cfg.watchdog_ms = p.watchdog_ms;
             } else {
                 self.rejected = self.rejected.saturating_add(1);
                 self.mode.trip(FaultReason::BadParameter);
@@ -380,7 +389,7 @@ impl Supervision {
 
     /// Actuator forces → duties, clamped to the force limit. Returns the duties and, per
     /// actuator, the sign of a clamped command (0 if not clamped). Being clamped for
-    /// `force_saturation_ticks` consecutive ticks trips `ForceLimit`; a non-finite force trips
+    /// `force_saturation_ms` (in consecutive ticks) trips `ForceLimit`; a non-finite force trips
     /// `NonFinite` and gives zero duty.
     pub fn duties(&mut self, forces: &Vector3<f32>) -> ([f32; 3], [i8; 3]) {
         let mut duty = [0.0f32; 3];
@@ -401,7 +410,11 @@ impl Supervision {
         }
         if any {
             self.sat_run = self.sat_run.saturating_add(1);
-            if self.sat_run >= self.drive.force_saturation_ticks.max(1) {
+            let limit = crate::config::ticks_in(
+                u32::from(self.drive.force_saturation_ms) * 1000,
+                self.cfg.period_us,
+            );
+            if u32::from(self.sat_run) >= limit {
                 self.mode.trip(FaultReason::ForceLimit);
             }
         } else {

@@ -73,7 +73,7 @@ impl StreamMonitor {
     }
 
     /// True if the stream has been fresh within `limit` ticks.
-    pub fn alive(&self, now_us: u64, period_us: u32, limit: u8) -> bool {
+    pub fn alive(&self, now_us: u64, period_us: u32, limit: u32) -> bool {
         matches!(self.silence_ticks(now_us, period_us), Some(s) if s <= u64::from(limit))
     }
 

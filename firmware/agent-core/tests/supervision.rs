@@ -23,7 +23,7 @@ fn supervision() -> Supervision {
     let drive = DriveConfig {
         peak_force_n: 2000.0,
         force_limit_n: 1000.0,
-        force_saturation_ticks: 3,
+        force_saturation_ms: 3,
     };
     Supervision::new(Node::Rcc, SupervisionConfig::default(), drive, task(), true)
 }
@@ -103,7 +103,7 @@ fn invalid_drive_config_is_bad_parameter() {
     let drive = DriveConfig {
         peak_force_n: 100.0,
         force_limit_n: 200.0,
-        force_saturation_ticks: 1,
+        force_saturation_ms: 1,
     };
     let s = Supervision::new(Node::Rcc, SupervisionConfig::default(), drive, task(), true);
     assert_eq!(s.fault(), FaultReason::BadParameter);
@@ -124,7 +124,7 @@ fn parameters_are_refused_under_way() {
         insertion_force_n: 5.0,
         insertion_depth_m: 0.01,
         activation: ActivationKind::Step,
-        watchdog_ticks: 20,
+        watchdog_ms: 20,
     };
     let rejected = s.rejected();
     begin(
@@ -164,4 +164,91 @@ fn outgoing_tick_follows_the_plant_and_counters_reach_the_status() {
     // Telemetry never carries a NaN or an activation outside [0, 1]; it always encodes.
     assert!(tx.iter().all(|f| Message::decode(f).is_ok()));
     assert_eq!(s.tx_dropped(), 0);
+}
+
+/// Runs a supervision at `period_us`: armed and started on fresh sensor frames, then the plant
+/// silent from tick `silent_from`. Returns the tick it faulted (`PlantSilent`), if it did in
+/// `ticks`.
+fn plant_silence_at_period(period_us: u32, silent_from: u32, ticks: u32) -> Option<u32> {
+    let cfg = SupervisionConfig {
+        period_us,
+        ..SupervisionConfig::default()
+    };
+    let mut s = Supervision::new(Node::Rcc, cfg, DriveConfig::default(), task(), true);
+    for k in 0..ticks {
+        let mut rx = Vec::new();
+        if k < silent_from {
+            rx.push(sensor(k));
+        }
+        match k {
+            1 => rx.push(cmd(Command::Arm)),
+            2 => rx.push(cmd(Command::Start)),
+            _ => {}
+        }
+        let input = TickInput {
+            now_us: u64::from(k) * u64::from(period_us),
+            counts: [0; 3],
+            rx: &rx,
+        };
+        let inbox = Inbox::parse(Node::Rcc, &rx);
+        s.begin(&input, &inbox, Some(Header { tick: k, alive: 0 }));
+        if s.state() == AgentState::Fault {
+            assert_eq!(s.fault(), FaultReason::PlantSilent, "period {period_us}");
+            return Some(k);
+        }
+    }
+    None
+}
+
+/// Issue 11: the watchdog was a tick count, so at `period_us` = 100 or 200 it tripped after
+/// 2 or 4 ms of silence instead of 20 ms; it is given in ms and converted with the period.
+#[test]
+fn the_watchdog_is_20_ms_at_any_period() {
+    for period_us in [100u32, 200, 1000] {
+        let ticks_20ms = 20_000 / period_us;
+        let cfg = SupervisionConfig {
+            period_us,
+            ..SupervisionConfig::default()
+        };
+        assert_eq!(cfg.watchdog_ticks(), ticks_20ms);
+        let silent_from = 10;
+        let at = plant_silence_at_period(period_us, silent_from, silent_from + 2 * ticks_20ms);
+        // The last fresh frame is tick silent_from − 1; silence beyond 20 ms trips.
+        assert_eq!(at, Some(silent_from + ticks_20ms), "period {period_us}");
+    }
+}
+
+/// The force-saturation limit is a time too: 3 ms is 30 ticks at 100 µs.
+#[test]
+fn force_saturation_is_a_time_at_any_period() {
+    for (period_us, ticks) in [(100u32, 30u32), (1000, 3)] {
+        let cfg = SupervisionConfig {
+            period_us,
+            ..SupervisionConfig::default()
+        };
+        let drive = DriveConfig {
+            peak_force_n: 2000.0,
+            force_limit_n: 1000.0,
+            force_saturation_ms: 3,
+        };
+        let mut s = Supervision::new(Node::Rcc, cfg, drive, task(), true);
+        for n in 1..=ticks {
+            s.duties(&Vector3::new(5000.0, 0.0, 0.0));
+            assert_eq!(
+                s.state() == AgentState::Fault,
+                n == ticks,
+                "{period_us}: {n}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_watchdog_shorter_than_a_period_is_bad_parameter() {
+    let cfg = SupervisionConfig {
+        period_us: 5000,
+        watchdog_ms: 4,
+        ..SupervisionConfig::default()
+    };
+    assert!(!cfg.is_valid());
 }

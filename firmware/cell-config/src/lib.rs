@@ -54,7 +54,7 @@ pub struct CellConfig {
     /// control period \[µs\]
     pub period_us: u32,
     /// ticks without a fresh sensor or peer frame before the watchdog trips
-    pub watchdog_ticks: u8,
+    pub watchdog_ms: u8,
     pub activation: ActivationKind,
     /// activation switch distance \[m\]
     pub switch_distance_m: f32,
@@ -90,7 +90,7 @@ pub fn agent_configs(c: &CellConfig) -> (RccAgentConfig, CpuAgentConfig) {
         task.activation = activation;
         task.insertion_force_n = c.insertion_force_n;
         task.insertion_depth_m = c.insertion_depth_m;
-        sup.watchdog_ticks = c.watchdog_ticks;
+        sup.watchdog_ms = c.watchdog_ms;
         sup.period_us = c.period_us;
         sup.telemetry_every = c.telemetry_every;
         sup.status_every = c.status_every;
@@ -137,7 +137,7 @@ mod tests {
     fn base() -> CellConfig {
         CellConfig {
             period_us: 500,
-            watchdog_ticks: 17,
+            watchdog_ms: 17,
             activation: ActivationKind::Cosine,
             switch_distance_m: 0.012,
             blend_width_m: 0.003,
@@ -166,7 +166,7 @@ mod tests {
             assert_eq!(task.insertion_force_n, 12.5);
             assert_eq!(task.insertion_depth_m, 0.018);
             assert_eq!(sup.period_us, 500);
-            assert_eq!(sup.watchdog_ticks, 17);
+            assert_eq!(sup.watchdog_ms, 17);
             assert_eq!(
                 (sup.telemetry_every, sup.status_every, sup.heartbeat_every),
                 (20, 50, 40)

@@ -260,7 +260,7 @@ fn smooth_activation_from_scenario_params_is_used() {
         insertion_force_n: 8.0,
         insertion_depth_m: 0.015,
         activation: ActivationKind::Smoothstep,
-        watchdog_ticks: 30,
+        watchdog_ms: 30,
     };
     c.extra.push(Message::ScenarioParams(p).encode().unwrap());
     c.tick();
@@ -268,7 +268,7 @@ fn smooth_activation_from_scenario_params_is_used() {
         c.agent.supervision().task().activation.switch_distance_m,
         0.012
     );
-    assert_eq!(c.agent.supervision().watchdog_ticks(), 30);
+    assert_eq!(c.agent.supervision().watchdog_ms(), 30);
     c.command(Command::Start);
     // Enters fine motion at the switch distance with f still 0, blends to 1 a width lower.
     c.run_until(20_000, |c| c.agent.state() == AgentState::FineMotion)
@@ -473,7 +473,7 @@ fn invalid_scenario_params_are_refused_with_bad_parameter() {
         insertion_force_n: 500.0,
         insertion_depth_m: 0.02,
         activation: ActivationKind::Cosine,
-        watchdog_ticks: 20,
+        watchdog_ms: 20,
     };
     c.extra.push(Message::ScenarioParams(p).encode().unwrap());
     c.tick();
@@ -507,7 +507,7 @@ fn sustained_force_saturation_is_a_fault() {
     let mut cfg = RccAgentConfig::default();
     // Below what holding the platform needs: clamped every tick.
     cfg.control.drive.force_limit_n = 5.0;
-    cfg.control.drive.force_saturation_ticks = 10;
+    cfg.control.drive.force_saturation_ms = 10;
     let mut c = armed(cfg, HOME);
     c.run_until(50, |c| c.agent.state() == AgentState::Fault)
         .unwrap();
@@ -594,7 +594,7 @@ fn a_force_limit_fault_in_hold_safe_stop_holds_where_it_tripped() {
     let mut cfg = RccAgentConfig::default();
     cfg.control.supervision.safe_stop = SafeStop::Hold;
     cfg.control.drive.force_limit_n = 200.0;
-    cfg.control.drive.force_saturation_ticks = 20;
+    cfg.control.drive.force_saturation_ms = 20;
     let mut c = armed(cfg, HOME);
     let home = c.plant.tip_w();
     // Push the platform along x at 20 mm/s (held kinematically) until the agent's restoring

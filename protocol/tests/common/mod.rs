@@ -76,7 +76,7 @@ pub fn message() -> BoxedStrategy<Message> {
         select(ActivationKind::ALL),
         any::<u8>(),
     )
-        .prop_map(|(header, [a, b, c], d, activation, watchdog_ticks)| {
+        .prop_map(|(header, [a, b, c], d, activation, watchdog_ms)| {
             Message::ScenarioParams(ScenarioParams {
                 header,
                 switch_distance_m: a,
@@ -84,7 +84,7 @@ pub fn message() -> BoxedStrategy<Message> {
                 insertion_force_n: c,
                 insertion_depth_m: d,
                 activation,
-                watchdog_ticks,
+                watchdog_ms,
             })
         })
         .boxed();
@@ -222,7 +222,7 @@ pub fn samples() -> Vec<(&'static str, Message)> {
                 insertion_force_n: -20.0,
                 insertion_depth_m: 0.025,
                 activation: ActivationKind::Cosine,
-                watchdog_ticks: 20,
+                watchdog_ms: 20,
             }),
         ),
         (
@@ -432,7 +432,7 @@ pub fn signal_values(m: &Message) -> Vec<(String, Value)> {
             o.push(("insertion_force".into(), num(p.insertion_force_n)));
             o.push(("insertion_depth".into(), num(p.insertion_depth_m)));
             o.push(("activation".into(), named(p.activation as u8, p.activation)));
-            o.push(("watchdog_ticks".into(), num(p.watchdog_ticks)));
+            o.push(("watchdog_ms".into(), num(p.watchdog_ms)));
         }
         Message::Sensor(_, s) => {
             for (i, c) in s.counts.iter().enumerate() {
@@ -542,7 +542,7 @@ pub fn expected_body(m: &Message) -> Vec<u8> {
             .f32(p.insertion_force_n)
             .f32(p.insertion_depth_m)
             .u8(p.activation as u8)
-            .u8(p.watchdog_ticks),
+            .u8(p.watchdog_ms),
         Message::Sensor(_, s) => b
             .i32(s.counts[0])
             .i32(s.counts[1])
