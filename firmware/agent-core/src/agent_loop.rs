@@ -119,12 +119,20 @@ impl<M: Planner> AgentLoop<M> {
         let Some(scale) = self.scale else {
             return self.lost(FaultReason::BadParameter);
         };
+        // No new reading this tick (lost or late): the registers hold the last one; the
+        // pose and rate stay.
+        let gap = self.supervision.reading_gap();
+        if gap == 0 && self.continuous && self.pose.is_some() {
+            return Some(self.velocity.vel);
+        }
         let q = counts.map(|c| scale.position_m(c));
         match self.solve(&q) {
             Ok(p) => {
                 let rate = match self.pose.as_ref() {
                     Some(prev) if self.continuous && self.dt > 0.0 => {
-                        let raw = self.machine.raw_rate(&p, prev, self.dt);
+                        // over the time between the readings
+                        let dt = self.dt * gap.max(1) as f32;
+                        let raw = self.machine.raw_rate(&p, prev, dt);
                         self.velocity.update_rate(&raw)
                     }
                     _ => self.velocity.vel,
@@ -315,7 +323,9 @@ impl<M: Planner> Agent for AgentLoop<M> {
         // Parse.
         let inbox = Inbox::parse(M::NODE, input.rx);
         let arrived = M::Peer::take(&inbox);
-        if arrived.is_some() {
+        if let Some(a) = arrived
+            && self.peer.is_none_or(|p| a.header().tick > p.header().tick)
+        {
             self.peer = arrived;
         }
         let prev = self

@@ -42,8 +42,17 @@ impl Inbox {
                         inbox.rejected = inbox.rejected.saturating_add(1);
                     }
                 }
-                Ok(Message::HolePose(h)) if node == Node::Rcc => inbox.hole = Some(h),
-                Ok(Message::PegState(p)) if node == Node::Cpu => inbox.peg = Some(p),
+                // The newest by tick (a delay can put an older frame behind a newer one).
+                Ok(Message::HolePose(h)) if node == Node::Rcc => {
+                    if inbox.hole.is_none_or(|o| h.header.tick >= o.header.tick) {
+                        inbox.hole = Some(h);
+                    }
+                }
+                Ok(Message::PegState(p)) if node == Node::Cpu => {
+                    if inbox.peg.is_none_or(|o| p.header.tick >= o.header.tick) {
+                        inbox.peg = Some(p);
+                    }
+                }
                 Ok(Message::SupervisorCommand(c)) => {
                     if inbox.commands.push(c.command).is_err() {
                         inbox.rejected = inbox.rejected.saturating_add(1);

@@ -105,13 +105,16 @@ pub struct Supervision {
     telemetry_id: Option<MessageId>,
     /// Frames rejected (undecodable, out of range, refused parameters or commands), saturating.
     rejected: u16,
-    /// Tick stamped on outgoing frames: the plant's tick of the sensor frame being answered.
+    /// Tick stamped on outgoing frames: this tick (the plant's tick of the sensor frame answered,
+    /// when it came on time).
     tick: u32,
     /// Phase estimate (set by the agent loop).
     phase: Phase,
     /// Latest sensor frame reported a drive fault.
     sensor_drive_fault: bool,
     sat_run: u16,
+    /// Ticks between this tick's fresh sensor reading and the previous one (0: none this tick).
+    reading_gap: u32,
     ticks: u32,
     last_sensor_kind: Freshness,
 }
@@ -149,6 +152,7 @@ impl Supervision {
             phase: Phase::None,
             sensor_drive_fault: false,
             sat_run: 0,
+            reading_gap: 0,
             ticks: 0,
             last_sensor_kind: Freshness::Fresh,
         }
@@ -259,6 +263,12 @@ impl Supervision {
         self.sensor.last().is_some()
     }
 
+    /// Ticks between this tick's fresh sensor reading and the previous one: 1 normally, more
+    /// after lost or late frames, 0 if no fresh reading came this tick.
+    pub fn reading_gap(&self) -> u32 {
+        self.reading_gap
+    }
+
     /// The plant's stream is alive and in sequence.
     pub fn plant_ok(&self, now_us: u64) -> bool {
         self.sensor
@@ -287,6 +297,7 @@ impl Supervision {
         self.rejected = self.rejected.saturating_add(inbox.rejected);
 
         let mut fresh_tick = None;
+        let before = self.sensor.last().map(|h| h.tick);
         for s in inbox.sensors.iter() {
             let k = self.sensor.observe(&s.header, now);
             self.last_sensor_kind = k;
@@ -295,13 +306,15 @@ impl Supervision {
                 self.sensor_drive_fault = s.drive_fault;
             }
         }
-        if inbox.sensors.is_empty() {
-            // A tick without a sensor frame: its tick is our own estimate from the clock.
-            self.tick = (now / u64::from(self.cfg.period_us.max(1))) as u32;
-        }
-        if let Some(t) = fresh_tick {
-            self.tick = t;
-        }
+        // This tick by the clock (the plant's tick of this tick's sensor frame when it came on
+        // time): one stamp per tick, in order, also when the sensor frame is lost or late.
+        let clock = (now / u64::from(self.cfg.period_us.max(1))) as u32;
+        self.tick = fresh_tick.map_or(clock, |t| t.max(clock));
+        self.reading_gap = match (fresh_tick, before) {
+            (Some(t), Some(b)) => t.saturating_sub(b).max(1),
+            (Some(_), None) => 1,
+            (None, _) => 0,
+        };
         if let Some(h) = peer {
             self.peer.observe(&h, now);
         }

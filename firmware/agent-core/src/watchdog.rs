@@ -21,8 +21,10 @@ pub struct StreamMonitor {
     last: Option<Header>,
     /// Time the last fresh frame arrived \[µs\].
     last_fresh_us: Option<u64>,
-    /// Consecutive ticks whose frame was repeated/stale (reset by a fresh frame).
+    /// Consecutive ticks with a repeated/stale frame and no fresh one (reset by a fresh frame).
     pub bad_run: u8,
+    /// Time of the last tick counted in `bad_run` \[µs\] (a tick counts once).
+    last_bad_us: Option<u64>,
     /// Frames missing between fresh ones (tick gaps), saturating.
     pub missed: u16,
     /// Repeated or stale frames, saturating.
@@ -60,7 +62,13 @@ impl StreamMonitor {
             }
             Freshness::Repeated | Freshness::Stale => {
                 self.stale = self.stale.saturating_add(1);
-                self.bad_run = self.bad_run.saturating_add(1);
+                // Per tick, and not in a tick that brought a fresh frame: an older frame that
+                // a delay put behind a newer one is counted, not a sign of a stuck sender.
+                let fresh_now = self.last_fresh_us == Some(now_us);
+                if !fresh_now && self.last_bad_us != Some(now_us) {
+                    self.bad_run = self.bad_run.saturating_add(1);
+                    self.last_bad_us = Some(now_us);
+                }
             }
         }
         fresh

@@ -50,3 +50,25 @@ fn silence_is_measured_from_the_last_fresh_frame() {
     m.restart_clock(22_000);
     assert!(m.alive(22_000, 1000, 20));
 }
+
+/// Issue 11: with latency, an older frame delivered behind a newer one in the same tick counted
+/// towards `StaleFrame` as if the sender were stuck; bad frames count per tick without a fresh one.
+#[test]
+fn a_delayed_older_frame_in_a_tick_with_a_fresh_one_is_not_a_bad_tick() {
+    let mut m = StreamMonitor::default();
+    for k in 1..=10u32 {
+        let now = u64::from(k) * 1000;
+        // tick k brings k + 1 and, delayed behind it, k
+        assert_eq!(m.observe(&h(2 * k + 1, 0), now), Freshness::Fresh);
+        assert_eq!(m.observe(&h(2 * k, 0), now), Freshness::Stale);
+        assert_eq!(m.bad_run, 0);
+    }
+    // Several bad frames in one tick without a fresh one are one bad tick; three such ticks, 3.
+    for k in 11..=13u64 {
+        m.observe(&h(5, 0), k * 1000);
+        m.observe(&h(6, 0), k * 1000);
+    }
+    assert_eq!(m.bad_run, 3);
+    assert_eq!(m.observe(&h(100, 0), 14_000), Freshness::Fresh);
+    assert_eq!(m.bad_run, 0);
+}
