@@ -72,6 +72,15 @@ impl<R: Agent, C: Agent> AgentSide for InProcessAgents<R, C> {
         self.bus.set_silenced(name, true)
     }
 
+    fn bus_off(&mut self, node: Node) -> bool {
+        let name = match node {
+            Node::Rcc => RCC_NODE,
+            Node::Cpu => CPU_NODE,
+            Node::Plant => PLANT_NODE,
+        };
+        self.bus.set_bus_off(name)
+    }
+
     fn exited(&mut self) -> Option<(Node, String)> {
         None
     }

@@ -28,6 +28,11 @@ pub trait AgentSide {
     fn run_agents(&mut self, tick: u32) -> Result<(), CellError>;
     /// Silences an agent (fault injection). Returns false if this side cannot.
     fn silence(&mut self, node: Node) -> bool;
+    /// Puts an agent's CAN controller bus-off (fault injection: deaf and mute). Returns false if
+    /// this side cannot.
+    fn bus_off(&mut self, _node: Node) -> bool {
+        false
+    }
     /// An agent known to be gone (its process exited), and how.
     fn exited(&mut self) -> Option<(Node, String)>;
     /// Wall-clock deadline for one tick's commands; `None` when they are in once `run_agents`
@@ -51,6 +56,8 @@ pub struct RunOptions {
     /// Ticks to keep running after the outcome is known (records the stop).
     pub linger_ticks: u32,
     pub silence: Option<(Node, SilenceTrigger)>,
+    /// An agent's controller goes bus-off (neither sends nor receives) once the trigger fires.
+    pub bus_off: Option<(Node, SilenceTrigger)>,
     /// Pace ticks to the wall clock (for real hardware in the loop).
     pub paced: bool,
 }
@@ -61,6 +68,7 @@ impl Default for RunOptions {
             max_ticks: None,
             linger_ticks: 60,
             silence: None,
+            bus_off: None,
             paced: false,
         }
     }
@@ -231,6 +239,10 @@ struct Lockstep<'r, P, B, A> {
     watchdog: u32,
     /// Each machine's drive command watchdog (rcc, cpu).
     drive_watchdogs: [DriveWatchdog; 2],
+    /// The tick of the command in force per machine, and whether a late one newer than it was
+    /// applied in the tick being collected.
+    applied_tick: [Option<u32>; 2],
+    fed_late: [bool; 2],
     sup: CellSupervisor,
     rec: Recorder,
     timeline: Timeline,
@@ -279,6 +291,8 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
             max_ticks,
             watchdog,
             drive_watchdogs: [DriveWatchdog::new(watchdog); 2],
+            applied_tick: [None; 2],
+            fed_late: [false; 2],
             sup: CellSupervisor::new(params, period_us),
             rec: Recorder::default(),
             timeline: Timeline::default(),
@@ -338,21 +352,26 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
         Ok(())
     }
 
-    /// Fault injection: silences the agent of `opts.silence` once its trigger fires.
+    /// Fault injection: silences the agent of `opts.silence` (or puts that of `opts.bus_off`
+    /// bus-off) once its trigger fires.
     fn inject_silence(&mut self, k: u32) {
         if self.silenced_at.is_some() {
             return;
         }
-        let Some((node, trig)) = self.opts.silence else {
-            return;
-        };
-        let fire = match trig {
+        let fired = |trig: SilenceTrigger| match trig {
             SilenceTrigger::AtTick(t) => k >= t,
             SilenceTrigger::AtDepth(d) => {
                 self.rec.ticks.last().is_some_and(|t| t.plant.depth_m >= d)
             }
         };
-        if fire && self.agents.silence(node) {
+        let silence = self.opts.silence.filter(|(_, t)| fired(*t));
+        let bus_off = self.opts.bus_off.filter(|(_, t)| fired(*t));
+        let done = match (silence, bus_off) {
+            (Some((node, _)), _) => self.agents.silence(node),
+            (None, Some((node, _))) => self.agents.bus_off(node),
+            (None, None) => false,
+        };
+        if done {
             self.silenced_at = Some(k);
         }
     }
@@ -363,6 +382,7 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
     /// Returns which commands arrived (rcc, cpu).
     fn collect(&mut self, k: u32) -> Result<[bool; 2], CellError> {
         let mut got = [false; 2];
+        self.fed_late = [false; 2];
         let started = Instant::now();
         while let Some(frame) = self.next_frame(k, got, started)? {
             self.take(k, frame, &mut got);
@@ -435,9 +455,22 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
         let i = idx(node);
         if a.header.tick != k || got[i] {
             self.late[i] += 1;
+            // A drive takes the newest command it receives: a late one newer than the one in
+            // force is applied (and feeds the watchdog); an older one is dropped.
+            if a.header.tick < k && self.applied_tick[i].is_none_or(|t| a.header.tick > t) {
+                self.fed_late[i] = true;
+                self.apply(node, &a);
+            }
             return;
         }
         got[i] = true;
+        self.apply(node, &a);
+    }
+
+    /// Puts an actuator command in force (the enable only while the drive watchdog is armed).
+    fn apply(&mut self, node: Node, a: &protocol::ActuatorCommand) {
+        let i = idx(node);
+        self.applied_tick[i] = Some(a.header.tick);
         let duty = a.duty.map(f64::from);
         // A tripped drive watchdog keeps the drives off until the supervisor re-arms it.
         let enable = self.drive_watchdogs[i].command() && a.enable;
@@ -463,6 +496,9 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
                 continue;
             }
             self.missed[i] += 1;
+            if self.fed_late[i] {
+                continue;
+            }
             if self.drive_watchdogs[i].miss() {
                 match node {
                     Node::Cpu => self.cmd.cpu_enable = false,

@@ -20,9 +20,13 @@ pub enum TransportError {
     /// The kernel's transmit queue stayed full (ENOBUFS) through every retry.
     #[error("CAN transmit queue full (ENOBUFS) after {retries} retries")]
     QueueFull { retries: u32 },
-    /// The controller reported a bus error (an error frame).
+    /// The controller reported a bus error (an error frame) it goes on working through.
     #[error("CAN bus error: {0}")]
     Bus(String),
+    /// The controller reported bus-off: too many errors, it neither sends nor receives until it
+    /// recovers (the node is silent on the bus: the others' watchdogs stop it safely).
+    #[error("CAN controller bus-off (too many bus errors): {0}")]
+    BusOff(String),
     /// A frame that no node of the cell sends (extended ID, remote frame).
     #[error("foreign frame on the bus (raw id word {0:#010X})")]
     Foreign(u32),

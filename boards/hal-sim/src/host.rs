@@ -99,8 +99,12 @@ pub struct AgentHost<A, C> {
     period_us: u32,
     actuator_alive: u8,
     latest_sensor_tick: Option<u32>,
+    /// tick of the sensor frame in the encoder registers
+    applied_sensor_tick: Option<u32>,
     last_tick: Option<u32>,
     rx_errors: u64,
+    /// The controller reported bus-off.
+    bus_off: bool,
     /// newest tick of the peer's `Actuator` frame seen (the peer's tick is complete)
     peer_done: Option<u32>,
     /// the peer's frames per tick
@@ -132,8 +136,10 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
             period_us,
             actuator_alive: 0,
             latest_sensor_tick: None,
+            applied_sensor_tick: None,
             last_tick: None,
             rx_errors: 0,
+            bus_off: false,
             peer_done: None,
             peer_tally: TickTally::default(),
             peer_wait_timeouts: 0,
@@ -195,6 +201,19 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
         self.rx_errors
     }
 
+    /// The controller reported bus-off: the agent hears nothing (its plant watchdog stops it
+    /// safely) and sends nothing (the plant's drive watchdog cuts its drives).
+    pub fn bus_off(&self) -> bool {
+        self.bus_off
+    }
+
+    fn rx_error(&mut self, e: &TransportError) {
+        self.rx_errors += 1;
+        if matches!(e, TransportError::BusOff(_)) {
+            self.bus_off = true;
+        }
+    }
+
     /// Times [`AgentHost::wait_peer`] gave up on a peer frame it expected.
     pub fn peer_wait_timeouts(&self) -> u64 {
         self.peer_wait_timeouts
@@ -238,7 +257,7 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
             match self.io.can.inner.receive_timeout(deadline - now) {
                 Ok(Some(f)) => self.hold(f),
                 Ok(None) => {}
-                Err(_) => self.rx_errors += 1,
+                Err(e) => self.rx_error(&e),
             }
         }
     }
@@ -250,7 +269,7 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
             match self.io.can.inner.receive() {
                 Ok(Some(f)) => self.hold(f),
                 Ok(None) => break,
-                Err(_) => self.rx_errors += 1,
+                Err(e) => self.rx_error(&e),
             }
         }
         self.latest_sensor_tick
@@ -271,7 +290,7 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
             match self.io.can.inner.receive_timeout(deadline - now) {
                 Ok(Some(f)) => self.hold(f),
                 Ok(None) => {}
-                Err(_) => self.rx_errors += 1,
+                Err(e) => self.rx_error(&e),
             }
         }
     }
@@ -336,9 +355,12 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
             }
             if is_sensor_of(self.node, f.id())
                 && let Ok(Message::Sensor(_, s)) = Message::decode(&f)
-                && s.header.tick == k
+                && s.header.tick <= k
+                && self.applied_sensor_tick.is_none_or(|t| s.header.tick > t)
             {
+                // The registers latch the newest reading, also one that arrived late.
                 self.board.apply_sensor(&s, self.period_us);
+                self.applied_sensor_tick = Some(s.header.tick);
             }
             due_now.push(f);
         }

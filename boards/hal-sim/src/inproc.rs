@@ -69,6 +69,8 @@ pub struct BusCounters {
     /// Of those, the ones whose identifier was hit.
     pub corrupted_id: u64,
     pub dropped_silenced: u64,
+    /// Frames a bus-off node did not send.
+    pub dropped_bus_off: u64,
 }
 
 struct Pending {
@@ -82,6 +84,9 @@ struct NodeState {
     name: String,
     rx: VecDeque<Frame>,
     silenced: bool,
+    /// Bus-off: sends and receives nothing; `bus_off_reported` once its port said so.
+    bus_off: bool,
+    bus_off_reported: bool,
 }
 
 struct Core {
@@ -129,6 +134,8 @@ impl InProcessBus {
             name: name.to_owned(),
             rx: VecDeque::new(),
             silenced: false,
+            bus_off: false,
+            bus_off_reported: false,
         });
         InProcessPort {
             bus: self.clone(),
@@ -143,6 +150,20 @@ impl InProcessBus {
 
     /// Silences (or revives) the named node: its transmissions are dropped, as if it died.
     /// Returns false if no node has that name.
+    /// Puts the named node's controller bus-off (too many errors): it neither sends nor
+    /// receives, and its port's next receive reports [`TransportError::BusOff`] (the error frame
+    /// a controller raises). False if no such node.
+    pub fn set_bus_off(&self, name: &str) -> bool {
+        let mut c = self.core.borrow_mut();
+        let mut found = false;
+        for n in c.nodes.iter_mut().filter(|n| n.name == name) {
+            n.bus_off = true;
+            n.rx.clear();
+            found = true;
+        }
+        found
+    }
+
     pub fn set_silenced(&self, name: &str, silenced: bool) -> bool {
         let mut c = self.core.borrow_mut();
         let mut found = false;
@@ -213,6 +234,10 @@ impl InProcessBus {
             c.counters.dropped_silenced += 1;
             return;
         }
+        if c.nodes.get(node).is_some_and(|n| n.bus_off) {
+            c.counters.dropped_bus_off += 1;
+            return;
+        }
         let extra = if c.faults.max_latency_rounds > 0 {
             u64::from(c.rng.random_range(0..=c.faults.max_latency_rounds))
         } else {
@@ -229,12 +254,20 @@ impl InProcessBus {
         c.pending.push(p);
     }
 
-    fn receive_at(&self, node: usize) -> Option<Frame> {
-        self.core
-            .borrow_mut()
-            .nodes
-            .get_mut(node)
-            .and_then(|n| n.rx.pop_front())
+    fn receive_at(&self, node: usize) -> Result<Option<Frame>, TransportError> {
+        let mut c = self.core.borrow_mut();
+        let Some(n) = c.nodes.get_mut(node) else {
+            return Ok(None);
+        };
+        if n.bus_off {
+            n.rx.clear();
+            if !n.bus_off_reported {
+                n.bus_off_reported = true;
+                return Err(TransportError::BusOff("in-process bus".to_owned()));
+            }
+            return Ok(None);
+        }
+        Ok(n.rx.pop_front())
     }
 }
 
@@ -295,7 +328,7 @@ impl CanTransport for InProcessPort {
     }
 
     fn receive(&mut self) -> Result<Option<Frame>, TransportError> {
-        Ok(self.bus.receive_at(self.node))
+        self.bus.receive_at(self.node)
     }
 }
 
@@ -353,6 +386,23 @@ mod tests {
             .map(|x| (x.id(), x.data()[0]))
             .collect();
         assert_eq!(got, vec![(0x000, 4), (0x110, 2), (0x110, 3), (0x300, 1)]);
+    }
+
+    #[test]
+    fn a_bus_off_node_neither_sends_nor_receives_and_its_port_says_so_once() {
+        let bus = InProcessBus::new(FaultInjection::NONE);
+        let mut a = bus.attach("a");
+        let mut b = bus.attach("b");
+        let f = Frame::new(0x100, &[1, 2]).unwrap();
+        assert!(bus.set_bus_off("a"));
+        assert!(!bus.set_bus_off("nobody"));
+        a.transmit(&f).unwrap();
+        b.transmit(&f).unwrap();
+        bus.deliver();
+        assert_eq!(b.receive().unwrap(), None, "a sent nothing");
+        assert!(matches!(a.receive(), Err(TransportError::BusOff(_))));
+        assert_eq!(a.receive().unwrap(), None, "b's frame did not reach a");
+        assert_eq!(bus.counters().dropped_bus_off, 1);
     }
 
     #[test]

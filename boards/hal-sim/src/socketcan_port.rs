@@ -3,7 +3,9 @@
 //! - ENOBUFS / EAGAIN on transmit (the kernel's TX queue is full) are retried with a short,
 //!   doubling backoff and counted; when the retries run out the frame is reported as
 //!   [`TransportError::QueueFull`], never silently dropped.
-//! - Error frames are enabled through the error mask and surface as [`TransportError::Bus`].
+//! - Error frames are enabled through the error mask, classified ([`bus_condition`]), counted, and
+//!   surface as [`TransportError::BusOff`] (bus-off) or [`TransportError::Bus`] (error passive,
+//!   warnings, protocol violations: the controller goes on).
 //! - A missing interface or a kernel without SocketCAN gives a typed error whose message says how
 //!   to create vcan0.
 
@@ -35,6 +37,9 @@ pub struct SocketCanStats {
     pub tx_dropped: u64,
     /// Error frames received.
     pub error_frames: u64,
+    /// Of them: bus-off, and error passive.
+    pub bus_off: u64,
+    pub error_passive: u64,
     /// Frames received that the cell does not use (extended ID, remote).
     pub foreign_frames: u64,
 }
@@ -96,11 +101,7 @@ impl SocketCanPort {
                 self.stats.foreign_frames += 1;
                 return Err(TransportError::Foreign(f.raw_id()));
             }
-            CanAnyFrame::Error(f) => {
-                self.stats.error_frames += 1;
-                let err = socketcan::CanError::from(*f);
-                return Err(TransportError::Bus(err.to_string()));
-            }
+            CanAnyFrame::Error(f) => return Err(error_frame(&mut self.stats, *f)),
         };
         match id {
             Id::Standard(sid) => Frame::new(sid.as_raw(), data).map(Some).map_err(|_| {
@@ -112,6 +113,56 @@ impl SocketCanPort {
                 Err(TransportError::Foreign(eid.as_raw()))
             }
         }
+    }
+}
+
+/// What an error frame says of the controller.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BusCondition {
+    /// Bus-off: it no longer takes part in the bus until it recovers.
+    BusOff,
+    /// Error passive: an error counter reached 128; it still sends and receives.
+    ErrorPassive,
+    /// Back to error active, or restarted.
+    Recovered,
+    /// Anything else (a warning level, a protocol violation, lost arbitration, no ACK): the bus
+    /// still works.
+    Degraded,
+}
+
+/// The controller's condition from a decoded error frame, the most severe of its causes.
+pub fn bus_condition(err: &socketcan::CanError) -> BusCondition {
+    use socketcan::errors::{ControllerProblems as P, ErrorCause as C};
+    let passive = P::TX_PASSIVE | P::RX_PASSIVE;
+    let mut cond = BusCondition::Degraded;
+    for c in err.causes() {
+        match c {
+            C::BusOff => return BusCondition::BusOff,
+            C::Controller(p) if p.intersects(passive) => cond = BusCondition::ErrorPassive,
+            C::Controller(p) if p.contains(P::ACTIVE) && cond == BusCondition::Degraded => {
+                cond = BusCondition::Recovered;
+            }
+            C::Restarted if cond == BusCondition::Degraded => cond = BusCondition::Recovered,
+            _ => {}
+        }
+    }
+    cond
+}
+
+/// A received error frame: counted and classified into the error it is.
+fn error_frame(stats: &mut SocketCanStats, f: socketcan::CanErrorFrame) -> TransportError {
+    stats.error_frames += 1;
+    let err = socketcan::CanError::from(f);
+    match bus_condition(&err) {
+        BusCondition::BusOff => {
+            stats.bus_off += 1;
+            TransportError::BusOff(err.to_string())
+        }
+        BusCondition::ErrorPassive => {
+            stats.error_passive += 1;
+            TransportError::Bus(err.to_string())
+        }
+        BusCondition::Recovered | BusCondition::Degraded => TransportError::Bus(err.to_string()),
     }
 }
 
@@ -207,6 +258,69 @@ mod tests {
         );
         assert!(msg.contains("sudo modprobe vcan"), "{msg}");
         assert!(is_unavailable(&e));
+    }
+
+    /// An error frame as the kernel sends it: error class bits in the ID word, details in the
+    /// data (linux/can/error.h).
+    fn kernel_error_frame(class: u32, data: &[u8]) -> socketcan::CanErrorFrame {
+        socketcan::CanErrorFrame::new_error(class, data).unwrap()
+    }
+
+    const CAN_ERR_CRTL: u32 = 0x0004;
+    const CAN_ERR_PROT: u32 = 0x0008;
+    const CAN_ERR_BUSOFF: u32 = 0x0040;
+    const CAN_ERR_RESTARTED: u32 = 0x0100;
+    const CAN_ERR_CRTL_RX_WARNING: u8 = 0x04;
+    const CAN_ERR_CRTL_TX_PASSIVE: u8 = 0x20;
+    const CAN_ERR_CRTL_ACTIVE: u8 = 0x40;
+
+    /// Issue 11: error frames over SocketCAN (no SocketCAN in this kernel: parsed at the unit
+    /// level) — bus-off is its own typed error, error passive and the rest are counted bus errors.
+    #[test]
+    fn error_frames_are_classified_bus_off_error_passive_or_degraded() {
+        let cases = [
+            (
+                kernel_error_frame(CAN_ERR_BUSOFF, &[]),
+                BusCondition::BusOff,
+            ),
+            (
+                kernel_error_frame(CAN_ERR_CRTL | CAN_ERR_BUSOFF, &[0, CAN_ERR_CRTL_TX_PASSIVE]),
+                BusCondition::BusOff,
+            ),
+            (
+                kernel_error_frame(CAN_ERR_CRTL, &[0, CAN_ERR_CRTL_TX_PASSIVE]),
+                BusCondition::ErrorPassive,
+            ),
+            (
+                kernel_error_frame(CAN_ERR_CRTL, &[0, CAN_ERR_CRTL_RX_WARNING]),
+                BusCondition::Degraded,
+            ),
+            (
+                kernel_error_frame(CAN_ERR_CRTL, &[0, CAN_ERR_CRTL_ACTIVE]),
+                BusCondition::Recovered,
+            ),
+            (
+                kernel_error_frame(CAN_ERR_RESTARTED, &[]),
+                BusCondition::Recovered,
+            ),
+            (
+                kernel_error_frame(CAN_ERR_PROT, &[0, 0, 0x02, 0x03]),
+                BusCondition::Degraded,
+            ),
+        ];
+        let mut stats = SocketCanStats::default();
+        for (f, want) in cases {
+            let err = socketcan::CanError::from(f);
+            assert_eq!(bus_condition(&err), want, "{err}");
+            let e = error_frame(&mut stats, f);
+            match want {
+                BusCondition::BusOff => assert!(matches!(e, TransportError::BusOff(_)), "{e}"),
+                _ => assert!(matches!(e, TransportError::Bus(_)), "{e}"),
+            }
+        }
+        assert_eq!(stats.error_frames, 7);
+        assert_eq!(stats.bus_off, 2);
+        assert_eq!(stats.error_passive, 1);
     }
 
     #[test]
