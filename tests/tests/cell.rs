@@ -108,7 +108,8 @@ fn first_fault(r: &RunResult, node: Node) -> Option<(u32, FaultReason)> {
 #[test]
 fn agent_silenced_mid_insertion_the_other_safe_stops_within_two_ticks_of_its_watchdog() {
     let sc = reference();
-    let watchdog = sc.control.watchdog_ms;
+    // The watchdog in ticks of the run's period.
+    let watchdog = sc.control.watchdog_ms * 1000 / sc.run.period_us;
     // Mid-insertion: the first contact of the reference run, plus 20 ticks.
     let base = reference_run();
     let contact = [
