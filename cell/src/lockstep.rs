@@ -1008,8 +1008,8 @@ mod tests {
         assert!(r.ticks_run > 100, "{}", r.ticks_run);
         assert!(r.missed[0] < 40, "missed {}", r.missed[0]);
         // ... and the drives stay off to the end: no re-arm was sent.
-        for k in 49..t.len() {
-            assert!(!t[k].cmd.rcc_enable, "re-energised at tick {k}");
+        for rec in &t[49..] {
+            assert!(!rec.cmd.rcc_enable, "re-energised at tick {}", rec.tick);
         }
         assert_eq!(r.verdict, Verdict::AgentSilent { node: Node::Rcc });
     }

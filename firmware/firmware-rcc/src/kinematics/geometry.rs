@@ -12,7 +12,7 @@ pub struct RccGeometry {
     pub b: f32,
     /// Angle of leg 1's radial direction r_1 about base z (rad); legs at θ0 + k·120°.
     pub theta0: f32,
-    /// Actuated limb length stroke (min, max) (m); see [`STROKE_TOLERANCE_M`].
+    /// Actuated limb length stroke (min, max) (m); see [`super::STROKE_TOLERANCE_M`].
     pub stroke: (f32, f32),
     /// R-joint angle (limb elevation) limits (min, max) (rad).
     pub phi_limits: (f32, f32),
