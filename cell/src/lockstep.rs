@@ -2,15 +2,17 @@
 //! the supervisor's commands), the agents run tick k, the plant waits for both actuator commands
 //! of tick k (in-process they are already there; over a real bus with a wall-clock deadline),
 //! then integrates one tick. A command that misses the deadline is counted and the last one kept,
-//! as a real drive would; after `watchdog_ticks` misses in a row the drive's own command
-//! watchdog disables it and the plant reports the agent silent.
+//! as a real drive would; after `watchdog_ms` of misses in a row the drive's own command
+//! watchdog ([`DriveWatchdog`]) disables it, latched until the supervisor re-arms it, and the
+//! plant reports the agent silent.
 
+use crate::drive_watchdog::DriveWatchdog;
 use crate::error::CellError;
 use crate::plant_model::{PlantModel, PlantSample};
 use crate::recorder::{BusLoad, Recorder};
 use crate::supervisor::CellSupervisor;
 use crate::timeline::{CellPhase, Timeline};
-use crate::verdict::Verdict;
+use crate::verdict::{self, AgentReport, Belief, Criteria, Ending, Truth, Verdict};
 use agent_core::tx::TxCounters;
 use hal_sim::{BusPort, TickTally};
 use host_plant::{DriveCommands, MachineGeometry};
@@ -26,6 +28,11 @@ pub trait AgentSide {
     fn run_agents(&mut self, tick: u32) -> Result<(), CellError>;
     /// Silences an agent (fault injection). Returns false if this side cannot.
     fn silence(&mut self, node: Node) -> bool;
+    /// Puts an agent's CAN controller bus-off (fault injection: deaf and mute). Returns false if
+    /// this side cannot.
+    fn bus_off(&mut self, _node: Node) -> bool {
+        false
+    }
     /// An agent known to be gone (its process exited), and how.
     fn exited(&mut self) -> Option<(Node, String)>;
     /// Wall-clock deadline for one tick's commands; `None` when they are in once `run_agents`
@@ -49,6 +56,8 @@ pub struct RunOptions {
     /// Ticks to keep running after the outcome is known (records the stop).
     pub linger_ticks: u32,
     pub silence: Option<(Node, SilenceTrigger)>,
+    /// An agent's controller goes bus-off (neither sends nor receives) once the trigger fires.
+    pub bus_off: Option<(Node, SilenceTrigger)>,
     /// Pace ticks to the wall clock (for real hardware in the loop).
     pub paced: bool,
 }
@@ -59,6 +68,7 @@ impl Default for RunOptions {
             max_ticks: None,
             linger_ticks: 60,
             silence: None,
+            bus_off: None,
             paced: false,
         }
     }
@@ -79,6 +89,14 @@ pub enum Event {
 #[derive(Debug)]
 pub struct RunResult {
     pub verdict: Verdict,
+    /// How the run ended, before it was judged.
+    pub ending: Ending,
+    /// The plant's ground truth when the run was decided.
+    pub truth: Truth,
+    /// What the agents believed then.
+    pub belief: Belief,
+    /// What the verdict judged the truth against.
+    pub criteria: Criteria,
     pub recorder: Recorder,
     pub timeline: Timeline,
     pub period_us: u32,
@@ -166,41 +184,43 @@ struct Outcome {
     silent: Option<(Node, u32)>,
     /// An agent process that exited, and how.
     exited: Option<(Node, String)>,
-    /// The first agent to report a fault, and why.
-    first_fault: Option<(Node, FaultReason)>,
+    /// The first agent seen in `Fault` (by any of its frames).
+    first_fault: Option<Node>,
+    /// Each agent's first fault reason from a status frame (rcc, cpu): only the status frame
+    /// carries it, and it may come after a heartbeat or cooperation frame already said `Fault`.
+    reasons: [Option<FaultReason>; 2],
     /// Both agents report the insertion complete.
     inserted_tick: Option<u32>,
     /// The tick the outcome was known.
     at: Option<u32>,
+    /// The truth and the belief at that tick.
+    truth: Option<Truth>,
+    belief: Option<Belief>,
 }
 
 impl Outcome {
-    /// The verdict, most severe cause first; `stuck`: the agent the supervisor gave up on.
-    fn verdict(&self, stuck: Option<Node>) -> Verdict {
+    /// The first fault, with its reason (`None` if no status frame gave it).
+    fn fault(&self) -> Option<(Node, FaultReason)> {
+        self.first_fault
+            .map(|n| (n, self.reasons[idx(n)].unwrap_or(FaultReason::None)))
+    }
+
+    /// How the run ended, most severe cause first; `stuck`: the agent the supervisor gave up on.
+    fn ending(&self, stuck: Option<Node>) -> Ending {
         if self.non_finite {
-            Verdict::Fault {
-                node: Node::Plant,
-                reason: FaultReason::NonFinite,
-            }
+            Ending::PlantNonFinite
         } else if let Some((node, _)) = self.silent {
-            Verdict::AgentSilent { node }
+            Ending::Silent(node)
         } else if let Some((node, _)) = &self.exited {
-            Verdict::AgentSilent { node: *node }
-        } else if let Some((node, reason)) = self.first_fault {
-            if reason == FaultReason::HoleNotFound {
-                Verdict::HoleNotFound
-            } else {
-                Verdict::Fault { node, reason }
-            }
+            Ending::Silent(*node)
+        } else if let Some((node, reason)) = self.fault() {
+            Ending::Fault { node, reason }
         } else if self.inserted_tick.is_some() {
-            Verdict::Inserted
+            Ending::Inserted
         } else if let Some(node) = stuck {
-            Verdict::Fault {
-                node,
-                reason: FaultReason::Timeout,
-            }
+            Ending::NeverStarted(node)
         } else {
-            Verdict::Timeout
+            Ending::TimeRanOut
         }
     }
 }
@@ -217,8 +237,14 @@ struct Lockstep<'r, P, B, A> {
     on_event: &'r mut dyn FnMut(Event),
     period_us: u32,
     max_ticks: u32,
-    /// Misses in a row after which a drive's command watchdog de-energises it.
+    /// The watchdog limit \[ticks\] (`watchdog_ms` at this period).
     watchdog: u32,
+    /// Each machine's drive command watchdog (rcc, cpu).
+    drive_watchdogs: [DriveWatchdog; 2],
+    /// The tick of the command in force per machine, and whether a late one newer than it was
+    /// applied in the tick being collected.
+    applied_tick: [Option<u32>; 2],
+    fed_late: [bool; 2],
     sup: CellSupervisor,
     rec: Recorder,
     timeline: Timeline,
@@ -227,12 +253,15 @@ struct Lockstep<'r, P, B, A> {
     cmd: DriveCommands,
     /// Each agent's frames per tick, to know when a tick's are all in (rcc, cpu).
     tally: [TickTally; 2],
-    /// Commands that missed their tick, that came after it, and the current run of misses.
+    /// Commands that missed their tick, and that came after it.
     missed: [u64; 2],
     late: [u64; 2],
-    run_of_misses: [u32; 2],
     silenced_at: Option<u32>,
     outcome: Outcome,
+    /// What "inserted" means for this run.
+    criteria: Criteria,
+    /// The translator's believed insertion depth, from its latest `PegState`.
+    believed_depth: Option<f64>,
     peak_force: f64,
     wall_start: Instant,
     ticks_run: u32,
@@ -248,16 +277,25 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
         opts: &'r RunOptions,
         on_event: &'r mut dyn FnMut(Event),
     ) -> Self {
+        let criteria = Criteria::new(f64::from(params.insertion_depth_m), plant.bore());
+        let period_us = plant.period_us();
+        let watchdog =
+            agent_core::config::ticks_in(u32::from(params.watchdog_ms) * 1000, period_us);
         Self {
-            period_us: plant.period_us(),
+            period_us,
+            criteria,
+            believed_depth: None,
             plant,
             port,
             agents,
             opts,
             on_event,
             max_ticks,
-            watchdog: u32::from(params.watchdog_ticks.max(1)),
-            sup: CellSupervisor::new(params),
+            watchdog,
+            drive_watchdogs: [DriveWatchdog::new(watchdog); 2],
+            applied_tick: [None; 2],
+            fed_late: [false; 2],
+            sup: CellSupervisor::new(params, period_us),
             rec: Recorder::default(),
             timeline: Timeline::default(),
             tx: TxCounters::default(),
@@ -265,7 +303,6 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
             tally: [TickTally::default(), TickTally::default()],
             missed: [0; 2],
             late: [0; 2],
-            run_of_misses: [0; 2],
             silenced_at: None,
             outcome: Outcome::default(),
             peak_force: 0.0,
@@ -281,6 +318,14 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
     fn publish(&mut self, k: u32) -> Result<(), CellError> {
         let s = self.plant.sensors();
         let mut msgs = self.sup.messages(k, &self.rec.rcc, &self.rec.cpu);
+        if msgs.iter().any(
+            |m| matches!(m, Message::SupervisorCommand(c) if c.command == protocol::Command::Arm),
+        ) {
+            // Arming is the supervisor's explicit re-arm of the drive watchdogs.
+            self.drive_watchdogs
+                .iter_mut()
+                .for_each(DriveWatchdog::rearm);
+        }
         msgs.extend([
             Message::Sensor(
                 Node::Rcc,
@@ -309,21 +354,26 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
         Ok(())
     }
 
-    /// Fault injection: silences the agent of `opts.silence` once its trigger fires.
+    /// Fault injection: silences the agent of `opts.silence` (or puts that of `opts.bus_off`
+    /// bus-off) once its trigger fires.
     fn inject_silence(&mut self, k: u32) {
         if self.silenced_at.is_some() {
             return;
         }
-        let Some((node, trig)) = self.opts.silence else {
-            return;
-        };
-        let fire = match trig {
+        let fired = |trig: SilenceTrigger| match trig {
             SilenceTrigger::AtTick(t) => k >= t,
             SilenceTrigger::AtDepth(d) => {
                 self.rec.ticks.last().is_some_and(|t| t.plant.depth_m >= d)
             }
         };
-        if fire && self.agents.silence(node) {
+        let silence = self.opts.silence.filter(|(_, t)| fired(*t));
+        let bus_off = self.opts.bus_off.filter(|(_, t)| fired(*t));
+        let done = match (silence, bus_off) {
+            (Some((node, _)), _) => self.agents.silence(node),
+            (None, Some((node, _))) => self.agents.bus_off(node),
+            (None, None) => false,
+        };
+        if done {
             self.silenced_at = Some(k);
         }
     }
@@ -334,6 +384,7 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
     /// Returns which commands arrived (rcc, cpu).
     fn collect(&mut self, k: u32) -> Result<[bool; 2], CellError> {
         let mut got = [false; 2];
+        self.fed_late = [false; 2];
         let started = Instant::now();
         while let Some(frame) = self.next_frame(k, got, started)? {
             self.take(k, frame, &mut got);
@@ -360,7 +411,7 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
         }
         let first_miss = NODES
             .iter()
-            .any(|n| !got[idx(*n)] && self.run_of_misses[idx(*n)] == 0);
+            .any(|n| !got[idx(*n)] && self.drive_watchdogs[idx(*n)].run_of_misses() == 0);
         let limit = if both || first_miss {
             deadline
         } else {
@@ -382,6 +433,17 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
     fn take(&mut self, k: u32, frame: Frame, got: &mut [bool; 2]) {
         let from = protocol::MessageId::sender_of_raw(frame.id());
         let msg = self.rec.frame(k, frame);
+        match &msg {
+            Some(Message::Status(n @ (Node::Rcc | Node::Cpu), st))
+                if st.state == AgentState::Fault =>
+            {
+                self.outcome.reasons[idx(*n)].get_or_insert(st.fault);
+            }
+            Some(Message::PegState(p)) => {
+                self.believed_depth = Some(Belief::depth_from_distance(p.distance_z));
+            }
+            _ => {}
+        }
         if let (Some(m), Some(n @ (Node::Rcc | Node::Cpu))) = (&msg, from) {
             let t = m.header().tick;
             match m {
@@ -395,18 +457,33 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
         let i = idx(node);
         if a.header.tick != k || got[i] {
             self.late[i] += 1;
+            // A drive takes the newest command it receives: a late one newer than the one in
+            // force is applied (and feeds the watchdog); an older one is dropped.
+            if a.header.tick < k && self.applied_tick[i].is_none_or(|t| a.header.tick > t) {
+                self.fed_late[i] = true;
+                self.apply(node, &a);
+            }
             return;
         }
         got[i] = true;
+        self.apply(node, &a);
+    }
+
+    /// Puts an actuator command in force (the enable only while the drive watchdog is armed).
+    fn apply(&mut self, node: Node, a: &protocol::ActuatorCommand) {
+        let i = idx(node);
+        self.applied_tick[i] = Some(a.header.tick);
         let duty = a.duty.map(f64::from);
+        // A tripped drive watchdog keeps the drives off until the supervisor re-arms it.
+        let enable = self.drive_watchdogs[i].command() && a.enable;
         match node {
             Node::Cpu => {
                 self.cmd.cpu = duty;
-                self.cmd.cpu_enable = a.enable;
+                self.cmd.cpu_enable = enable;
             }
             _ => {
                 self.cmd.rcc = duty;
-                self.cmd.rcc_enable = a.enable;
+                self.cmd.rcc_enable = enable;
             }
         }
     }
@@ -418,12 +495,13 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
         for node in NODES {
             let i = idx(node);
             if got[i] {
-                self.run_of_misses[i] = 0;
                 continue;
             }
             self.missed[i] += 1;
-            self.run_of_misses[i] += 1;
-            if self.run_of_misses[i] >= self.watchdog {
+            if self.fed_late[i] {
+                continue;
+            }
+            if self.drive_watchdogs[i].miss() {
                 match node {
                     Node::Cpu => self.cmd.cpu_enable = false,
                     _ => self.cmd.rcc_enable = false,
@@ -474,7 +552,7 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
         let o = &mut self.outcome;
         for (node, v) in [(Node::Rcc, self.rec.rcc), (Node::Cpu, self.rec.cpu)] {
             if v.state == AgentState::Fault && o.first_fault.is_none() {
-                o.first_fault = Some((node, v.fault));
+                o.first_fault = Some(node);
             }
         }
         if o.inserted_tick.is_none()
@@ -491,16 +569,35 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
                 || self.sup.stuck.is_some())
         {
             o.at = Some(k);
+            self.snapshot(k);
         }
-        let linger = if o
-            .first_fault
-            .is_some_and(|f| f.1 == FaultReason::PeerSilent)
-        {
+        let o = &self.outcome;
+        let linger = if o.fault().is_some_and(|f| f.1 == FaultReason::PeerSilent) {
             self.opts.linger_ticks.max(2 * self.watchdog)
         } else {
             self.opts.linger_ticks
         };
         o.at.is_some_and(|t| k >= t + linger)
+    }
+
+    /// The plant's truth and the agents' belief after tick k (the tick the run was decided).
+    fn snapshot(&mut self, k: u32) {
+        let sample = self.rec.ticks.last().map(|t| t.plant).unwrap_or_default();
+        self.outcome.truth = Some(Truth::of(k, &sample, self.peak_force));
+        self.outcome.belief = Some(self.belief());
+    }
+
+    /// What the agents report and believe now.
+    fn belief(&self) -> Belief {
+        let report = |v: &crate::timeline::AgentView, n: Node| AgentReport {
+            state: v.state,
+            fault: self.outcome.reasons[idx(n)].unwrap_or(FaultReason::None),
+        };
+        Belief {
+            rcc: report(&self.rec.rcc, Node::Rcc),
+            cpu: report(&self.rec.cpu, Node::Cpu),
+            depth_m: self.believed_depth,
+        }
     }
 
     /// With `opts.paced`, sleeps until tick k + 1 is due on the wall clock.
@@ -515,12 +612,30 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
     }
 
     /// The verdict and everything recorded.
-    fn finish(self) -> RunResult {
-        let verdict = self.outcome.verdict(self.sup.stuck);
+    fn finish(mut self) -> RunResult {
+        if self.outcome.truth.is_none() {
+            self.snapshot(self.ticks_run.saturating_sub(1));
+        }
+        let ending = self.outcome.ending(self.sup.stuck);
+        let truth = self
+            .outcome
+            .truth
+            .unwrap_or_else(|| Truth::of(0, &PlantSample::default(), 0.0));
+        // The states when it was decided; the reasons as the status frames gave them, also
+        // those that came in after.
+        let mut belief = self.outcome.belief.unwrap_or_default();
+        for (r, n) in [(&mut belief.rcc, Node::Rcc), (&mut belief.cpu, Node::Cpu)] {
+            r.fault = self.outcome.reasons[idx(n)].unwrap_or(FaultReason::None);
+        }
+        let verdict = verdict::judge(&self.criteria, ending, &truth, &belief);
         let digest = self.rec.digest();
         let bus = self.rec.bus_load(self.period_us);
         RunResult {
             verdict,
+            ending,
+            truth,
+            belief,
+            criteria: self.criteria,
             timeline: self.timeline,
             period_us: self.period_us,
             ticks_run: self.ticks_run,
@@ -594,11 +709,19 @@ mod tests {
         fn digest(&self) -> u64 {
             self.counts.iter().sum::<i64>() as u64
         }
+        fn bore(&self) -> verdict::Bore {
+            verdict::Bore {
+                radius_m: 1.0,
+                entry_depth_m: 0.0,
+            }
+        }
     }
 
     /// Idle → Ready on Arm → GrossMotion on Start → FineMotion after 20 ticks → Inserted after
     /// 100; duty 0.1 while moving; status every tick; faults PeerSilent when the peer's status
-    /// is missing for `watchdog` ticks.
+    /// is missing for `watchdog` ticks, or `fault_at`'s reason at its tick — then, with
+    /// `reason_late`, it says so first in a heartbeat and gives the reason in the next tick's
+    /// status.
     struct Echo {
         node: Node,
         state: AgentState,
@@ -607,6 +730,8 @@ mod tests {
         last_peer: Option<u32>,
         alive: u8,
         watchdog: u32,
+        fault_at: Option<(u32, FaultReason)>,
+        reason_late: bool,
     }
 
     impl Echo {
@@ -619,6 +744,8 @@ mod tests {
                 last_peer: None,
                 alive: 0,
                 watchdog: 20,
+                fault_at: None,
+                reason_late: false,
             }
         }
     }
@@ -646,6 +773,15 @@ mod tests {
                 self.state = AgentState::Fault;
                 self.fault = FaultReason::PeerSilent;
             }
+            let mut faulted_now = false;
+            if let Some((t, reason)) = self.fault_at
+                && k == t
+                && self.state != AgentState::Fault
+            {
+                self.state = AgentState::Fault;
+                self.fault = reason;
+                faulted_now = true;
+            }
             match self.state {
                 AgentState::GrossMotion if k >= self.since + 20 => {
                     self.state = AgentState::FineMotion
@@ -659,6 +795,21 @@ mod tests {
             if matches!(self.state, AgentState::GrossMotion | AgentState::FineMotion) {
                 out.duty = [0.1; 3];
                 out.enable = true;
+            }
+            let header = Header {
+                tick: k,
+                alive: self.alive,
+            };
+            if faulted_now && self.reason_late {
+                let hb = Message::Heartbeat(
+                    self.node,
+                    protocol::Heartbeat {
+                        header,
+                        state: self.state,
+                    },
+                );
+                let _ = out.tx.push(hb.encode().unwrap());
+                return out;
             }
             let status = Message::Status(
                 self.node,
@@ -693,10 +844,16 @@ mod tests {
     struct EchoSide {
         bus: InProcessBus,
         hosts: [AgentHost<Echo, InProcessPort>; 2],
+        /// The tick a silenced agent speaks again.
+        resume_at: Option<u32>,
     }
 
     impl AgentSide for EchoSide {
         fn run_agents(&mut self, tick: u32) -> Result<(), CellError> {
+            if self.resume_at == Some(tick) {
+                self.bus.set_silenced("rcc", false);
+                self.bus.set_silenced("cpu", false);
+            }
             self.bus.deliver();
             for h in &mut self.hosts {
                 h.tick(tick)?;
@@ -722,20 +879,39 @@ mod tests {
             switch_distance_m: 0.01,
             blend_width_m: 0.004,
             insertion_force_n: 10.0,
-            insertion_depth_m: 0.02,
+            // the toy plant's depth when the echoes report inserted
+            insertion_depth_m: 0.01,
             activation: ActivationKind::Step,
-            watchdog_ticks: 20,
+            watchdog_ms: 20,
         }
     }
 
     fn run_echo(opts: &RunOptions, faults: FaultInjection) -> RunResult {
+        run_echoes(opts, faults, Echo::new(Node::Rcc), Echo::new(Node::Cpu))
+    }
+
+    fn run_echoes(opts: &RunOptions, faults: FaultInjection, rcc: Echo, cpu: Echo) -> RunResult {
+        run_echoes_resuming(opts, faults, rcc, cpu, None)
+    }
+
+    fn run_echoes_resuming(
+        opts: &RunOptions,
+        faults: FaultInjection,
+        rcc: Echo,
+        cpu: Echo,
+        resume_at: Option<u32>,
+    ) -> RunResult {
         let bus = InProcessBus::new(faults);
         let mut port = bus.attach("plant");
         let hosts = [
-            AgentHost::new(Node::Rcc, Echo::new(Node::Rcc), bus.attach("rcc"), 1000),
-            AgentHost::new(Node::Cpu, Echo::new(Node::Cpu), bus.attach("cpu"), 1000),
+            AgentHost::new(Node::Rcc, rcc, bus.attach("rcc"), 1000),
+            AgentHost::new(Node::Cpu, cpu, bus.attach("cpu"), 1000),
         ];
-        let mut side = EchoSide { bus, hosts };
+        let mut side = EchoSide {
+            bus,
+            hosts,
+            resume_at,
+        };
         let mut plant = Toy::default();
         run(
             &mut plant,
@@ -752,7 +928,8 @@ mod tests {
     #[test]
     fn lockstep_runs_the_supervisor_sequence_to_a_verdict_with_no_missed_commands() {
         let r = run_echo(&RunOptions::default(), FaultInjection::NONE);
-        assert_eq!(r.verdict, Verdict::Inserted);
+        assert_eq!(r.verdict, Verdict::Inserted { depth_m: 0.01 });
+        assert_eq!(r.ending, Ending::Inserted);
         assert_eq!(r.missed, [0, 0]);
         assert_eq!(r.late, [0, 0]);
         // Arm at 0 → the agents are Ready in their tick 0 (plant frames of tick k reach them at
@@ -810,6 +987,60 @@ mod tests {
         );
         // The peer noticed: its status says PeerSilent.
         assert_eq!(r.recorder.cpu.fault, FaultReason::PeerSilent);
+    }
+
+    /// Issue 11: the plant's drive watchdog did not latch: after "agent silent" the next timely
+    /// command re-energised the drives.
+    #[test]
+    fn the_drive_watchdog_stays_latched_when_a_silent_agent_speaks_again() {
+        let opts = RunOptions {
+            silence: Some((Node::Rcc, SilenceTrigger::AtTick(30))),
+            linger_ticks: 100,
+            ..RunOptions::default()
+        };
+        let r = run_echoes_resuming(
+            &opts,
+            FaultInjection::NONE,
+            Echo::new(Node::Rcc),
+            Echo::new(Node::Cpu),
+            Some(60),
+        );
+        assert_eq!(r.silent, Some((Node::Rcc, 49)));
+        let t = &r.recorder.ticks;
+        assert!(t[48].cmd.rcc_enable);
+        // Commands arrive again from tick 60 (tallied as the translator's, not missed) ...
+        assert!(r.ticks_run > 100, "{}", r.ticks_run);
+        assert!(r.missed[0] < 40, "missed {}", r.missed[0]);
+        // ... and the drives stay off to the end: no re-arm was sent.
+        for rec in &t[49..] {
+            assert!(!rec.cmd.rcc_enable, "re-energised at tick {}", rec.tick);
+        }
+        assert_eq!(r.verdict, Verdict::AgentSilent { node: Node::Rcc });
+    }
+
+    /// Issue 11: the verdict's reason was `None` when a frame other than the status (a
+    /// heartbeat, a cooperation frame) said `Fault` before the status frame with the reason.
+    #[test]
+    fn the_fault_reason_comes_from_the_status_frame_not_an_earlier_heartbeat() {
+        let mut cpu = Echo::new(Node::Cpu);
+        cpu.fault_at = Some((40, FaultReason::ForceLimit));
+        cpu.reason_late = true;
+        let r = run_echoes(
+            &RunOptions::default(),
+            FaultInjection::NONE,
+            Echo::new(Node::Rcc),
+            cpu,
+        );
+        assert_eq!(
+            r.verdict,
+            Verdict::Fault {
+                node: Node::Cpu,
+                reason: FaultReason::ForceLimit
+            }
+        );
+        assert_eq!(r.belief.cpu.fault, FaultReason::ForceLimit);
+        // Decided at the heartbeat's tick.
+        assert_eq!(r.truth.tick, 40);
     }
 
     #[test]

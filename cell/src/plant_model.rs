@@ -2,6 +2,8 @@
 //! its own (with a toy plant) and the real plant is one adapter (`impl PlantModel for Plant`).
 
 use crate::recorder::{ContactRecord, SceneLog};
+use crate::verdict::Bore;
+use host_plant::contact::profile::Solid;
 use host_plant::{ContactState, DriveCommands, MachineGeometry, Plant, PlantSensors};
 
 /// What the recorder keeps of the plant's state after a tick.
@@ -69,6 +71,9 @@ pub trait PlantModel {
     /// Records the machines' configuration and the contacts after tick `tick` (observation
     /// only).
     fn record_scene(&self, _tick: u32, _log: &mut SceneLog) {}
+
+    /// The true bore (what the verdict judges the peg's place by).
+    fn bore(&self) -> Bore;
 }
 
 impl PlantModel for Plant {
@@ -117,5 +122,19 @@ impl PlantModel for Plant {
             force: c.force.into(),
         });
         log.push(tick, p.into(), [c.x, c.y, c.z, c.w], contacts);
+    }
+
+    fn bore(&self) -> Bore {
+        match self.contact_geometry().hole.solid {
+            Solid::Hole { r, h, .. } => Bore {
+                radius_m: r,
+                entry_depth_m: h,
+            },
+            // The hole profile is always a hole; a peg's would be a bug, judged as no bore.
+            Solid::Peg { .. } => Bore {
+                radius_m: 0.0,
+                entry_depth_m: f64::INFINITY,
+            },
+        }
     }
 }

@@ -332,7 +332,7 @@ fn decoded_payloads_are_the_decoders_values() {
                 assert_eq!(f(&v["insertion_force_n"]), p.insertion_force_n);
                 assert_eq!(f(&v["insertion_depth_m"]), p.insertion_depth_m);
                 assert_eq!(v["activation"], name(&p.activation));
-                assert_eq!(v["watchdog_ticks"], p.watchdog_ticks);
+                assert_eq!(v["watchdog_ms"], p.watchdog_ms);
             }
             Message::Sensor(_, s) => {
                 assert_eq!(v["counts"], serde_json::json!(s.counts));

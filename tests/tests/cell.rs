@@ -29,10 +29,10 @@ fn reference_scenario_assembles_in_process() {
         r.bus.mean * 100.0,
         r.digest
     );
-    assert_eq!(
+    assert!(
+        r.verdict.is_inserted(),
+        "{} timeline {:?}",
         r.verdict,
-        Verdict::Inserted,
-        "timeline {:?}",
         r.timeline.first_entries()
     );
     let end = r.final_sample().unwrap();
@@ -108,7 +108,8 @@ fn first_fault(r: &RunResult, node: Node) -> Option<(u32, FaultReason)> {
 #[test]
 fn agent_silenced_mid_insertion_the_other_safe_stops_within_two_ticks_of_its_watchdog() {
     let sc = reference();
-    let watchdog = sc.control.watchdog_ticks;
+    // The watchdog in ticks of the run's period.
+    let watchdog = sc.control.watchdog_ms * 1000 / sc.run.period_us;
     // Mid-insertion: the first contact of the reference run, plus 20 ticks.
     let base = reference_run();
     let contact = [
@@ -190,7 +191,7 @@ fn five_percent_frame_loss_completes_or_stops_safely_and_never_diverges() {
         }
     }
     match r.verdict {
-        Verdict::Inserted => {}
+        Verdict::Inserted { .. } => {}
         Verdict::Timeout => panic!(
             "neither completed nor stopped: {:?}",
             r.timeline.first_entries()
@@ -216,11 +217,11 @@ fn bad_scenario_error_names_the_key() {
     assert!(e.contains("switch_distanse_m"), "{e}");
     // A value the bus cannot carry is named too.
     let mut sc = Scenario::reference();
-    sc.control.watchdog_ticks = 300;
+    sc.control.watchdog_ms = 300;
     let e = scenario_bridge::scenario_params(&sc)
         .unwrap_err()
         .to_string();
-    assert!(e.contains("control.watchdog_ticks"), "{e}");
+    assert!(e.contains("control.watchdog_ms"), "{e}");
 }
 
 #[test]
@@ -274,7 +275,11 @@ fn corrupted_frames_are_dropped_and_the_reference_still_inserts() {
                 ..FaultInjection::NONE
             },
         );
-        assert_eq!(r.verdict, Verdict::Inserted, "corruption {corruption}");
+        assert!(
+            r.verdict.is_inserted(),
+            "{} at corruption {corruption}",
+            r.verdict
+        );
         assert!(
             r.recorder.undecodable > 0,
             "corruption {corruption} must have hit frames the plant received"

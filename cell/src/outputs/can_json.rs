@@ -380,7 +380,7 @@ mod tests {
                     "insertion_force_n",
                     "insertion_depth_m",
                     "activation",
-                    "watchdog_ticks",
+                    "watchdog_ms",
                 ],
             ),
             (MessageId::SensorCpu, &["counts", "drive_fault"]),

@@ -105,13 +105,16 @@ pub struct Supervision {
     telemetry_id: Option<MessageId>,
     /// Frames rejected (undecodable, out of range, refused parameters or commands), saturating.
     rejected: u16,
-    /// Tick stamped on outgoing frames: the plant's tick of the sensor frame being answered.
+    /// Tick stamped on outgoing frames: this tick (the plant's tick of the sensor frame answered,
+    /// when it came on time).
     tick: u32,
     /// Phase estimate (set by the agent loop).
     phase: Phase,
     /// Latest sensor frame reported a drive fault.
     sensor_drive_fault: bool,
     sat_run: u16,
+    /// Ticks between this tick's fresh sensor reading and the previous one (0: none this tick).
+    reading_gap: u32,
     ticks: u32,
     last_sensor_kind: Freshness,
 }
@@ -149,6 +152,7 @@ impl Supervision {
             phase: Phase::None,
             sensor_drive_fault: false,
             sat_run: 0,
+            reading_gap: 0,
             ticks: 0,
             last_sensor_kind: Freshness::Fresh,
         }
@@ -199,9 +203,15 @@ impl Supervision {
         self.cfg.safe_stop
     }
 
-    /// The watchdog limit in effect \[ticks\] (the config's, then the scenario's).
-    pub fn watchdog_ticks(&self) -> u8 {
-        self.cfg.watchdog_ticks
+    /// The watchdog limit in effect \[ticks\]: the config's, then the scenario's, given in ms
+    /// and converted with the period.
+    pub fn watchdog_ticks(&self) -> u32 {
+        self.cfg.watchdog_ticks()
+    }
+
+    /// The watchdog limit in effect \[ms\].
+    pub fn watchdog_ms(&self) -> u8 {
+        self.cfg.watchdog_ms
     }
 
     /// Task parameters in effect (the config's defaults, then the scenario's).
@@ -247,6 +257,18 @@ impl Supervision {
         self.tx.push(tx, &m);
     }
 
+    /// A sensor frame has arrived: the encoder registers hold a reading (before it, they hold
+    /// the reset value, not a measurement).
+    pub fn has_reading(&self) -> bool {
+        self.sensor.last().is_some()
+    }
+
+    /// Ticks between this tick's fresh sensor reading and the previous one: 1 normally, more
+    /// after lost or late frames, 0 if no fresh reading came this tick.
+    pub fn reading_gap(&self) -> u32 {
+        self.reading_gap
+    }
+
     /// The plant's stream is alive and in sequence.
     pub fn plant_ok(&self, now_us: u64) -> bool {
         self.sensor
@@ -275,6 +297,7 @@ impl Supervision {
         self.rejected = self.rejected.saturating_add(inbox.rejected);
 
         let mut fresh_tick = None;
+        let before = self.sensor.last().map(|h| h.tick);
         for s in inbox.sensors.iter() {
             let k = self.sensor.observe(&s.header, now);
             self.last_sensor_kind = k;
@@ -283,13 +306,15 @@ impl Supervision {
                 self.sensor_drive_fault = s.drive_fault;
             }
         }
-        if inbox.sensors.is_empty() {
-            // A tick without a sensor frame: its tick is our own estimate from the clock.
-            self.tick = (now / u64::from(self.cfg.period_us.max(1))) as u32;
-        }
-        if let Some(t) = fresh_tick {
-            self.tick = t;
-        }
+        // This tick by the clock (the plant's tick of this tick's sensor frame when it came on
+        // time): one stamp per tick, in order, also when the sensor frame is lost or late.
+        let clock = (now / u64::from(self.cfg.period_us.max(1))) as u32;
+        self.tick = fresh_tick.map_or(clock, |t| t.max(clock));
+        self.reading_gap = match (fresh_tick, before) {
+            (Some(t), Some(b)) => t.saturating_sub(b).max(1),
+            (Some(_), None) => 1,
+            (None, _) => 0,
+        };
         if let Some(h) = peer {
             self.peer.observe(&h, now);
         }
@@ -307,9 +332,12 @@ impl Supervision {
             if motion {
                 // Never change the task under way.
                 self.rejected = self.rejected.saturating_add(1);
-            } else if task.is_valid() && p.watchdog_ticks > 0 {
+            } else if task.is_valid()
+                && p.watchdog_ms > 0
+                && u32::from(p.watchdog_ms) * 1000 >= self.cfg.period_us
+            {
                 self.task = task;
-                self.cfg.watchdog_ticks = p.watchdog_ticks;
+                self.cfg.watchdog_ms = p.watchdog_ms;
             } else {
                 self.rejected = self.rejected.saturating_add(1);
                 self.mode.trip(FaultReason::BadParameter);
@@ -374,7 +402,7 @@ impl Supervision {
 
     /// Actuator forces → duties, clamped to the force limit. Returns the duties and, per
     /// actuator, the sign of a clamped command (0 if not clamped). Being clamped for
-    /// `force_saturation_ticks` consecutive ticks trips `ForceLimit`; a non-finite force trips
+    /// `force_saturation_ms` (in consecutive ticks) trips `ForceLimit`; a non-finite force trips
     /// `NonFinite` and gives zero duty.
     pub fn duties(&mut self, forces: &Vector3<f32>) -> ([f32; 3], [i8; 3]) {
         let mut duty = [0.0f32; 3];
@@ -395,7 +423,11 @@ impl Supervision {
         }
         if any {
             self.sat_run = self.sat_run.saturating_add(1);
-            if self.sat_run >= self.drive.force_saturation_ticks.max(1) {
+            let limit = crate::config::ticks_in(
+                u32::from(self.drive.force_saturation_ms) * 1000,
+                self.cfg.period_us,
+            );
+            if u32::from(self.sat_run) >= limit {
                 self.mode.trip(FaultReason::ForceLimit);
             }
         } else {

@@ -260,7 +260,7 @@ fn smooth_activation_from_scenario_params_is_used() {
         insertion_force_n: 8.0,
         insertion_depth_m: 0.015,
         activation: ActivationKind::Smoothstep,
-        watchdog_ticks: 30,
+        watchdog_ms: 30,
     };
     c.extra.push(Message::ScenarioParams(p).encode().unwrap());
     c.tick();
@@ -268,7 +268,7 @@ fn smooth_activation_from_scenario_params_is_used() {
         c.agent.supervision().task().activation.switch_distance_m,
         0.012
     );
-    assert_eq!(c.agent.supervision().watchdog_ticks(), 30);
+    assert_eq!(c.agent.supervision().watchdog_ms(), 30);
     c.command(Command::Start);
     // Enters fine motion at the switch distance with f still 0, blends to 1 a width lower.
     c.run_until(20_000, |c| c.agent.state() == AgentState::FineMotion)
@@ -375,6 +375,23 @@ fn arm_is_refused_without_sensor_frames() {
     assert_eq!(c.agent.state(), AgentState::Idle);
 }
 
+/// Issue 11: a lost or late first sensor frame left the encoder registers at their reset value
+/// and the agent faulted on it (`StrokeLimit` at t = 0); it measures only once a reading came.
+#[test]
+fn lost_first_sensor_frames_are_no_stroke_limit() {
+    // The platform so low its limbs are outside the stroke: any measurement of it faults.
+    let mut c = cell(RccAgentConfig::default(), [0.0, 0.0, 0.14]);
+    c.plant_silent = true;
+    c.run(5);
+    assert_eq!(c.agent.state(), AgentState::Idle);
+    assert_eq!(c.agent.fault(), FaultReason::None);
+    assert!(!c.last.enable);
+    // The first reading is measured, and this one is outside the stroke.
+    c.plant_silent = false;
+    c.tick();
+    assert_eq!(c.agent.fault(), FaultReason::StrokeLimit);
+}
+
 #[test]
 fn emergency_stop_disables_on_the_same_tick() {
     let mut c = armed(RccAgentConfig::default(), HOME);
@@ -456,7 +473,7 @@ fn invalid_scenario_params_are_refused_with_bad_parameter() {
         insertion_force_n: 500.0,
         insertion_depth_m: 0.02,
         activation: ActivationKind::Cosine,
-        watchdog_ticks: 20,
+        watchdog_ms: 20,
     };
     c.extra.push(Message::ScenarioParams(p).encode().unwrap());
     c.tick();
@@ -490,7 +507,7 @@ fn sustained_force_saturation_is_a_fault() {
     let mut cfg = RccAgentConfig::default();
     // Below what holding the platform needs: clamped every tick.
     cfg.control.drive.force_limit_n = 5.0;
-    cfg.control.drive.force_saturation_ticks = 10;
+    cfg.control.drive.force_saturation_ms = 10;
     let mut c = armed(cfg, HOME);
     c.run_until(50, |c| c.agent.state() == AgentState::Fault)
         .unwrap();
@@ -577,7 +594,7 @@ fn a_force_limit_fault_in_hold_safe_stop_holds_where_it_tripped() {
     let mut cfg = RccAgentConfig::default();
     cfg.control.supervision.safe_stop = SafeStop::Hold;
     cfg.control.drive.force_limit_n = 200.0;
-    cfg.control.drive.force_saturation_ticks = 20;
+    cfg.control.drive.force_saturation_ms = 20;
     let mut c = armed(cfg, HOME);
     let home = c.plant.tip_w();
     // Push the platform along x at 20 mm/s (held kinematically) until the agent's restoring
