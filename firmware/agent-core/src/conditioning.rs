@@ -5,7 +5,7 @@
 //! ~ε·‖M‖, i.e. σ_min to a relative ~ε·cond²/2 (2e-5 at cond 20).
 //!
 //! Used by both machines' kinematics (firmware_rcc and firmware_cpu re-export it).
-use libm::sqrtf;
+use fpu_sqrt::sqrtf;
 use nalgebra::Matrix3;
 
 /// Sweeps of 3 rotations each; Jacobi converges quadratically, 3×3 in f32 needs about 4.

@@ -29,6 +29,25 @@ pub use agent_loop::AgentLoop;
 pub use io::{Agent, MAX_TX_FRAMES, TickInput, TickOutput};
 pub use machine::{Machine, Plan, PlanContext, Planner};
 
+/// |v|, as nalgebra's `norm` computes it (the same bits) but with the FPU's square root on the
+/// M4F ([`fpu_sqrt`]): nalgebra's goes through libm's software routine.
+#[inline]
+pub fn norm(v: &nalgebra::Vector3<f32>) -> f32 {
+    fpu_sqrt::norm3(v.x, v.y, v.z)
+}
+
+/// v/|v|, or `None` when |v| ≤ `min_norm`: nalgebra's `try_normalize`, bit for bit (a NaN
+/// vector gives NaNs, as there), with the FPU's square root.
+#[inline]
+pub fn try_normalize(v: &nalgebra::Vector3<f32>, min_norm: f32) -> Option<nalgebra::Vector3<f32>> {
+    let n = norm(v);
+    if n <= min_norm {
+        None
+    } else {
+        Some(v.unscale(n))
+    }
+}
+
 /// `x` limited to \[lo, hi\] without `f32::clamp`'s panic on bounds that are NaN or reversed
 /// (with such bounds the result is still one of the inputs, and the callers validate bounds).
 /// A NaN `x` gives `lo` when `lo` is a number.

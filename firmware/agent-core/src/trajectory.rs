@@ -26,13 +26,13 @@ impl Tracker {
     /// rest.
     pub fn step(&mut self, goal: &Vector3<f32>, lim: &MotionLimits, dt: f32) -> bool {
         let delta = goal - self.pos;
-        let dist = delta.norm();
+        let dist = crate::norm(&delta);
         if !(dist.is_finite() && dt > 0.0) {
             self.vel = Vector3::zeros();
             return false;
         }
         let speed = if dist > 0.0 {
-            libm::sqrtf(2.0 * lim.a_max * dist)
+            fpu_sqrt::sqrtf(2.0 * lim.a_max * dist)
                 .min(lim.v_max)
                 .min(dist / dt)
         } else {
@@ -45,16 +45,16 @@ impl Tracker {
         };
         let dv = v_des - self.vel;
         let dv_max = lim.a_max * dt;
-        let n = dv.norm();
+        let n = crate::norm(&dv);
         let dv = if n > dv_max { dv * (dv_max / n) } else { dv };
         self.vel += dv;
         // Never step past the goal (the moving-goal case can ask for it).
         let step = self.vel * dt;
-        if step.norm() >= dist {
+        if crate::norm(&step) >= dist {
             self.pos = *goal;
         } else {
             self.pos += step;
         }
-        self.pos == *goal && self.vel.norm() <= dv_max
+        self.pos == *goal && crate::norm(&self.vel) <= dv_max
     }
 }

@@ -35,7 +35,9 @@ pub fn sin_cos(x: f32) -> (f32, f32) {
     let r = (x - k * FRAC_PI_2_HI) - k * FRAC_PI_2_LO;
     let (s, c) = (sin_kernel(r), cos_kernel(r));
     // Quadrant k mod 4 (k is an integer-valued f32; `as` saturates, and & 3 keeps it in range).
-    match (k as i64) & 3 {
+    // i32, not i64: the M4F converts f32 → i32 in one instruction, f32 → i64 in a library call;
+    // the two differ only beyond |x| = 2^31·π/2, far outside the reduction's exact range.
+    match (k as i32) & 3 {
         0 => (s, c),
         1 => (c, -s),
         2 => (-s, -c),

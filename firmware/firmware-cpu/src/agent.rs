@@ -21,7 +21,7 @@ pub type CpuAgent = AgentLoop<CpuMachine>;
 
 /// Rotation exp(\[φ\]×) (Rodrigues), for a rotation vector φ \[rad\].
 pub fn exp_rotation(phi: &Vector3<f32>) -> Matrix3<f32> {
-    let th = phi.norm();
+    let th = agent_core::norm(phi);
     if th.is_nan() || th <= 1.0e-9 {
         return Matrix3::identity();
     }
@@ -36,7 +36,7 @@ pub fn align_w_to(n: &Vector3<f32>) -> Matrix3<f32> {
     let z = Vector3::z();
     let c = z.dot(n).clamp(-1.0, 1.0);
     let ax = z.cross(n);
-    let s = ax.norm();
+    let s = agent_core::norm(&ax);
     if s.is_nan() || s <= 1.0e-9 {
         return Matrix3::identity();
     }
@@ -85,8 +85,7 @@ impl Machine for CpuMachine {
 
     fn new(config: CpuAgentConfig) -> Self {
         let n = -Vector3::new(config.peg_axis[0], config.peg_axis[1], config.peg_axis[2]);
-        let target = n
-            .try_normalize(1.0e-6)
+        let target = agent_core::try_normalize(&n, 1.0e-6)
             .map(|n| align_w_to(&n))
             .unwrap_or_else(Matrix3::identity);
         Self {
@@ -171,14 +170,14 @@ impl Machine for CpuMachine {
     ) {
         let axis = r.column(2).into_owned();
         let mouth = axis * self.config.hole_mouth_offset_m;
-        let err = kinematics::orientation_error(r, &self.target).norm();
+        let err = agent_core::norm(&kinematics::orientation_error(r, &self.target));
         let moving = matches!(
             state,
             AgentState::GrossMotion | AgentState::FineMotion | AgentState::Inserted
         );
         self.aligned = moving
             && err <= self.config.align_tolerance_rad
-            && w.norm() <= self.config.align_speed_rad_s;
+            && agent_core::norm(w) <= self.config.align_speed_rad_s;
         let aligned = self.aligned;
         out.send(MessageId::HolePose, |header| {
             Message::HolePose(HolePose {

@@ -21,13 +21,13 @@ impl TaskFrame {
 
     /// A right-handed frame with z along `axis` (need not be unit). None if degenerate.
     pub fn from_axis(mouth: Vector3<f32>, axis: Vector3<f32>) -> Option<Self> {
-        let z = axis.try_normalize(1.0e-6)?;
+        let z = agent_core::try_normalize(&axis, 1.0e-6)?;
         let seed = if libm::fabsf(z.x) < 0.9 {
             Vector3::x()
         } else {
             Vector3::y()
         };
-        let x = (seed - z * seed.dot(&z)).try_normalize(1.0e-6)?;
+        let x = agent_core::try_normalize(&(seed - z * seed.dot(&z)), 1.0e-6)?;
         let y = z.cross(&x);
         Some(Self {
             mouth,

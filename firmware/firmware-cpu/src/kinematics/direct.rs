@@ -4,7 +4,8 @@ use super::{
     CpuGeometry, KinError, euler_from_rotation, inverse::jacobian_det_ratio,
     inverse::jacobian_euler, rotation_from_euler, workspace::check_workspace,
 };
-use libm::{atan2f, sqrtf};
+use fpu_sqrt::sqrtf;
+use libm::atan2f;
 use nalgebra::{Matrix3, Vector3};
 
 /// Upper bound of Newton iterations per call.

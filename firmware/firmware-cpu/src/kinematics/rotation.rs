@@ -1,7 +1,8 @@
 //! Rotation matrices, the paper's Euler angles (R = R_x(α) R_y(β) R_z(γ)) and axis-angle errors.
 // agent-core's f32 sin/cos: libm's sinf/cosf compute in f64 (soft float on the M4F).
 use agent_core::trig::sin_cos;
-use libm::{atan2f, sqrtf};
+use fpu_sqrt::sqrtf;
+use libm::atan2f;
 use nalgebra::{Matrix3, Vector3};
 
 /// R = R_x(α) R_y(β) R_z(γ) from e = [α, β, γ] (rad).
@@ -99,5 +100,5 @@ pub fn orientation_error(r: &Matrix3<f32>, r_d: &Matrix3<f32>) -> Vector3<f32> {
 
 /// Rotation angle of R from home (rad, [0, π]).
 pub fn rotation_angle(r: &Matrix3<f32>) -> f32 {
-    axis_angle(r).norm()
+    agent_core::norm(&axis_angle(r))
 }

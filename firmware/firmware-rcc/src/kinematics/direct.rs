@@ -1,7 +1,7 @@
 //! Direct kinematics of the 3-RCC platform: a bracketed root of the monotone f(t) for
 //! initialisation/recovery, and a warm-started Newton iteration for the control loop.
 use super::{KinError, RccGeometry, inverse::lengths_and_jacobian, workspace::check_workspace};
-use libm::sqrtf;
+use fpu_sqrt::sqrtf;
 use nalgebra::Vector3;
 
 /// Upper bound of Newton iterations per call (each: one IK, one J_t, one 3×3 inverse).

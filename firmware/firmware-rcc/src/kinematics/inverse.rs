@@ -1,6 +1,7 @@
 //! Closed-form inverse kinematics, Jacobian J_t and force map of the 3-RCC platform.
 use super::{KinError, LegFrame, RccGeometry, inverse_condition, workspace::guarded_inverse};
-use libm::{atan2f, sqrtf};
+use fpu_sqrt::sqrtf;
+use libm::atan2f;
 use nalgebra::{Matrix3, Vector3};
 
 /// Joint coordinates of the three legs (index 0 = leg at θ0).

@@ -3,7 +3,7 @@ use super::{
     KinError, RccGeometry, RccJoints, inverse::inverse_with, inverse::jacobian_with,
     inverse_condition,
 };
-use libm::sqrtf;
+use fpu_sqrt::sqrtf;
 use nalgebra::Vector3;
 
 /// Ok iff p is in the safe set. Checks, in order: finite input (`NonFinite`); p_z > 0 and
