@@ -14,6 +14,12 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root/boards/firmware-image"
 
 target=thumbv7em-none-eabihf
+# rustup installs rust-toolchain.toml's targets only with the toolchain: a toolchain that was
+# already installed without them needs the target added.
+if command -v rustup >/dev/null && ! rustup target list --installed | grep -qx "$target"; then
+    echo "panic-audit: adding the rustup target $target" >&2
+    rustup target add "$target" >&2
+fi
 export CARGO_TARGET_DIR="${PANIC_AUDIT_TARGET_DIR:-$root/target/firmware-image}"
 elf="$CARGO_TARGET_DIR/$target/release/firmware-image"
 
