@@ -26,12 +26,31 @@ fn cos_kernel(x: f32) -> f32 {
                 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40_320.0 + x2 * (-1.0 / 3_628_800.0)))))
 }
 
+/// `libm::roundf(t)` (nearest, halves away from zero), bit for bit, in a few FPU instructions
+/// instead of the library's bit manipulation: below 2^23 the truncation `t as i32` and the
+/// remainder t − trunc(t) are exact, and the sign copy keeps roundf's −0 for t in (−½, −0].
+fn round_half_away(t: f32) -> f32 {
+    if t.is_nan() || libm::fabsf(t) >= 8_388_608.0 {
+        return t; // 2^23 and beyond: already an integer (or NaN, ∞)
+    }
+    let i = t as i32;
+    let f = t - i as f32;
+    let i = if f >= 0.5 {
+        i + 1
+    } else if f <= -0.5 {
+        i - 1
+    } else {
+        i
+    };
+    libm::copysignf(i as f32, t)
+}
+
 /// (sin x, cos x) in f32. Non-finite x gives (NaN, NaN), as `f32::sin` does.
 pub fn sin_cos(x: f32) -> (f32, f32) {
     if !x.is_finite() {
         return (f32::NAN, f32::NAN);
     }
-    let k = libm::roundf(x * TWO_OVER_PI);
+    let k = round_half_away(x * TWO_OVER_PI);
     let r = (x - k * FRAC_PI_2_HI) - k * FRAC_PI_2_LO;
     let (s, c) = (sin_kernel(r), cos_kernel(r));
     // Quadrant k mod 4 (k is an integer-valued f32; `as` saturates, and & 3 keeps it in range).
@@ -53,4 +72,46 @@ pub fn sin(x: f32) -> f32 {
 /// cos x in f32.
 pub fn cos(x: f32) -> f32 {
     sin_cos(x).1
+}
+
+#[cfg(test)]
+mod tests {
+    use super::round_half_away;
+
+    #[test]
+    fn round_half_away_is_libms_roundf() {
+        // Every 97th bit pattern, both signs: all exponents, the halves and the 2^23 edge among
+        // them, plus the values next to the halves explicitly.
+        let mut bits = 0u32;
+        while bits < 0x8000_0000 {
+            for t in [f32::from_bits(bits), -f32::from_bits(bits)] {
+                if t.is_nan() {
+                    // sin_cos never rounds a NaN (it returns first); both give a NaN.
+                    assert!(round_half_away(t).is_nan());
+                    continue;
+                }
+                assert_eq!(
+                    round_half_away(t).to_bits(),
+                    libm::roundf(t).to_bits(),
+                    "{t:e}"
+                );
+            }
+            bits += 97;
+        }
+        for h in [0.5f32, 1.5, 2.5, 8_388_607.5, 4_194_303.5] {
+            for t in [
+                h,
+                f32::from_bits(h.to_bits() - 1),
+                f32::from_bits(h.to_bits() + 1),
+            ] {
+                for t in [t, -t] {
+                    assert_eq!(
+                        round_half_away(t).to_bits(),
+                        libm::roundf(t).to_bits(),
+                        "{t:e}"
+                    );
+                }
+            }
+        }
+    }
 }
