@@ -8,7 +8,7 @@
 //! at the hole mouth, z along the hole axis (out of the hole). The set-point is the tip in W.
 
 use crate::config::{G, RccAgentConfig};
-use crate::kinematics::{self, KinError};
+use crate::kinematics::{self, KinError, LegFrame};
 use crate::plan::RccStage;
 use crate::task_frame::TaskFrame;
 use agent_core::AgentLoop;
@@ -48,6 +48,8 @@ pub struct RccMachine {
     /// bore.
     pub(crate) boost: f32,
     pub(crate) settle: u16,
+    /// The legs' unit vectors of `config.geometry` (three sin/cos), computed once.
+    pub(crate) legs: [LegFrame; 3],
 }
 
 impl RccMachine {
@@ -114,6 +116,7 @@ impl Machine for RccMachine {
 
     fn new(config: RccAgentConfig) -> Self {
         Self {
+            legs: config.geometry.legs(),
             config,
             frame: TaskFrame::world(),
             stage: RccStage::PreMate,
@@ -140,7 +143,8 @@ impl Machine for RccMachine {
     }
 
     fn forward_warm(&self, d: &[f32; 3], guess: &RccPose) -> Result<RccPose, KinError> {
-        kinematics::forward_warm(&self.config.geometry, d, &guess.platform).map(|p| self.pose_of(p))
+        kinematics::forward_warm_with(&self.config.geometry, &self.legs, d, &guess.platform)
+            .map(|p| self.pose_of(p))
     }
 
     fn raw_rate(&self, pose: &RccPose, prev: &RccPose, dt: f32) -> Vector3<f32> {
@@ -179,7 +183,7 @@ impl Machine for RccMachine {
 
     fn force_map(&self, pose: &RccPose, axes: Axes) -> Result<ForceMap, FaultReason> {
         let c = &self.config;
-        let jt = kinematics::jacobian(&c.geometry, &pose.platform)?;
+        let jt = kinematics::jacobian_with(&c.geometry, &self.legs, &pose.platform)?;
         let jt_inv_t = jt
             .transpose()
             .try_inverse()

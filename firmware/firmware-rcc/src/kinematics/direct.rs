@@ -1,6 +1,8 @@
 //! Direct kinematics of the 3-RCC platform: a bracketed root of the monotone f(t) for
 //! initialisation/recovery, and a warm-started Newton iteration for the control loop.
-use super::{KinError, RccGeometry, inverse::lengths_and_jacobian, workspace::check_workspace};
+use super::{
+    KinError, LegFrame, RccGeometry, inverse::lengths_and_jacobian, workspace::check_workspace_with,
+};
 use fpu_sqrt::sqrtf;
 use nalgebra::Vector3;
 
@@ -34,7 +36,7 @@ fn f(d2: &[f32; 3], e3: f32, t: f32) -> f32 {
 pub fn forward(g: &RccGeometry, d: &[f32; 3]) -> Result<Vector3<f32>, KinError> {
     check_lengths(g, d)?;
     let p = forward_any(g, d)?;
-    check_workspace(g, &p)?;
+    check_workspace_with(g, &g.legs(), &p)?;
     Ok(p)
 }
 
@@ -74,7 +76,7 @@ pub fn forward_any(g: &RccGeometry, d: &[f32; 3]) -> Result<Vector3<f32>, KinErr
         p.x += (2.0 / 3.0) * s * l.r.x;
         p.y += (2.0 / 3.0) * s * l.r.y;
     }
-    let p = newton(g, d, p)?;
+    let p = newton(g, &legs, d, p)?;
     // Newton started next to the working-mode root; make sure it stayed in that mode.
     let (w, _) = super::inverse::levers(g, &legs, &p);
     if !(p.z > 0.0) || !w.iter().all(|wi| *wi > 0.0) {
@@ -91,25 +93,40 @@ pub fn forward_warm(
     d: &[f32; 3],
     guess: &Vector3<f32>,
 ) -> Result<Vector3<f32>, KinError> {
+    forward_warm_with(g, &g.legs(), d, guess)
+}
+
+/// [`forward_warm`] with the legs' unit vectors already at hand (`g.legs()`, which costs three
+/// sin/cos: the control loop computes them once).
+pub fn forward_warm_with(
+    g: &RccGeometry,
+    legs: &[LegFrame; 3],
+    d: &[f32; 3],
+    guess: &Vector3<f32>,
+) -> Result<Vector3<f32>, KinError> {
     check_lengths(g, d)?;
     if !guess.iter().all(|v| v.is_finite()) {
         return Err(KinError::NonFinite);
     }
-    let p = newton(g, d, *guess)?;
+    let p = newton(g, legs, d, *guess)?;
     // Newton may also converge to the other limb branch (limbs leaning outward): the guard
     // (ρ < e implies the working mode) refuses it.
-    check_workspace(g, &p)?;
+    check_workspace_with(g, legs, &p)?;
     Ok(p)
 }
 
 /// Bounded Newton iteration on the limb lengths; no limits checked.
-fn newton(g: &RccGeometry, d: &[f32; 3], guess: Vector3<f32>) -> Result<Vector3<f32>, KinError> {
+fn newton(
+    g: &RccGeometry,
+    legs: &[LegFrame; 3],
+    d: &[f32; 3],
+    guess: Vector3<f32>,
+) -> Result<Vector3<f32>, KinError> {
     let target = Vector3::new(d[0], d[1], d[2]);
-    let legs = g.legs();
     let mut p = guess;
     let mut converged = false;
     for _ in 0..NEWTON_MAX_ITER {
-        let (dp, jt) = lengths_and_jacobian(g, &legs, &p).ok_or(KinError::NotConverged)?;
+        let (dp, jt) = lengths_and_jacobian(g, legs, &p).ok_or(KinError::NotConverged)?;
         let r = target - dp;
         if r.amax() <= RESIDUAL_FLOOR {
             converged = true;
@@ -122,7 +139,7 @@ fn newton(g: &RccGeometry, d: &[f32; 3], guess: Vector3<f32>) -> Result<Vector3<
         }
     }
     if !converged {
-        let (dp, _) = lengths_and_jacobian(g, &legs, &p).ok_or(KinError::NotConverged)?;
+        let (dp, _) = lengths_and_jacobian(g, legs, &p).ok_or(KinError::NotConverged)?;
         if !((target - dp).amax() <= RESIDUAL_TOL) {
             return Err(KinError::NotConverged);
         }

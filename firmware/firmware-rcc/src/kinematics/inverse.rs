@@ -90,7 +90,7 @@ pub(super) fn inverse_with(
 
 /// Inverse kinematics inside the safe set: limb lengths, R-joint angles, passive slides.
 pub fn inverse(g: &RccGeometry, p: &Vector3<f32>) -> Result<RccJoints, KinError> {
-    guarded_inverse(g, p)
+    guarded_inverse(g, &g.legs(), p)
 }
 
 /// J_t at p (rows are the limb unit vectors u_i, ḋ = J_t ṗ), wherever the working-mode IK is
@@ -99,7 +99,8 @@ pub fn jacobian(g: &RccGeometry, p: &Vector3<f32>) -> Result<Matrix3<f32>, KinEr
     jacobian_with(g, &g.legs(), p)
 }
 
-pub(super) fn jacobian_with(
+/// [`jacobian`] with the legs' unit vectors already at hand (`g.legs()`).
+pub fn jacobian_with(
     g: &RccGeometry,
     legs: &[LegFrame; 3],
     p: &Vector3<f32>,

@@ -1,6 +1,6 @@
 //! The safe set of the 3-RCC platform: workspace, stroke, joint limits, conditioning.
 use super::{
-    KinError, RccGeometry, RccJoints, inverse::inverse_with, inverse::jacobian_with,
+    KinError, LegFrame, RccGeometry, RccJoints, inverse::inverse_with, inverse::jacobian_with,
     inverse_condition,
 };
 use fpu_sqrt::sqrtf;
@@ -10,11 +10,25 @@ use nalgebra::Vector3;
 /// ρ < rho_ratio·e (`OutsideWorkspace`); limb strokes (`StrokeLimit`); φ and q limits
 /// (`JointLimit`); 1/cond(J_t) ≥ inv_cond_min (`Singular`).
 pub fn check_workspace(g: &RccGeometry, p: &Vector3<f32>) -> Result<(), KinError> {
-    guarded_inverse(g, p).map(|_| ())
+    check_workspace_with(g, &g.legs(), p)
+}
+
+/// [`check_workspace`] with the legs' unit vectors already at hand (`g.legs()`, which costs
+/// three sin/cos: the control loop computes them once).
+pub fn check_workspace_with(
+    g: &RccGeometry,
+    legs: &[LegFrame; 3],
+    p: &Vector3<f32>,
+) -> Result<(), KinError> {
+    guarded_inverse(g, legs, p).map(|_| ())
 }
 
 /// The safe-set check, returning the joints it computed on the way (for [`inverse`](super::inverse)).
-pub(super) fn guarded_inverse(g: &RccGeometry, p: &Vector3<f32>) -> Result<RccJoints, KinError> {
+pub(super) fn guarded_inverse(
+    g: &RccGeometry,
+    legs: &[LegFrame; 3],
+    p: &Vector3<f32>,
+) -> Result<RccJoints, KinError> {
     if !p.iter().all(|v| v.is_finite()) {
         return Err(KinError::NonFinite);
     }
@@ -22,8 +36,7 @@ pub(super) fn guarded_inverse(g: &RccGeometry, p: &Vector3<f32>) -> Result<RccJo
     if !(p.z > 0.0) || !(rho < g.rho_ratio * g.e()) {
         return Err(KinError::OutsideWorkspace);
     }
-    let legs = g.legs();
-    let j = inverse_with(g, &legs, p)?;
+    let j = inverse_with(g, legs, p)?;
     for (leg, d) in (0u8..).zip(j.d.iter()) {
         if !(*d >= g.stroke.0 && *d <= g.stroke.1) {
             return Err(KinError::StrokeLimit { leg });
@@ -35,7 +48,7 @@ pub(super) fn guarded_inverse(g: &RccGeometry, p: &Vector3<f32>) -> Result<RccJo
             return Err(KinError::JointLimit { leg });
         }
     }
-    let jt = jacobian_with(g, &legs, p)?;
+    let jt = jacobian_with(g, legs, p)?;
     if !(inverse_condition(&jt) >= g.inv_cond_min) {
         return Err(KinError::Singular);
     }
