@@ -72,9 +72,13 @@ impl StreamMonitor {
             .map(|t| now_us.saturating_sub(t) / u64::from(period_us.max(1)))
     }
 
-    /// True if the stream has been fresh within `limit` ticks.
+    /// True if the stream has been fresh within `limit` ticks: `silence_ticks ≤ limit`, i.e.
+    /// silence < (limit + 1)·period, which needs no 64-bit division (a library call on the M4F,
+    /// several times a tick); (limit + 1)·period < 2^41 cannot overflow.
     pub fn alive(&self, now_us: u64, period_us: u32, limit: u8) -> bool {
-        matches!(self.silence_ticks(now_us, period_us), Some(s) if s <= u64::from(limit))
+        let window = (u64::from(limit) + 1) * u64::from(period_us.max(1));
+        self.last_fresh_us
+            .is_some_and(|t| now_us.saturating_sub(t) < window)
     }
 
     /// Restarts the silence clock at `now_us` (e.g. when a supervision window opens).

@@ -50,3 +50,20 @@ fn silence_is_measured_from_the_last_fresh_frame() {
     m.restart_clock(22_000);
     assert!(m.alive(22_000, 1000, 20));
 }
+
+proptest::proptest! {
+    /// `alive` (no division) agrees with its definition through `silence_ticks`.
+    #[test]
+    fn alive_is_silence_within_limit(
+        last in 0u64..1u64 << 40,
+        gap in 0u64..1u64 << 34,
+        period in 0u32..=u32::MAX,
+        limit in 0u8..=u8::MAX,
+    ) {
+        let mut m = StreamMonitor::default();
+        m.observe(&h(1, 0), last);
+        let now = last + gap;
+        let want = m.silence_ticks(now, period).is_some_and(|s| s <= u64::from(limit));
+        proptest::prop_assert_eq!(m.alive(now, period, limit), want);
+    }
+}
