@@ -34,6 +34,17 @@ pub struct Frame {
     data: [u8; MAX_FD_PAYLOAD],
 }
 
+impl Default for Frame {
+    /// An empty frame: identifier 0, no payload.
+    fn default() -> Self {
+        Self {
+            id: 0,
+            len: 0,
+            data: [0; MAX_FD_PAYLOAD],
+        }
+    }
+}
+
 impl core::fmt::Debug for Frame {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         write!(f, "Frame({:03X}#", self.id)?;
@@ -268,6 +279,14 @@ impl Message {
     /// in the first two bytes. Refuses values the decoder would reject (non-finite floats,
     /// out-of-range fields), so a frame this returns always decodes back to the message.
     pub fn encode(&self) -> Result<Frame, EncodeError> {
+        let mut frame = Frame::default();
+        self.encode_into(&mut frame)?;
+        Ok(frame)
+    }
+
+    /// [`encode`](Self::encode) into a frame in place (e.g. a transmit queue's slot, saving the
+    /// copies of a returned frame). On an error `frame` holds no valid encoding: drop it.
+    pub fn encode_into(&self, frame: &mut Frame) -> Result<(), EncodeError> {
         let id = self.id()?;
         let finite = match self {
             Message::ScenarioParams(m) => m.finite(),
@@ -288,8 +307,11 @@ impl Message {
         if !in_range {
             return Err(EncodeError::OutOfRange);
         }
-        let mut buf = [0u8; MAX_FD_PAYLOAD];
-        let body = buf.get_mut(CRC_LEN..).ok_or(EncodeError::Serialize)?;
+        frame.data = [0u8; MAX_FD_PAYLOAD];
+        let body = frame
+            .data
+            .get_mut(CRC_LEN..)
+            .ok_or(EncodeError::Serialize)?;
         match self {
             Message::EmergencyStop(m) => ser(m, body)?,
             Message::SupervisorCommand(m) => ser(m, body)?,
@@ -303,13 +325,11 @@ impl Message {
             Message::Telemetry(_, m) => ser(m, body)?,
         }
         let len = id.frame_len();
-        let payload = buf.get_mut(..len).ok_or(EncodeError::Serialize)?;
+        let payload = frame.data.get_mut(..len).ok_or(EncodeError::Serialize)?;
         e2e::protect(id.raw(), payload).map_err(|_| EncodeError::Serialize)?;
-        Ok(Frame {
-            id: id.raw(),
-            len: len as u8,
-            data: buf,
-        })
+        frame.id = id.raw();
+        frame.len = len as u8;
+        Ok(())
     }
 
     /// Decodes and validates a frame. First the end-to-end check, over whatever arrived: it says

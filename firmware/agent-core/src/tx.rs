@@ -28,15 +28,17 @@ impl TxCounters {
     }
 
     /// Encodes `msg` (whose header was taken from [`Self::header`]) and queues it; a message that
-    /// does not encode or fit is counted, never sent half-formed.
+    /// does not encode or fit is counted, never sent half-formed. It is encoded in its queue slot:
+    /// a returned frame would be copied twice on the way there.
     pub fn push(&mut self, tx: &mut heapless::Vec<Frame, MAX_TX_FRAMES>, msg: &Message) {
-        match msg.encode() {
-            Ok(f) => {
-                if tx.push(f).is_err() {
-                    self.dropped = self.dropped.saturating_add(1);
-                }
-            }
-            Err(_) => self.dropped = self.dropped.saturating_add(1),
+        if tx.push(Frame::default()).is_err() {
+            self.dropped = self.dropped.saturating_add(1);
+            return;
+        }
+        let encoded = tx.last_mut().is_some_and(|f| msg.encode_into(f).is_ok());
+        if !encoded {
+            tx.pop();
+            self.dropped = self.dropped.saturating_add(1);
         }
     }
 }
