@@ -50,6 +50,9 @@ pub struct CpuMachine {
     pub(crate) start: Matrix3<f32>,
     /// The aligned orientation the wrist steers to.
     pub(crate) target: Matrix3<f32>,
+    /// The set-point's goal: the orientation error of `target` from `start` (an axis-angle
+    /// with an atan2), kept with them rather than recomputed every tick.
+    pub(crate) goal: Vector3<f32>,
     /// Whether the last `HolePose` reported the hole aligned.
     pub(crate) aligned: bool,
 }
@@ -88,10 +91,12 @@ impl Machine for CpuMachine {
         let target = agent_core::try_normalize(&n, 1.0e-6)
             .map(|n| align_w_to(&n))
             .unwrap_or_else(Matrix3::identity);
+        let start = Matrix3::identity();
         Self {
             config,
-            start: Matrix3::identity(),
+            start,
             target,
+            goal: kinematics::orientation_error(&target, &start),
             aligned: false,
         }
     }
@@ -118,6 +123,7 @@ impl Machine for CpuMachine {
 
     fn latch(&mut self, r: &Matrix3<f32>) -> Vector3<f32> {
         self.start = *r;
+        self.goal = kinematics::orientation_error(&self.target, &self.start);
         Vector3::zeros()
     }
 

@@ -5,7 +5,6 @@
 //! translator is.
 
 use crate::agent::CpuMachine;
-use crate::kinematics;
 use agent_core::machine::{Plan, PlanContext, Planner};
 use protocol::{AgentState, FaultReason, PegState, Phase};
 
@@ -49,9 +48,9 @@ impl Planner for CpuMachine {
 impl CpuMachine {
     /// Steps the set-point toward the aligned orientation.
     fn align(&self, ctx: &mut PlanContext<'_, Self>) {
-        let goal = kinematics::orientation_error(&self.target, &self.start);
         let dt = ctx.dt();
-        ctx.tracker_mut().step(&goal, &self.config.gross_limits, dt);
+        ctx.tracker_mut()
+            .step(&self.goal, &self.config.gross_limits, dt);
     }
 
     /// The activation from the translator's mutual distance; inserted when it is. The integral
