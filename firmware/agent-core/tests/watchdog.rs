@@ -72,3 +72,20 @@ fn a_delayed_older_frame_in_a_tick_with_a_fresh_one_is_not_a_bad_tick() {
     assert_eq!(m.observe(&h(100, 0), 14_000), Freshness::Fresh);
     assert_eq!(m.bad_run, 0);
 }
+
+proptest::proptest! {
+    /// `alive` (no division) agrees with its definition through `silence_ticks`.
+    #[test]
+    fn alive_is_silence_within_limit(
+        last in 0u64..1u64 << 40,
+        gap in 0u64..1u64 << 34,
+        period in 0u32..=u32::MAX,
+        limit in 0u32..=u32::MAX,
+    ) {
+        let mut m = StreamMonitor::default();
+        m.observe(&h(1, 0), last);
+        let now = last + gap;
+        let want = m.silence_ticks(now, period).is_some_and(|s| s <= u64::from(limit));
+        proptest::prop_assert_eq!(m.alive(now, period, limit), want);
+    }
+}

@@ -34,9 +34,13 @@ mod workspace;
 
 // The conditioning measure is plain 3×3 linear algebra, shared by both machines (agent-core).
 pub use agent_core::conditioning::{inverse_condition, singular_values_3x3};
-pub use direct::{NEWTON_MAX_ITER, forward, forward_any, forward_warm};
+pub use direct::{NEWTON_MAX_ITER, forward, forward_any, forward_warm, forward_warm_with};
 pub use error::KinError;
 pub use geometry::{LegFrame, RccGeometry};
+pub use inverse::{
+    RccJoints, actuator_forces, inverse, inverse_any, jacobian, jacobian_det, jacobian_with,
+};
+pub use workspace::{check_workspace, check_workspace_with};
 
 /// How far a limb length may read outside the stroke before it is `StrokeLimit` \[m\]: one
 /// count of the reference encoder (5 mm lead, 2^14 counts/rev = 0.305 µm). The encoder's count 0
@@ -48,5 +52,3 @@ pub const STROKE_TOLERANCE_M: f32 = 5.0e-3 / 16384.0;
 pub(crate) fn in_stroke(g: &RccGeometry, d: f32) -> bool {
     d >= g.stroke.0 - STROKE_TOLERANCE_M && d <= g.stroke.1 + STROKE_TOLERANCE_M
 }
-pub use inverse::{RccJoints, actuator_forces, inverse, inverse_any, jacobian, jacobian_det};
-pub use workspace::check_workspace;
