@@ -350,7 +350,7 @@ fn decoded_payloads_are_the_decoders_values() {
                 assert_eq!(v["aligned"], h.aligned);
             }
             Message::PegState(p) => {
-                assert_eq!(f32s(&v["tip_m"]), p.tip);
+                assert_eq!(f32s(&v["turn_rad_per_s"]), p.turn);
                 assert_eq!(f(&v["distance_z_m"]), p.distance_z);
                 assert_eq!(v["state"], name(&p.state));
                 assert_eq!(v["phase"], name(&p.phase));

@@ -222,7 +222,7 @@ impl Finite for HolePose {
 }
 impl Finite for PegState {
     fn finite(&self) -> bool {
-        all_finite(&self.tip) && self.distance_z.is_finite()
+        all_finite(&self.turn) && self.distance_z.is_finite()
     }
 }
 impl Finite for Telemetry {

@@ -26,7 +26,7 @@
 //! | SensorReadings (0x100, 0x101)  | 20    | 20     | E2E + header, counts i32×3 (7, 11, 15), drive_fault bool (19)                |
 //! | ActuatorCommand (0x110, 0x111) | 20    | 20     | E2E + header, duty f32×3 (7, 11, 15), enable bit 0 + frames bits 1..8 (19)   |
 //! | HolePose (0x200)               | 32    | 32     | E2E + header, mouth f32×3 (7..19), axis f32×3 (19..31), state bits 0..7 + aligned bit 7 (31) |
-//! | PegState (0x210)               | 24    | 24     | E2E + header, tip f32×3 (7..19), distance_z f32 (19), state bits 0..4 + phase bits 4..8 (23) |
+//! | PegState (0x210)               | 24    | 24     | E2E + header, turn f32×3 (7..19), distance_z f32 (19), state bits 0..4 + phase bits 4..8 (23) |
 //! | AgentStatus (0x300, 0x301)     | 16    | 16     | E2E + header, state (7), phase (8), fault (9), missed u16 (10), stale u16 (12), rejected u16 (14) |
 //! | Heartbeat (0x400..0x402)       | 8     | 8      | E2E + header, state (7)                                                      |
 //! | Telemetry (0x500, 0x501)       | 32    | 32     | E2E + header, error f32×3 (7..19), effort f32×3 (19..31), activation u8/255 (31) |
@@ -348,9 +348,21 @@ impl WireSize for PegState {
         CRC,
         ALIVE,
         TICK,
-        f32s("tip_x", "m", "Peg tip centre, world x"),
-        f32s("tip_y", "m", "Peg tip centre, world y"),
-        f32s("tip_z", "m", "Peg tip centre, world z"),
+        f32s(
+            "turn_x",
+            "rad/s",
+            "Rotation rate asked of the wrist, world x",
+        ),
+        f32s(
+            "turn_y",
+            "rad/s",
+            "Rotation rate asked of the wrist, world y",
+        ),
+        f32s(
+            "turn_z",
+            "rad/s",
+            "Rotation rate asked of the wrist, world z",
+        ),
         f32s(
             "distance_z",
             "m",

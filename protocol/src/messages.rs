@@ -42,6 +42,10 @@ pub enum FaultReason {
     DriveFault,
     HoleNotFound,
     Timeout,
+    /// Stuck in the bore: no progress at the programmed force.
+    Jammed,
+    /// Contact where none was expected (a fast move, above the guard band): stopped.
+    Collision,
 }
 
 /// Supervisory state of an agent.
@@ -70,6 +74,8 @@ pub enum Phase {
     TwoPoint,
     LineContact,
     Seated,
+    /// Searching for the hole (tilt-and-slide).
+    Search,
 }
 
 /// Supervisor commands. On the wire each is an explicit byte code ([`Command::code`]), at least
@@ -192,8 +198,10 @@ pub struct HolePose {
 )]
 pub struct PegState {
     pub header: Header,
-    /// Peg tip centre, world frame \[m\].
-    pub tip: [f32; 3],
+    /// The rotation rate the translator asks of the wrist's hole part, a rotation vector per
+    /// second in the world frame \[rad/s\]: in the bore its estimate of the relative tilt (turned
+    /// onto the peg's axis), during a tilt-and-slide search the tilt it wants; zero otherwise.
+    pub turn: [f32; 3],
     /// Mutual distance along the hole axis (tip above mouth is positive) \[m\].
     pub distance_z: f32,
     pub state: AgentState,
@@ -288,10 +296,10 @@ all_variants! {
     FaultReason: [
         None, PlantSilent, PeerSilent, StaleFrame, RepeatedFrame, StrokeLimit, VelocityLimit,
         ForceLimit, Singularity, NonFinite, Unreachable, EmergencyStop, BadParameter, DriveFault,
-        HoleNotFound, Timeout,
+        HoleNotFound, Timeout, Jammed, Collision,
     ];
     AgentState: [Idle, Ready, GrossMotion, FineMotion, Inserted, Fault];
-    Phase: [None, Approach, Switch, ChamferCrossing, OnePoint, TwoPoint, LineContact, Seated];
+    Phase: [None, Approach, Switch, ChamferCrossing, OnePoint, TwoPoint, LineContact, Seated, Search];
     Command: [Arm, Start, Stop, Reset];
     ActivationKind: [Step, Smoothstep, Cosine];
     Node: [Plant, Rcc, Cpu];

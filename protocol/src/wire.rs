@@ -118,7 +118,7 @@ impl TryFrom<HolePoseWire> for HolePose {
 #[derive(Serialize, Deserialize)]
 pub(crate) struct PegStateWire {
     header: Header,
-    tip: [f32; 3],
+    turn: [f32; 3],
     distance_z: f32,
     state_phase: u8,
 }
@@ -127,7 +127,7 @@ impl From<PegState> for PegStateWire {
     fn from(m: PegState) -> Self {
         Self {
             header: m.header,
-            tip: m.tip,
+            turn: m.turn,
             distance_z: m.distance_z,
             state_phase: m.state.code() | (m.phase.code() << 4),
         }
@@ -139,7 +139,7 @@ impl TryFrom<PegStateWire> for PegState {
     fn try_from(w: PegStateWire) -> Result<Self, BadPackedByte> {
         Ok(Self {
             header: w.header,
-            tip: w.tip,
+            turn: w.turn,
             distance_z: w.distance_z,
             state: AgentState::from_code(w.state_phase & 0x0F).ok_or(BadPackedByte)?,
             phase: Phase::from_code(w.state_phase >> 4).ok_or(BadPackedByte)?,

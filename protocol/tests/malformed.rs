@@ -217,9 +217,9 @@ fn malformed_table() {
             E::Malformed { id: 0x210 },
         ),
         (
-            "fault reason = 16",
+            "fault reason = 18",
             e(I::StatusCpu),
-            forged(I::StatusCpu, |r| r[9] = 16),
+            forged(I::StatusCpu, |r| r[9] = 18),
             E::Malformed { id: 0x301 },
         ),
         (
@@ -440,7 +440,7 @@ fn encode_rejects_bad_messages() {
     assert_eq!(hole.encode(), Err(EncodeError::NonFinite));
     let peg = Message::PegState(PegState {
         header: h,
-        tip: [0.0; 3],
+        turn: [0.0; 3],
         distance_z: f32::NAN,
         state: AgentState::Ready,
         phase: Phase::None,

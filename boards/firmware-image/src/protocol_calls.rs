@@ -57,7 +57,7 @@ fn messages() -> [Message; 10] {
         }),
         Message::PegState(PegState {
             header: h,
-            tip: black_box([0.0; 3]),
+            turn: black_box([0.0; 3]),
             distance_z: super::f(0.05),
             state: black_box(AgentState::Idle),
             phase: black_box(Phase::None),

@@ -423,7 +423,7 @@ mod tests {
                     tick: (input.now_us / 1000) as u32,
                     alive: 0,
                 },
-                tip: [0.0; 3],
+                turn: [0.0; 3],
                 distance_z: 0.0,
                 state: AgentState::Idle,
                 phase: Phase::None,
@@ -596,7 +596,7 @@ mod tests {
     fn peg_state(tick: u32) -> Frame {
         Message::PegState(protocol::PegState {
             header: Header { tick, alive: 0 },
-            tip: [0.0; 3],
+            turn: [0.0; 3],
             distance_z: 0.0,
             state: AgentState::Idle,
             phase: Phase::None,

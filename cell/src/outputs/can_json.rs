@@ -48,6 +48,7 @@ fn unit_suffix(unit: &str) -> Option<&'static str> {
         "s" => Some("_s"),
         "N·m" | "Nm" => Some("_nm"),
         "m/s" => Some("_m_per_s"),
+        "rad/s" => Some("_rad_per_s"),
         _ => None,
     }
 }
@@ -391,7 +392,7 @@ mod tests {
             ),
             (
                 MessageId::PegState,
-                &["tip_m", "distance_z_m", "state", "phase"],
+                &["turn_rad_per_s", "distance_z_m", "state", "phase"],
             ),
             (
                 MessageId::TelemetryCpu,

@@ -131,10 +131,10 @@ pub fn message() -> BoxedStrategy<Message> {
         })
         .boxed();
     let peg = (header(), f32x3(), finite_f32(), state(), phase())
-        .prop_map(|(header, tip, distance_z, state, phase)| {
+        .prop_map(|(header, turn, distance_z, state, phase)| {
             Message::PegState(PegState {
                 header,
-                tip,
+                turn,
                 distance_z,
                 state,
                 phase,
@@ -285,7 +285,7 @@ pub fn samples() -> Vec<(&'static str, Message)> {
             "PegState",
             Message::PegState(PegState {
                 header: h(8),
-                tip: [0.0015, -0.0025, 0.05],
+                turn: [0.0015, -0.0025, 0.05],
                 distance_z: 0.05,
                 state: AgentState::GrossMotion,
                 phase: Phase::Approach,
@@ -452,7 +452,7 @@ pub fn signal_values(m: &Message) -> Vec<(String, Value)> {
             o.push(("aligned".into(), boolean(p.aligned)));
         }
         Message::PegState(p) => {
-            xyz(o, "tip", ["x", "y", "z"], p.tip);
+            xyz(o, "turn", ["x", "y", "z"], p.turn);
             o.push(("distance_z".into(), num(p.distance_z)));
             o.push(("state".into(), named(p.state as u8, p.state)));
             o.push(("phase".into(), named(p.phase as u8, p.phase)));
@@ -557,7 +557,7 @@ pub fn expected_body(m: &Message) -> Vec<u8> {
             .u8(p.state as u8 | ((p.aligned as u8) << 7)),
         // state in bits 0..4, phase in bits 4..8
         Message::PegState(p) => b
-            .f32s(p.tip)
+            .f32s(p.turn)
             .f32(p.distance_z)
             .u8(p.state as u8 | ((p.phase as u8) << 4)),
         Message::Status(_, s) => b
