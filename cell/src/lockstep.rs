@@ -529,8 +529,9 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
             self.outcome.at.get_or_insert(k);
             return false;
         }
-        if sample.contact_force_n() > self.peak_force {
-            self.peak_force = sample.contact_force_n();
+        let peak = sample.peak_force_n.max(sample.contact_force_n());
+        if peak > self.peak_force {
+            self.peak_force = peak;
         }
         let (rcc, cpu) = (&self.rec.rcc, &self.rec.cpu);
         if let Some(phase) = self.timeline.update(k, rcc, cpu, sample.contact) {

@@ -26,6 +26,9 @@ pub struct PlantSample {
     pub cpu_forces: [f64; 3],
     /// Peg tip height above the hole mouth in the world frame \[m\] (Fig. 12).
     pub peg_height_m: f64,
+    /// Largest net contact force over the tick's sub-steps \[N\] (the physical peak; an impact
+    /// lasts a few sub-steps, so the end-of-tick `wrench_task` misses it).
+    pub peak_force_n: f64,
 }
 
 impl PlantSample {
@@ -94,6 +97,7 @@ impl PlantModel for Plant {
         let f = o.actuator_forces;
         PlantSample {
             time_us: o.time_us,
+            peak_force_n: o.peak_contact_force_n,
             tip_task: o.tip_in_task,
             tilt_rad: o.tilt_rad,
             depth_m: o.insertion_depth_m,

@@ -126,6 +126,10 @@ pub struct Observation {
     pub energy: Energy,
     /// sub-steps used in the last tick
     pub substeps: u32,
+    /// largest net contact force on the peg over the last tick's sub-steps, N
+    pub peak_contact_force_n: f64,
+    /// largest normal force of a single contact over the last tick's sub-steps, N
+    pub peak_normal_force_n: f64,
 }
 
 /// One contact after the last tick, in the hole frame.
@@ -178,6 +182,10 @@ pub struct Plant {
     forces: ContactForces,
     thrust: [f64; 6],
     substeps: u32,
+    /// Largest net contact force and largest single normal force over the last tick's
+    /// sub-steps [N]: an impact lasts a few sub-steps, so a per-tick sample misses its peak.
+    peak_force: f64,
+    peak_normal: f64,
 }
 
 fn arr(v: &Vector3<f64>) -> [f64; 3] {
@@ -335,6 +343,8 @@ impl Plant {
             forces: ContactForces::default(),
             thrust: [0.0; 6],
             substeps: 0,
+            peak_force: 0.0,
+            peak_normal: 0.0,
         };
         plant.prime_accelerations();
         plant.update_contact_observation();
@@ -513,6 +523,8 @@ impl Plant {
             self.forces = ContactForces::default();
             self.friction = FrictionState::default();
         }
+        self.peak_force = 0.0;
+        self.peak_normal = 0.0;
         for _ in 0..n {
             self.substep(dt, &cs_r, &cs_c, contact);
         }
@@ -566,6 +578,11 @@ impl Plant {
         self.work_in += power * dt;
         if contact {
             let (f_b, tau_c) = self.contact_step(dt);
+            self.peak_force = self.peak_force.max(self.forces.total.norm());
+            let n = self.set.len.min(MAX_CONTACTS);
+            for f in &self.forces.normal[..n] {
+                self.peak_normal = self.peak_normal.max(*f);
+            }
             rhs += f_b;
             rhs_c += tau_c;
         }
@@ -743,6 +760,8 @@ impl Plant {
             cpu_euler_rad: euler_xyz(rm),
             energy: self.energy(),
             substeps: self.substeps,
+            peak_contact_force_n: self.peak_force,
+            peak_normal_force_n: self.peak_normal,
         }
     }
 }
