@@ -46,6 +46,9 @@ pub struct AgentLoop<M: Planner> {
     continuous: bool,
     /// A pose has been latched since the last latch without one.
     latched: bool,
+    /// In fault: the axes the machine was controlled in before it, and where it backs off to.
+    fault_axes: Axes,
+    retreat: Option<(Vector3<f32>, crate::config::MotionLimits)>,
     /// Per actuator: the sign of last tick's clamped command (0: not clamped).
     saturated: [i8; 3],
     activation: f32,
@@ -80,6 +83,8 @@ impl<M: Planner> AgentLoop<M> {
             pose: None,
             continuous: false,
             latched: false,
+            fault_axes: Axes::Rest,
+            retreat: None,
             saturated: [0; 3],
             activation: 0.0,
             ticks_in_state: 0,
@@ -179,6 +184,33 @@ impl<M: Planner> AgentLoop<M> {
         }
     }
 
+    /// A fault: holds the last good pose in the axes the machine was controlled in, keeping what
+    /// the integral learned (the gravity-model error: clearing it drops the payload), and asks the
+    /// machine where to back off to.
+    fn latch_fault(&mut self, from: AgentState) {
+        self.fault_axes = Axes::of(from);
+        match self.pose.as_ref() {
+            Some(p) => {
+                self.tracker = Tracker::at(self.machine.latch(p));
+                self.retreat = self.machine.retreat(p);
+                self.latched = true;
+            }
+            None => {
+                self.retreat = None;
+                self.latched = false;
+            }
+        }
+    }
+
+    /// Latches for entering `state` from `from`.
+    fn latch_for(&mut self, state: AgentState, from: AgentState) {
+        if state == AgentState::Fault {
+            self.latch_fault(from);
+        } else {
+            self.latch();
+        }
+    }
+
     /// Holds the last good pose, at rest, with the integral cleared.
     fn latch(&mut self) {
         match self.pose.as_ref() {
@@ -191,9 +223,9 @@ impl<M: Planner> AgentLoop<M> {
         self.law.reset();
     }
 
-    /// Entry actions of a mode entered by a command, a trip or the peer.
-    fn enter(&mut self, state: AgentState) {
-        self.latch();
+    /// Entry actions of a mode entered (from `from`) by a command, a trip or the peer.
+    fn enter(&mut self, state: AgentState, from: AgentState) {
+        self.latch_for(state, from);
         self.activation = 0.0;
         self.ticks_in_state = 0;
         self.ticks_in_motion = 0;
@@ -251,20 +283,25 @@ impl<M: Planner> AgentLoop<M> {
     ) -> (Vector3<f32>, Vector3<f32>) {
         let none = (Vector3::zeros(), Vector3::zeros());
         let state = self.supervision.state();
+        let stop = self.supervision.safe_stop();
         let hold_in_fault = state == AgentState::Fault
-            && self.supervision.safe_stop() == SafeStop::Hold
+            && stop.holds_on(self.supervision.fault())
             && !self.supervision.config_fault()
             && self.latched;
         let active = self.supervision.drives_active() || hold_in_fault;
         let Some(pose) = self.pose.as_ref().filter(|_| measured && active) else {
             return none;
         };
+        let mut axes = Axes::of(state);
         if state == AgentState::Fault {
             self.activation = 0.0;
             plan.freeze_integral = true;
+            axes = self.fault_axes;
+            if let (SafeStop::RetractAndHold, Some((goal, lim))) = (stop, self.retreat) {
+                self.tracker.step(&goal, &lim, self.dt);
+            }
         }
         // The law's wrench through Jᵀ, plus gravity.
-        let axes = Axes::of(state);
         let (e, e_dot) = self.machine.task_error(pose, rate, &self.tracker, axes);
         let input = LawInput {
             e,
@@ -354,14 +391,14 @@ impl<M: Planner> Agent for AgentLoop<M> {
         // Latch on entering a mode.
         let entered = self.supervision.state();
         if entered != prev {
-            self.enter(entered);
+            self.enter(entered, prev);
         }
 
         // Plan; latch what the planner entered (inserted, or a fault it raised).
         let plan = self.plan(measured, &rate);
         let planned = self.supervision.state();
         if planned != entered && planned != AgentState::FineMotion {
-            self.latch();
+            self.latch_for(planned, entered);
         }
         let phase = self
             .machine
@@ -376,7 +413,7 @@ impl<M: Planner> Agent for AgentLoop<M> {
         }
         // A fault raised by the output step itself: hold from the next tick where it happened.
         if planned != AgentState::Fault && self.supervision.state() == AgentState::Fault {
-            self.latch();
+            self.latch_fault(planned);
         }
 
         // Frames.

@@ -4,7 +4,7 @@
 use crate::friction::FrictionComp;
 use crate::law::LawGains;
 use crate::supervision::TaskParams;
-use protocol::ActivationKind;
+use protocol::{ActivationKind, FaultReason};
 
 /// Diagonal task-space gains for one control mode, per task axis (x, y, z of the task frame).
 /// Units: translator N/m, N/(m·s), N·s/m; wrist N·m/rad, N·m/(rad·s), N·m·s/rad.
@@ -110,14 +110,53 @@ impl ActivationParams {
 }
 
 /// What a safe stop does with the drives.
+///
+/// The ball screws are back-drivable and the plant has no brakes, so a de-energised translator
+/// drops onto whatever is below it (the part, at up to 140 N). A fault the agent can still control
+/// — its sensors and drives work, its numbers are finite — is therefore a controlled stop that
+/// stays energised (IEC 60204-1 category 2): back off from the contact, then hold. A fault that
+/// leaves it blind or its drives in doubt removes the power (category 0).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum SafeStop {
-    /// De-energise the drives (duty 0, enable low). The safe default for a fault.
-    #[default]
+    /// De-energise the drives (duty 0, enable low) on every fault.
     Disable,
-    /// Hold the pose at the fault (position loop + gravity compensation) when the kinematics is
-    /// still valid; falls back to `Disable` when it is not.
+    /// Hold the pose at the fault (position loop + gravity compensation) on a fault the agent
+    /// can still control ([`SafeStop::holds_on`]); disable on the others.
     Hold,
+    /// As `Hold`, but first back off to where the machine says contact is released (the
+    /// translator: along the hole axis, out of the part).
+    #[default]
+    RetractAndHold,
+}
+
+impl SafeStop {
+    /// Whether the drives stay energised after a fault for `reason`.
+    pub fn holds_on(self, reason: FaultReason) -> bool {
+        use FaultReason as F;
+        let controllable = match reason {
+            // Blind, or the drives or the numbers in doubt: power off.
+            F::PlantSilent
+            | F::StaleFrame
+            | F::RepeatedFrame
+            | F::DriveFault
+            | F::NonFinite
+            | F::EmergencyStop
+            | F::BadParameter => false,
+            // The machine still measures itself: hold the last measured pose.
+            F::None
+            | F::Singularity
+            | F::StrokeLimit
+            | F::VelocityLimit
+            | F::ForceLimit
+            | F::PeerSilent
+            | F::Unreachable
+            | F::HoleNotFound
+            | F::Timeout
+            | F::Jammed
+            | F::Collision => true,
+        };
+        self != SafeStop::Disable && controllable
+    }
 }
 
 /// Supervision: timing, watchdogs and what a fault does.
@@ -146,7 +185,7 @@ impl Default for SupervisionConfig {
             period_us: 1000,
             watchdog_ms: 20,
             max_stale_ticks: 3,
-            safe_stop: SafeStop::Disable,
+            safe_stop: SafeStop::RetractAndHold,
             status_every: 10,
             heartbeat_every: 10,
             telemetry_every: 1,

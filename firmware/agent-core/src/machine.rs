@@ -11,7 +11,7 @@
 //! changes, an admittance set-point, contact observers); those become fields of [`Plan`] and
 //! methods of [`PlanContext`], so existing planners keep compiling.
 
-use crate::config::LoopConfig;
+use crate::config::{LoopConfig, MotionLimits};
 use crate::inbox::Inbox;
 use crate::io::MAX_TX_FRAMES;
 use crate::supervision::{Supervision, TaskParams};
@@ -273,6 +273,13 @@ pub trait Machine: Sized {
 
     /// Holds the machine at `pose`: returns the tracker position that does.
     fn latch(&mut self, pose: &Self::Pose) -> Vector3<f32>;
+
+    /// Where a safe stop at `pose` backs off to before it holds, and how fast (the tracker's
+    /// coordinates); `None` holds where it is. Called once, when the fault is latched.
+    /// Default: hold in place.
+    fn retreat(&self, _pose: &Self::Pose) -> Option<(Vector3<f32>, MotionLimits)> {
+        None
+    }
 
     /// The control error e = x − x_d and its rate, in the task frame of `axes`.
     fn task_error(
