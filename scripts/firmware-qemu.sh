@@ -80,9 +80,9 @@ result="$(grep '^RESULT ' "$out" | tail -n1 || true)"
 [ -n "$result" ] || fail "no RESULT line (qemu exit $rc): the image faulted or panicked"
 field() { echo "$result" | tr ' ' '\n' | sed -n "s/^$1=//p"; }
 
-# The traces' own tick counts (header bytes 79..83, the last field of the 83-byte header:
+# The traces' own tick counts (header bytes 83..87, the last field of the 87-byte header:
 # boards/agent-trace/src/lib.rs; its test the_header_has_its_documented_length).
-trace_ticks() { od -An -t u4 -j 79 -N 4 "$1" | tr -d ' '; }
+trace_ticks() { od -An -t u4 -j 83 -N 4 "$1" | tr -d ' '; }
 want_rcc="$(trace_ticks "$traces/rcc.trace")"
 want_cpu="$(trace_ticks "$traces/cpu.trace")"
 rcc_stack="$(field rcc_tick_stack)"

@@ -59,6 +59,7 @@ pub fn cell_config(sc: &Scenario, p: &ScenarioParams) -> CellConfig {
         blend_width_m: p.blend_width_m,
         insertion_force_n: p.insertion_force_n,
         insertion_depth_m: p.insertion_depth_m,
+        hole_chamfer_depth_m: sc.parts.hole_chamfer.width_height().1 as f32,
         // The control loop (sensor + actuator frames) and the cooperation frames run at 1 kHz
         // and take ~45 % of a 1/5 Mbit/s CAN FD bus; the rest is rationed so the bus stays under
         // half load: telemetry at 50 Hz (monitoring only: the figures come from the plant),

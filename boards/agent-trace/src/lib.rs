@@ -12,7 +12,8 @@
 //!         cell configuration (see CellConfig):
 //!           period_us u32, watchdog_ms u8, activation u8 (0 step, 1 smoothstep, 2 cosine),
 //!           switch_distance_m f32, blend_width_m f32, insertion_force_n f32,
-//!           insertion_depth_m f32, telemetry_every u16, status_every u16, heartbeat_every u16,
+//!           insertion_depth_m f32, hole_chamfer_depth_m f32, telemetry_every u16,
+//!           status_every u16, heartbeat_every u16,
 //!           8 gain overrides, each: present u8 (0/1) + value f32 (0 when absent), in the order
 //!           of GainOverrides' fields
 //!         ticks   u32 (number of records that follow)
@@ -34,7 +35,7 @@ use protocol::{ActivationKind, Frame};
 /// First bytes of every trace.
 pub const MAGIC: [u8; 8] = *b"PKMTRACE";
 /// Format version.
-pub const VERSION: u16 = 1;
+pub const VERSION: u16 = 2;
 
 /// Why a trace could not be read.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -106,6 +107,7 @@ pub fn write_header(h: &Header, out: &mut impl FnMut(&[u8])) {
         c.blend_width_m,
         c.insertion_force_n,
         c.insertion_depth_m,
+        c.hole_chamfer_depth_m,
     ] {
         out(&v.to_bits().to_le_bytes());
     }
@@ -256,6 +258,7 @@ impl<'a> TraceReader<'a> {
         let blend_width_m = cur.f32()?;
         let insertion_force_n = cur.f32()?;
         let insertion_depth_m = cur.f32()?;
+        let hole_chamfer_depth_m = cur.f32()?;
         let telemetry_every = cur.u16()?;
         let status_every = cur.u16()?;
         let heartbeat_every = cur.u16()?;
@@ -286,6 +289,7 @@ impl<'a> TraceReader<'a> {
                 blend_width_m,
                 insertion_force_n,
                 insertion_depth_m,
+                hole_chamfer_depth_m,
                 telemetry_every,
                 status_every,
                 heartbeat_every,

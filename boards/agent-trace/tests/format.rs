@@ -32,6 +32,7 @@ fn config() -> CellConfig {
         blend_width_m: 0.004,
         insertion_force_n: 10.0,
         insertion_depth_m: 0.02,
+        hole_chamfer_depth_m: 5.0e-4,
         telemetry_every: 20,
         status_every: 50,
         heartbeat_every: 50,
@@ -93,7 +94,7 @@ fn read_all(b: &[u8]) -> Result<(Header, Vec<Record>), TraceError> {
 
 /// Offset of the first record (header length): magic 8, version 2, node 1, period 4,
 /// watchdog 1, activation 1, four f32 16, three u16 6, eight gains × 5 40, ticks 4.
-const HEADER_LEN: usize = 8 + 2 + 1 + 4 + 1 + 1 + 16 + 6 + 40 + 4;
+const HEADER_LEN: usize = 8 + 2 + 1 + 4 + 1 + 1 + 20 + 6 + 40 + 4;
 
 #[test]
 fn what_is_written_reads_back_bit_for_bit() {
@@ -142,11 +143,11 @@ fn wrong_magic_version_node_activation_and_flags_are_errors() {
         read_all(&c)
     };
     assert_eq!(with(0, b'X'), Err(TraceError::BadMagic));
-    assert_eq!(with(8, 2), Err(TraceError::BadVersion(2)));
+    assert_eq!(with(8, 3), Err(TraceError::BadVersion(3)));
     assert_eq!(with(10, 2), Err(TraceError::BadValue { at: 10 }));
     assert_eq!(with(16, 3), Err(TraceError::BadValue { at: 16 }));
     // first gain override's presence flag
-    assert_eq!(with(39, 2), Err(TraceError::BadValue { at: 39 }));
+    assert_eq!(with(43, 2), Err(TraceError::BadValue { at: 43 }));
 }
 
 /// Offsets inside the first record (tick 0: one rx frame of 0 bytes, no tx frame).

@@ -64,6 +64,8 @@ pub struct CellConfig {
     pub insertion_force_n: f32,
     /// insertion depth at which the task is complete \[m\]
     pub insertion_depth_m: f32,
+    /// the hole's chamfer depth along its axis, from the part's drawing (0: none) \[m\]
+    pub hole_chamfer_depth_m: f32,
     /// telemetry frame every N ticks
     pub telemetry_every: u16,
     /// status frame every N ticks (and on every state change)
@@ -96,6 +98,7 @@ pub fn agent_configs(c: &CellConfig) -> (RccAgentConfig, CpuAgentConfig) {
         sup.status_every = c.status_every;
         sup.heartbeat_every = c.heartbeat_every;
     }
+    rcc.chamfer_depth_m = c.hole_chamfer_depth_m;
     let g = &c.gains;
     set_all(&mut rcc.control.gains.pid.kp, g.rcc_kp);
     set_all(&mut rcc.control.gains.pid.kd, g.rcc_kd);
@@ -143,6 +146,7 @@ mod tests {
             blend_width_m: 0.003,
             insertion_force_n: 12.5,
             insertion_depth_m: 0.018,
+            hole_chamfer_depth_m: 4.0e-4,
             telemetry_every: 20,
             status_every: 50,
             heartbeat_every: 40,
@@ -165,6 +169,7 @@ mod tests {
             assert_eq!(task.activation.blend_width_m, 0.003);
             assert_eq!(task.insertion_force_n, 12.5);
             assert_eq!(task.insertion_depth_m, 0.018);
+            assert_eq!(rcc.chamfer_depth_m, 4.0e-4);
             assert_eq!(sup.period_us, 500);
             assert_eq!(sup.watchdog_ms, 17);
             assert_eq!(
