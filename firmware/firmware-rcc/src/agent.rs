@@ -9,10 +9,10 @@
 
 use crate::config::{G, RccAgentConfig};
 use crate::kinematics::{self, KinError, LegFrame};
-use crate::plan::RccStage;
+use crate::plan::{FineState, RccStage};
 use crate::task_frame::TaskFrame;
 use agent_core::AgentLoop;
-use agent_core::config::LoopConfig;
+use agent_core::config::{LoopConfig, MotionLimits};
 use agent_core::machine::{Axes, ForceMap, Machine, Outbox};
 use agent_core::trajectory::Tracker;
 use nalgebra::{Matrix3, Vector3};
@@ -40,14 +40,8 @@ pub struct RccMachine {
     pub(crate) hold: Vector3<f32>,
     /// Mutual z distance of the last tick \[m\].
     pub(crate) distance: f32,
-    /// The reference is held F/K_z below the tip (programmed force).
-    pub(crate) pushing: bool,
-    pub(crate) best_distance: f32,
-    pub(crate) stall: u16,
-    /// Insertion force multiplier, raised (up to `end.jam_force_factor`) while stuck inside the
-    /// bore.
-    pub(crate) boost: f32,
-    pub(crate) settle: u16,
+    /// The fine-motion planner's memory.
+    pub(crate) fine: FineState,
     /// The legs' unit vectors of `config.geometry` (three sin/cos), computed once.
     pub(crate) legs: [LegFrame; 3],
 }
@@ -71,6 +65,22 @@ impl RccMachine {
     /// The hole frame in use.
     pub fn task_frame(&self) -> &TaskFrame {
         &self.frame
+    }
+
+    /// The relative tilt the translator estimates in the bore (W, the rotation vector that turns
+    /// the hole onto the peg) \[rad\]; zero without an estimate.
+    pub fn tilt_estimate(&self) -> Vector3<f32> {
+        self.fine.tilt
+    }
+
+    /// The rotation rate asked of the wrist (W) \[rad/s\].
+    pub fn turn(&self) -> Vector3<f32> {
+        self.fine.turn
+    }
+
+    /// The mouth's centre as the translator knows it (task frame, lateral) \[m\].
+    pub fn mouth_centre(&self) -> Vector3<f32> {
+        self.fine.centre
     }
 
     /// Peg tip in W for a platform position (base frame).
@@ -122,11 +132,7 @@ impl Machine for RccMachine {
             stage: RccStage::PreMate,
             hold: Vector3::zeros(),
             distance: 0.0,
-            pushing: false,
-            best_distance: 0.0,
-            stall: 0,
-            boost: 1.0,
-            settle: 0,
+            fine: FineState::default(),
         }
     }
 
@@ -170,6 +176,21 @@ impl Machine for RccMachine {
         pose.tip
     }
 
+    /// A safe stop in (or near) contact backs off along the hole axis, out of the part, so the
+    /// held peg no longer rests on it.
+    fn retreat(&self, pose: &RccPose) -> Option<(Vector3<f32>, MotionLimits)> {
+        let near = matches!(
+            self.stage,
+            RccStage::Guarded
+                | RccStage::Contact
+                | RccStage::Bore
+                | RccStage::Stopping
+                | RccStage::Search(_)
+        );
+        let e = &self.config.end;
+        near.then(|| (pose.tip + self.frame.axis() * e.retract_m, e.retract_limits))
+    }
+
     fn task_error(
         &self,
         pose: &RccPose,
@@ -206,17 +227,23 @@ impl Machine for RccMachine {
     fn cooperation(
         &mut self,
         out: &mut Outbox<'_>,
-        pose: &RccPose,
+        _pose: &RccPose,
         _v: &Vector3<f32>,
         state: AgentState,
         phase: Phase,
     ) {
         let finite = |x: f32| if x.is_finite() { x } else { 0.0 };
-        let (tip, distance) = (pose.tip, self.distance);
+        // Only fine motion asks the wrist to turn.
+        let turn = if state == AgentState::FineMotion {
+            self.fine.turn
+        } else {
+            Vector3::zeros()
+        };
+        let distance = self.distance;
         out.send(MessageId::PegState, |header| {
             Message::PegState(PegState {
                 header,
-                tip: [finite(tip.x), finite(tip.y), finite(tip.z)],
+                turn: [finite(turn.x), finite(turn.y), finite(turn.z)],
                 distance_z: finite(distance),
                 state,
                 phase,

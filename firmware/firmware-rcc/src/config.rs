@@ -1,48 +1,173 @@
 //! The 3-RCC agent's configuration: every gain and limit with its unit and a documented default
-//! for the reference cell (shared/spec/mechanics.md §4–5). The HIL overrides fields from the
+//! for the reference cell (shared/spec/mechanics.md §4–6). The HIL overrides fields from the
 //! scenario: `RccAgentConfig { moving_mass_kg: .., ..RccAgentConfig::default() }`.
 //!
-//! Why the default gains are what they are:
+//! Why the defaults are what they are:
 //! - Reflected masses. Each ball-screw actuator reflects ≈ 33 kg onto its limb axis (rotor and
 //!   screw inertia through the 5 mm lead). In task space M = J_tᵀ diag(33 kg) J_t + m_platform;
 //!   at the working pose p = (0, 0, 0.30) m that is ≈ 18 kg laterally and ≈ 72 kg along z (the
 //!   limbs lean 56° so z sees most of it). Damping is sized on these, D = 2ζ√(K m_eq), ζ = 1.
-//! - Lateral (x, y) stiffness 5e4 N/m in both modes: RCC-like (5 N per 0.1 mm of calibration
-//!   error pushed into the wall, which keeps a Ø20 H7/g6 insertion in the sliding region of §3),
-//!   ω_n ≈ 53 rad/s, far below the 1 kHz loop.
+//! - Stiffness 5e4 N/m on every axis, in gross and in fine motion (ω_n ≈ 53 rad/s laterally,
+//!   26 rad/s along z, far below the 1 kHz loop). In contact the planners do not lower the
+//!   stiffness, they move the set-point: along the hole axis it is held push/K_z beyond the tip
+//!   (a programmed force, whatever K_z is), laterally on the chamfer it follows the tip (an
+//!   admittance), in the bore it sits at the mouth's centre (stiff: the wall decides).
 //! - Integral 5e5 N/(m·s): a corner ≈ K_I/K_P = 10 rad/s, 5× inside the Routh bound
 //!   K_I < K_P K_D / m; clamped to 20 N laterally and 50 N in z (gravity-model error) and frozen
-//!   once the tip is inside the hole (it would only wind up against the wall).
-//! - z in gross motion 5e4 N/m (stiff tracking); in fine motion 1000 N/m: a 10 N insertion
-//!   force is 10 mm of reference offset, so a ±1 mm position uncertainty changes the force by
-//!   only ±1 N (Franka's examples use 150–200 N/m on much lighter arms).
+//!   in contact (it would only wind up against the part). z has none in fine motion: what gross
+//!   motion learned stays as a bias.
+//! - Speeds near the part are impact limits: a stiff contact met at normal speed v by the
+//!   reflected mass m peaks at F ≈ v·√(k·m) within ≈ 3 ms, whatever the controller does
+//!   (mechanics.md §6: 72 kg on z and 1e8 N/m steel give 85 N per mm/s on a flat face, ≈ 40 N per
+//!   mm/s of axial speed on a 45° chamfer; 18 kg laterally give 42 N per mm/s against the wall).
 
 use crate::kinematics::{self, RccGeometry};
 use agent_core::config::{ActuatorEncoders, LoopConfig, MotionLimits, TaskGains};
+use agent_core::friction::FrictionComp;
 use agent_core::law::LawGains;
 use nalgebra::Vector3;
 
-/// When the insertion is complete, and when it is stuck.
+/// The guarded approach: fast to the band above the expected contact, slow inside it, contact
+/// detected from the agent's own signals (no force sensor).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GuardConfig {
+    /// The band: contact is expected from this far above the nominal mouth down to the bottom of
+    /// its chamfer (the height calibration's uncertainty plus the stopping distance) \[m\].
+    pub band_m: f32,
+    /// Set-point speed inside the band \[m/s\]: 0.8 mm/s meets a 45° chamfer at ≈ 35 N and a flat
+    /// face at ≈ 70 N.
+    pub speed_m_s: f32,
+    /// Deceleration from the approach speed down to the band \[m/s²\].
+    pub decel_m_s2: f32,
+    /// Contact: the tip lags the descending set-point by more than this \[m\] ...
+    pub lag_m: f32,
+    /// ... or it lags by more than `slow_lag_m` and moves slower than `slow_frac` × the
+    /// set-point's speed for `slow_s` \[m, –, s\] ...
+    pub slow_lag_m: f32,
+    pub slow_frac: f32,
+    pub slow_s: f32,
+    /// ... or, laterally soft, it moves sideways faster than this (nothing but a contact moves a
+    /// soft tip sideways) \[m/s\].
+    pub sideways_m_s: f32,
+    /// A fast move (gross motion, the approach above the band) whose tip lags by more than this has
+    /// hit something: `Collision` \[m\] (at 5e4 N/m, 1 mm is 50 N beyond the tracking lag).
+    pub collision_lag_m: f32,
+    /// The tip has slid on a chamfer once it is this far sideways from where it entered the band
+    /// \[m\] (well above the lateral loop's relaxation as it turns soft).
+    pub slid_m: f32,
+}
+
+/// On the chamfer or the face: pushing with the programmed force, laterally soft.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactConfig {
+    /// The push rises from what the impedance already pushes to the programmed force in this
+    /// time \[s\].
+    pub force_ramp_s: f32,
+    /// Speed governor along the axis before the bore \[m/s\] (a peg that slips off the chamfer's
+    /// edge must not hit the bore's wall fast).
+    pub speed_m_s: f32,
+    /// Lateral stiffness toward the nominal axis \[N/m\] ...
+    pub soft_xy_n_per_m: f32,
+    /// ... with the x-y set-point following the tip no faster than this \[m/s\] (a chamfer slides the
+    /// peg inward, it does not throw it against the far wall).
+    pub lateral_speed_m_s: f32,
+    /// Dropped into the bore: the tip is this far below where it touched \[m\], going down and
+    /// sideways slower than `settled_sideways` \[m/s\] for `dropped_s` \[s\]; at the latest it is
+    /// in the bore `entry_below_contact_m` below the lowest place the chamfer's corner can be
+    /// (band + chamfer depth) \[m\].
+    pub entry_drop_m: f32,
+    pub settled_sideways_m_s: f32,
+    pub dropped_s: f32,
+    pub entry_below_contact_m: f32,
+    /// Stuck: the tip gets less than this deeper ... \[m\] (a distance, not a rate: the rate is
+    /// noisy and a chattering contact makes it more so)
+    pub stuck_progress_m: f32,
+    /// ... in this long: the search starts, or "hole not found" \[s\].
+    pub stuck_s: f32,
+}
+
+/// In the bore: the mouth's centre, the tilt estimate, the insertion.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BoreConfig {
+    /// Insertion speed (the governor of the push) \[m/s\].
+    pub speed_m_s: f32,
+    /// Deceleration to the programmed depth \[m/s²\].
+    pub decel_m_s2: f32,
+    /// Probe across the mouth after sliding in off the chamfer: only after a slide longer than
+    /// this \[m\] ...
+    pub probe_min_slide_m: f32,
+    /// ... at this set-point speed \[m/s\] (≈ 13 N against the far wall at 18 kg) ...
+    pub probe_speed_m_s: f32,
+    /// ... the far wall when the tip falls behind by this beyond the servo's own lag \[m\] ...
+    pub probe_block_m: f32,
+    /// ... or after this far \[m\].
+    pub probe_max_m: f32,
+    /// The push while probing (the tip held at its depth) \[N\].
+    pub probe_push_n: f32,
+    /// The wrist is asked to turn at gain × the estimated relative tilt \[1/s\] ...
+    pub tilt_gain_per_s: f32,
+    /// ... once the tip is at least this far below the wrist's centre (the estimate is the
+    /// lateral offset over the lever: a 0.3 µm count over 1 mm is 3e-4 rad of noise) \[m\].
+    pub tilt_min_lever_m: f32,
+    /// Jammed: less than `progress_m` of depth in `jam_s` at the programmed force \[m, s\].
+    pub progress_m: f32,
+    pub jam_s: f32,
+}
+
+/// The tilt-and-slide search (mechanics.md §6): for a peg that rests on the face (no chamfer, a
+/// lateral error beyond the clearance) or is stuck on the chamfer's lower ridge (a tilted peg the
+/// chamfer centred off the axis).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SearchConfig {
+    /// Off by default: in the plant the search's edge-on-edge contacts (the tilted face's rim
+    /// crossing the peg's) give kN spikes (a 100-trial mission sweep: peaks 2–18 kN, 8 of 44
+    /// chamfer-less trials found). Until that is understood a stuck peg ends "hole not found"
+    /// after the retract, gently.
+    pub enabled: bool,
+    /// Back off this far along the axis before tilting (the rim rises r·β when the hole tilts) \[m\].
+    pub lift_m: f32,
+    /// The hole's tilt β \[rad\] and the rate the wrist is asked to tilt and right it at \[rad/s\].
+    pub tilt_rad: f32,
+    pub tilt_rate_rad_s: f32,
+    pub right_rate_rad_s: f32,
+    /// The peg is moved this far away from the leading corner before it goes down: from the face
+    /// (the hole may be anywhere within the lateral uncertainty) and from the chamfer's ridge
+    /// (the mouth is within r·θ of it) \[m\].
+    pub offset_face_m: f32,
+    pub offset_ridge_m: f32,
+    /// Set-point limits of the moves between steps.
+    pub move_limits: MotionLimits,
+    /// Touch: the tip lags the descending set-point by this \[m\].
+    pub touch_m: f32,
+    /// The push while sliding and righting \[N\].
+    pub push_n: f32,
+    /// The slide's speed \[m/s\].
+    pub slide_speed_m_s: f32,
+    /// The corner has dropped into the mouth when the tip is this far below where it touched \[m\].
+    pub drop_m: f32,
+    /// The far wall: the tip falls behind the slide by this beyond the servo's lag \[m\] while its
+    /// sideways speed is below `slide_block_frac` × the slide speed for `slide_block_s` \[s\].
+    pub slide_block_m: f32,
+    pub slide_block_frac: f32,
+    pub slide_block_s: f32,
+    /// Pressed toward the far wall while the hole is righted \[N\].
+    pub press_n: f32,
+    /// The slide gives up this far past the offset: the hole is not within reach \[m\].
+    pub reach_m: f32,
+}
+
+/// When the insertion is complete.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EndDetection {
     /// Depth counts as reached within this of the target \[m\].
     pub depth_tolerance_m: f32,
     /// Settled: speed along the axis below this \[m/s\] ...
     pub settle_speed_m_s: f32,
-    /// ... for this many consecutive ticks.
-    pub settle_ticks: u16,
-    /// Stuck: less than `progress_min_m` of depth gained while pushing for this many ticks.
-    pub stall_ticks: u16,
-    /// \[m\]
-    pub progress_min_m: f32,
-    /// A peg stuck less deep than this below the mouth is on the face: hole not found \[m\]
-    /// (deeper: jammed inside, a timeout). Larger than a 0.5 mm chamfer.
-    pub entry_depth_m: f32,
-    /// Stuck inside the bore: the insertion force is raised up to this factor over one stall
-    /// period before the jam is declared (1 disables). In the reference cell the drives'
-    /// friction holds the compliant wrist at its 0.2° calibration tilt until the two-point
-    /// contact moment grows with a ≈ 20 N push.
-    pub jam_force_factor: f32,
+    /// ... for this long \[s\].
+    pub settle_s: f32,
+    /// A safe stop backs off this far along the hole axis, out of the part \[m\], at these limits.
+    pub retract_m: f32,
+    pub retract_limits: MotionLimits,
 }
 
 /// Everything the 3-RCC agent needs.
@@ -56,18 +181,10 @@ pub struct RccAgentConfig {
     pub control: LoopConfig,
     /// Set-point limits in gross motion \[m/s, m/s²\].
     pub gross_limits: MotionLimits,
-    /// Set-point limits of the descent from the pre-mate point to the switch distance.
+    /// Set-point limits of the descent along the hole axis, down to the guard band.
     pub approach_limits: MotionLimits,
-    /// Set-point limits in fine motion (insertion speed).
-    pub insertion_limits: MotionLimits,
-    /// Set-point limits near the mouth, where first contact happens: the impact force of the
-    /// reflected mass is ≈ v·√(k_contact·m) (≈ 85 N at 1 mm/s on 72 kg and 1e8 N/m steel,
-    /// 420 N at 5 mm/s). Default: the insertion limits. Slower is gentler but, against the
-    /// drives' Coulomb friction (≈ 12 N along z in total), a slow reference builds the
-    /// programmed force slowly (offset F/K_z at v_max): tune together with `end.stall_ticks`.
-    pub contact_limits: MotionLimits,
-    /// The contact zone: from this far above the mouth down to `end.entry_depth_m` below it \[m\].
-    pub contact_zone_m: f32,
+    /// Set-point limits of the controlled stop at the programmed depth.
+    pub stop_limits: MotionLimits,
     /// Pre-mate point: this far above the hole mouth along its axis \[m\] (at least the switch
     /// distance + 5 mm is used).
     pub approach_height_m: f32,
@@ -79,15 +196,24 @@ pub struct RccAgentConfig {
     pub base_height_m: f32,
     /// Peg length from the platform centre to the tip face \[m\] (0.08).
     pub peg_length_m: f32,
+    /// Nominal peg radius \[m\] and radial clearance of the fit \[m\] (Ø20 H7/g6 at mean
+    /// tolerance); the hole's chamfer depth along the axis (0 without one) \[m\].
+    pub peg_radius_m: f32,
+    pub radial_clearance_m: f32,
+    pub chamfer_depth_m: f32,
     /// Moving mass carried against gravity (platform + peg) \[kg\].
     pub moving_mass_kg: f32,
     /// Inertia each actuator reflects onto its limb axis \[kg\].
     pub reflected_mass_kg: f32,
+    pub guard: GuardConfig,
+    pub contact: ContactConfig,
+    pub bore: BoreConfig,
+    pub search: SearchConfig,
     pub end: EndDetection,
-    /// Gross motion longer than this is a `Timeout` \[ticks\].
-    pub gross_timeout_ticks: u32,
-    /// Fine motion longer than this is a `Timeout` \[ticks\].
-    pub fine_timeout_ticks: u32,
+    /// Gross motion longer than this is a `Timeout` \[s\].
+    pub gross_timeout_s: f32,
+    /// Fine motion longer than this is a `Timeout` \[s\].
+    pub fine_timeout_s: f32,
 }
 
 /// Gravity \[m/s²\].
@@ -113,6 +239,10 @@ pub fn task_mass(g: &RccGeometry, p: &Vector3<f32>, m_act: f32, m_platform: f32)
     }
 }
 
+const fn limits(v_max: f32, a_max: f32) -> MotionLimits {
+    MotionLimits { v_max, a_max }
+}
+
 impl Default for RccAgentConfig {
     fn default() -> Self {
         let geometry = RccGeometry::REFERENCE;
@@ -122,54 +252,104 @@ impl Default for RccAgentConfig {
         let m_eq = task_mass(&geometry, &p, reflected_mass_kg, moving_mass_kg);
         let zeta = 1.0;
         let pid = TaskGains::with_damping_ratio([5.0e4; 3], [5.0e5; 3], m_eq, zeta);
-        let impedance =
-            TaskGains::with_damping_ratio([5.0e4, 5.0e4, 1.0e3], [5.0e5, 5.0e5, 0.0], m_eq, zeta);
+        let impedance = TaskGains::with_damping_ratio([5.0e4; 3], [5.0e5, 5.0e5, 0.0], m_eq, zeta);
+        let mut control = LoopConfig::reference(
+            ActuatorEncoders::reference(0.25),
+            LawGains {
+                pid,
+                impedance,
+                integral_limit: [20.0, 20.0, 50.0],
+            },
+            0.25,
+        );
+        // The feed-forward acts on the set-point's (noise-free) velocity, so its Coulomb term
+        // may saturate early: at the guard band's 0.8 mm/s it carries 90 % of the drive friction
+        // and the slow descent does not stick and lurch.
+        control.friction = FrictionComp {
+            velocity_scale_m_s: 5.0e-4,
+            ..FrictionComp::default()
+        };
         Self {
             geometry,
-            control: LoopConfig::reference(
-                ActuatorEncoders::reference(0.25),
-                LawGains {
-                    pid,
-                    impedance,
-                    integral_limit: [20.0, 20.0, 50.0],
-                },
-                0.25,
-            ),
-            gross_limits: MotionLimits {
-                v_max: 0.05,
-                a_max: 0.2,
-            },
-            approach_limits: MotionLimits {
-                v_max: 0.01,
-                a_max: 0.05,
-            },
-            insertion_limits: MotionLimits {
-                v_max: 0.005,
-                a_max: 0.05,
-            },
-            contact_limits: MotionLimits {
-                v_max: 0.005,
-                a_max: 0.05,
-            },
-            contact_zone_m: 1.0e-3,
-            approach_height_m: 0.02,
+            control,
+            gross_limits: limits(0.1, 0.5),
+            approach_limits: limits(0.02, 0.2),
+            stop_limits: limits(0.005, 0.2),
+            approach_height_m: 0.015,
             premate_tolerance_m: 5.0e-4,
             premate_speed_m_s: 5.0e-3,
             base_height_m: 0.38,
             peg_length_m: 0.08,
+            peg_radius_m: 9.99325e-3,
+            radial_clearance_m: 1.2e-5,
+            chamfer_depth_m: 5.0e-4,
             moving_mass_kg,
             reflected_mass_kg,
+            guard: GuardConfig {
+                band_m: 5.0e-4,
+                speed_m_s: 8.0e-4,
+                decel_m_s2: 0.1,
+                lag_m: 3.0e-4,
+                slow_lag_m: 5.0e-5,
+                slow_frac: 0.6,
+                slow_s: 0.005,
+                sideways_m_s: 3.0e-4,
+                collision_lag_m: 1.0e-3,
+                slid_m: 3.0e-5,
+            },
+            contact: ContactConfig {
+                force_ramp_s: 0.03,
+                speed_m_s: 5.0e-4,
+                soft_xy_n_per_m: 2.0e3,
+                lateral_speed_m_s: 5.0e-4,
+                entry_drop_m: 5.0e-5,
+                settled_sideways_m_s: 3.0e-4,
+                dropped_s: 0.02,
+                entry_below_contact_m: 2.0e-4,
+                stuck_progress_m: 2.0e-5,
+                stuck_s: 0.15,
+            },
+            bore: BoreConfig {
+                speed_m_s: 0.025,
+                decel_m_s2: 0.1,
+                probe_min_slide_m: 2.0e-5,
+                probe_speed_m_s: 3.0e-4,
+                probe_block_m: 6.0e-6,
+                probe_max_m: 8.0e-5,
+                probe_push_n: 5.0,
+                tilt_gain_per_s: 20.0,
+                tilt_min_lever_m: 1.5e-3,
+                progress_m: 1.0e-4,
+                jam_s: 0.5,
+            },
+            search: SearchConfig {
+                enabled: false,
+                lift_m: 6.0e-4,
+                tilt_rad: 0.026,
+                tilt_rate_rad_s: 0.15,
+                right_rate_rad_s: 0.05,
+                offset_face_m: 1.2e-3,
+                offset_ridge_m: 3.0e-4,
+                move_limits: limits(2.0e-3, 0.05),
+                touch_m: 4.0e-5,
+                push_n: 8.0,
+                slide_speed_m_s: 1.0e-3,
+                drop_m: 1.0e-4,
+                slide_block_m: 1.5e-5,
+                slide_block_frac: 0.3,
+                slide_block_s: 0.02,
+                press_n: 2.0,
+                reach_m: 1.5e-3,
+            },
             end: EndDetection {
                 depth_tolerance_m: 5.0e-4,
                 settle_speed_m_s: 1.0e-3,
-                settle_ticks: 50,
-                stall_ticks: 500,
-                progress_min_m: 1.0e-4,
-                entry_depth_m: 1.0e-3,
-                jam_force_factor: 2.0,
+                settle_s: 0.03,
+                retract_m: 1.0e-3,
+                retract_limits: limits(2.0e-3, 0.05),
             },
-            gross_timeout_ticks: 30_000,
-            fine_timeout_ticks: 30_000,
+            gross_timeout_s: 30.0,
+            fine_timeout_s: 30.0,
         }
     }
 }
@@ -178,29 +358,104 @@ impl RccAgentConfig {
     /// True if every parameter is usable (finite, positive where it must be).
     pub fn is_valid(&self) -> bool {
         let pos = |v: f32| v.is_finite() && v > 0.0;
-        let e = &self.end;
+        let nonneg = |v: f32| v.is_finite() && v >= 0.0;
+        let frac = |v: f32| v.is_finite() && v > 0.0 && v < 1.0;
+        let (g, c, b, s, e) = (
+            &self.guard,
+            &self.contact,
+            &self.bore,
+            &self.search,
+            &self.end,
+        );
         self.control.is_valid()
             && self.gross_limits.is_valid()
             && self.approach_limits.is_valid()
-            && self.insertion_limits.is_valid()
-            && self.contact_limits.is_valid()
-            && self.contact_zone_m.is_finite()
-            && self.contact_zone_m >= 0.0
-            && pos(self.approach_height_m)
-            && pos(self.premate_tolerance_m)
-            && pos(self.premate_speed_m_s)
-            && pos(self.base_height_m)
+            && self.stop_limits.is_valid()
+            && [
+                self.approach_height_m,
+                self.premate_tolerance_m,
+                self.premate_speed_m_s,
+                self.base_height_m,
+                self.peg_radius_m,
+                self.radial_clearance_m,
+                self.gross_timeout_s,
+                self.fine_timeout_s,
+            ]
+            .into_iter()
+            .all(pos)
             && self.peg_length_m.is_finite()
-            && self.moving_mass_kg.is_finite()
-            && self.moving_mass_kg >= 0.0
-            && pos(e.depth_tolerance_m)
-            && pos(e.settle_speed_m_s)
-            && pos(e.progress_min_m)
-            && pos(e.entry_depth_m)
-            && e.jam_force_factor.is_finite()
-            && e.jam_force_factor >= 1.0
-            && e.jam_force_factor <= 5.0
-            && e.settle_ticks > 0
-            && e.stall_ticks > 0
+            && nonneg(self.chamfer_depth_m)
+            && nonneg(self.moving_mass_kg)
+            && [
+                g.speed_m_s,
+                g.decel_m_s2,
+                g.lag_m,
+                g.slow_lag_m,
+                g.slow_s,
+                g.sideways_m_s,
+                g.collision_lag_m,
+            ]
+            .into_iter()
+            .all(pos)
+            && nonneg(g.band_m)
+            && frac(g.slow_frac)
+            && [
+                c.force_ramp_s,
+                c.speed_m_s,
+                c.lateral_speed_m_s,
+                c.entry_drop_m,
+                c.settled_sideways_m_s,
+                c.dropped_s,
+                c.entry_below_contact_m,
+                c.stuck_progress_m,
+                c.stuck_s,
+            ]
+            .into_iter()
+            .all(pos)
+            && nonneg(c.soft_xy_n_per_m)
+            && [
+                b.speed_m_s,
+                b.decel_m_s2,
+                b.probe_speed_m_s,
+                b.probe_block_m,
+                b.probe_max_m,
+                b.tilt_min_lever_m,
+                b.progress_m,
+                b.jam_s,
+            ]
+            .into_iter()
+            .all(pos)
+            && nonneg(b.probe_min_slide_m)
+            && nonneg(b.probe_push_n)
+            && nonneg(b.tilt_gain_per_s)
+            && s.move_limits.is_valid()
+            && [
+                s.lift_m,
+                s.tilt_rad,
+                s.tilt_rate_rad_s,
+                s.right_rate_rad_s,
+                s.offset_face_m,
+                s.offset_ridge_m,
+                s.touch_m,
+                s.slide_speed_m_s,
+                s.drop_m,
+                s.slide_block_m,
+                s.slide_block_s,
+                s.reach_m,
+            ]
+            .into_iter()
+            .all(pos)
+            && nonneg(s.push_n)
+            && nonneg(s.press_n)
+            && frac(s.slide_block_frac)
+            && [
+                e.depth_tolerance_m,
+                e.settle_speed_m_s,
+                e.settle_s,
+                e.retract_m,
+            ]
+            .into_iter()
+            .all(pos)
+            && e.retract_limits.is_valid()
     }
 }

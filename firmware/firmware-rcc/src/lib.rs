@@ -12,5 +12,5 @@ pub mod task_frame;
 
 pub use agent::{RccAgent, RccMachine, RccPose};
 pub use config::RccAgentConfig;
-pub use plan::RccStage;
+pub use plan::{RccStage, SearchStep};
 pub use task_frame::TaskFrame;

@@ -39,4 +39,24 @@ impl TaskFrame {
     pub fn axis(&self) -> Vector3<f32> {
         self.r.column(2).into_owned()
     }
+
+    /// A point of W in task coordinates (z: the mutual distance along the axis).
+    pub fn to_task(&self, w: &Vector3<f32>) -> Vector3<f32> {
+        self.r.tr_mul(&(w - self.mouth))
+    }
+
+    /// A point in task coordinates in W.
+    pub fn to_world(&self, t: &Vector3<f32>) -> Vector3<f32> {
+        self.mouth + self.r * t
+    }
+
+    /// A direction of the task frame in W.
+    pub fn dir_to_world(&self, t: &Vector3<f32>) -> Vector3<f32> {
+        self.r * t
+    }
+
+    /// A direction of W in the task frame.
+    pub fn dir_to_task(&self, w: &Vector3<f32>) -> Vector3<f32> {
+        self.r.tr_mul(w)
+    }
 }

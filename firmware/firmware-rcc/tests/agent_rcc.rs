@@ -291,10 +291,17 @@ fn peg_on_the_face_ends_with_hole_not_found() {
     let t = c.run_until(30_000, |c| c.agent.state() == AgentState::Fault);
     assert!(t.is_some(), "states {:?}", c.states);
     assert_eq!(c.agent.fault(), FaultReason::HoleNotFound);
-    // Safe stop (default: drives disabled) on the tick of the fault.
-    assert!(!c.last.enable && c.last.duty == [0.0; 3]);
     // It never pushed harder than the programmed force (+ the face's damping transient).
     assert!(c.plant.tip_w().z > -1e-4);
+    // Safe stop (default: retract and hold): drives on, backed off the face by the retract.
+    c.run(1000);
+    assert!(c.last.enable);
+    let retract = f64::from(RccAgentConfig::default().end.retract_m);
+    assert!(
+        (c.plant.tip_w().z - retract).abs() < 2e-4,
+        "tip at {} m, retract {retract} m",
+        c.plant.tip_w().z
+    );
 }
 
 #[test]
@@ -529,16 +536,17 @@ fn unreachable_hole_is_refused_before_moving() {
 #[test]
 fn gross_motion_times_out_if_the_wrist_never_aligns() {
     let mut cfg = RccAgentConfig::default();
-    cfg.gross_timeout_ticks = 3000;
+    cfg.gross_timeout_s = 3.0;
     let mut c = armed(cfg, HOME);
     c.peer.aligned = false;
     c.command(Command::Start);
     c.run_until(4000, |c| c.agent.state() == AgentState::Fault)
         .unwrap();
     assert_eq!(c.agent.fault(), FaultReason::Timeout);
-    // It waited at the pre-mate point, 20 mm above the mouth.
+    // It waited at the pre-mate point above the mouth.
+    let premate = f64::from(RccAgentConfig::default().approach_height_m);
     assert!(
-        (c.plant.tip_w().z - 0.02).abs() < 1e-3,
+        (c.plant.tip_w().z - premate).abs() < 1e-3,
         "{}",
         c.plant.tip_w().z
     );
@@ -632,7 +640,7 @@ fn a_failed_measurement_in_hold_safe_stop_holds_the_last_measured_pose() {
     let mut c = armed(cfg, HOME);
     let home = c.plant.tip_w();
     c.command(Command::Start);
-    c.run(1500);
+    c.run(600);
     assert_eq!(c.agent.state(), AgentState::GrossMotion);
     let before = c.plant.tip_w();
     assert!((before - home).norm() > 5e-3, "moved {:?}", before - home);
@@ -719,10 +727,11 @@ fn a_gravity_model_error_learned_in_gross_motion_is_kept_in_fine_motion() {
 }
 
 #[test]
-fn stuck_inside_the_bore_pushes_up_to_twice_the_force_then_declares_a_jam() {
+fn stuck_inside_the_bore_is_a_jam_at_the_programmed_force_never_more() {
     let cfg = RccAgentConfig::default();
-    let stall = cfg.end.stall_ticks as usize;
     let mut c = armed(cfg, HOME);
+    // A stop 5 mm inside the bore (the mouth at 0, no chamfer in this plant): the peg enters
+    // without touching anything and meets it in the bore.
     let face = -0.005;
     c.plant.face = Some(face);
     c.command(Command::Start);
@@ -736,19 +745,30 @@ fn stuck_inside_the_bore_pushes_up_to_twice_the_force_then_declares_a_jam() {
     }
     assert_eq!(
         c.agent.fault(),
-        FaultReason::Timeout,
-        "inside the bore: a jam, not the face"
+        FaultReason::Jammed,
+        "inside the bore: a jam"
     );
     let n = force.len();
-    // The programmed 10 N was reached and held (no progress) for a stall period, then the
-    // force rose to 2 × 10 N over one more period and stayed there for a last one.
-    let plateau = force[n - 3 * stall - 50..n - 3 * stall].iter().sum::<f64>() / 50.0;
-    let top = force[n - 50..n - 1].iter().sum::<f64>() / 49.0;
-    assert!((plateau - 10.0).abs() < 1.5, "programmed force {plateau} N");
-    assert!((top - 20.0).abs() < 2.0, "boosted force {top} N");
-    // After the impact transient (5 mm/s into the stiff face), never above the 2× bound.
+    let jam_ticks = (cfg.bore.jam_s / 1e-3) as usize;
     assert!(
-        force[500..].iter().all(|f| *f < 23.0),
-        "never above the bound"
+        n >= jam_ticks,
+        "declared after {n} ticks, not before {jam_ticks}"
+    );
+    let programmed = f64::from(c.agent.supervision().task().insertion_force_n);
+    let held = force[n - 50..n - 1].iter().sum::<f64>() / 49.0;
+    // The push is open loop (no force sensor: the set-point held push/K_z beyond the tip), so
+    // the true force carries the agent's model errors (here the toy plant's gravity, which the
+    // integral frozen in contact does not follow): the programmed force, not a doubled one.
+    assert!(
+        held > 0.8 * programmed && held < 2.0 * programmed,
+        "pushed {held} N at {programmed} N programmed"
+    );
+    // After the impact (the speed it met the stop at decides that) has rung down in 0.25 s,
+    // never above the bound: the rebound is damped, it does not bounce back onto the stop.
+    let settled = &force[300..];
+    let peak = settled.iter().cloned().fold(0.0, f64::max);
+    assert!(
+        peak < 2.0 * programmed,
+        "peak {peak} N after the impact, {programmed} N programmed"
     );
 }

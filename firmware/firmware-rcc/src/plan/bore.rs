@@ -1,0 +1,136 @@
+//! In the bore. First the mouth's centre: a peg that slid in off the chamfer entered at the
+//! mouth's edge on the side it came from, so a slow probe across the mouth along the slide
+//! (until the tip stops following: the far wall) finds the centre half-way. Then the insertion:
+//! the programmed force, governed to the insertion speed and slowing toward the programmed depth;
+//! laterally stiff about that centre.
+//!
+//! The tilt. The wrist turns about its centre P at the mouth, and the peg can only translate. If
+//! the hole's axis is tilted by θ from the peg's, the bore's wall pushes the peg's tip sideways by
+//! ≈ θ·ℓ − c_R at a lever ℓ below P (c_R the radial clearance): the translator's lateral offset
+//! from the mouth's centre, over ℓ, is an estimate of the relative tilt — observable from its own
+//! encoders, not from the wrist, whose drive friction (≈ 0.25 N·m) hides the contact moment
+//! f·ℓ. The wrist is asked to turn the hole onto the peg at gain × that estimate (a remote centre
+//! compliance emulated across the bus); it settles where the tip just stops touching, a residual
+//! tilt ≤ c_R/ℓ, half of what still fits at that depth, (D − d)/ℓ.
+
+use super::{RccStage, ticks};
+use crate::agent::RccMachine;
+use agent_core::machine::PlanContext;
+use nalgebra::Vector3;
+use protocol::FaultReason;
+
+impl RccMachine {
+    /// Into the bore (`slid`: off the chamfer, so the mouth's centre is probed first).
+    pub(crate) fn enter_bore(&mut self, ctx: &PlanContext<'_, Self>, slid: bool) {
+        let c = &self.config;
+        let t = self.frame.to_task(&ctx.pose().tip);
+        let f = &mut self.fine;
+        f.centre = Vector3::new(t.x, t.y, 0.0);
+        let slide = f.centre - f.contact_lat;
+        f.probe = if slid && agent_core::norm(&slide) > c.bore.probe_min_slide_m {
+            Some((slide / agent_core::norm(&slide), 0.0))
+        } else {
+            None
+        };
+        f.best_distance = self.distance;
+        f.since_progress = 0;
+        f.push = f
+            .push
+            .max(c.bore.probe_push_n.min(ctx.task().insertion_force_n));
+        self.stage = RccStage::Bore;
+    }
+
+    /// One tick in the bore.
+    pub(crate) fn in_bore(&mut self, ctx: &mut PlanContext<'_, Self>) {
+        let c = self.config;
+        let dt = ctx.dt();
+        if self.probe_step(ctx) {
+            return;
+        }
+        let force = ctx.task().insertion_force_n;
+        let depth = ctx.task().insertion_depth_m;
+        self.fine.push = (self.fine.push + force * dt / c.contact.force_ramp_s).min(force);
+        let left = (depth + self.distance).max(0.0);
+        let v = c
+            .bore
+            .speed_m_s
+            .min(c.guard.speed_m_s + fpu_sqrt::sqrtf(2.0 * c.bore.decel_m_s2 * left));
+        self.push_along_axis(ctx, self.fine.push, v);
+        let centre = self.fine.centre;
+        self.move_lateral_toward(ctx, &centre, f32::INFINITY);
+        self.estimate_tilt(ctx);
+        if -self.distance >= depth - c.end.depth_tolerance_m {
+            self.begin_stop(ctx);
+            return;
+        }
+        if self.distance < self.fine.best_distance - c.bore.progress_m {
+            self.fine.best_distance = self.distance;
+            self.fine.since_progress = 0;
+        } else {
+            self.fine.since_progress += 1;
+        }
+        if self.fine.since_progress >= ticks(c.bore.jam_s, dt) {
+            ctx.trip(FaultReason::Jammed);
+        }
+    }
+
+    /// The probe across the mouth: the x-y set-point moves along the slide direction until the
+    /// tip stops following it (it lags by more than the servo's own lag at the probe speed plus
+    /// `probe_block`); the mouth's centre is half-way. True while probing.
+    fn probe_step(&mut self, ctx: &mut PlanContext<'_, Self>) -> bool {
+        let Some((dir, gone)) = self.fine.probe else {
+            return false;
+        };
+        let b = self.config.bore;
+        let gone = gone + b.probe_speed_m_s * ctx.dt();
+        let target = self.fine.centre + dir * gone;
+        let t = self.frame.to_task(&ctx.pose().tip);
+        let lat = Vector3::new(t.x, t.y, 0.0);
+        let (kp, _, kd) = self.config.control.gains.at(ctx.activation());
+        let servo_lag = if kp[0] > 0.0 {
+            kd[0] * b.probe_speed_m_s / kp[0]
+        } else {
+            0.0
+        };
+        self.push_along_axis(ctx, b.probe_push_n, self.config.guard.speed_m_s);
+        if (target - lat).dot(&dir) > servo_lag + b.probe_block_m || gone > b.probe_max_m {
+            self.fine.centre = (self.fine.centre + lat) * 0.5;
+            self.fine.probe = None;
+            return false;
+        }
+        self.fine.probe = Some((dir, gone));
+        self.move_lateral_toward(ctx, &target, f32::INFINITY);
+        true
+    }
+
+    /// The relative tilt from the tip's lateral offset from the mouth's centre over its lever
+    /// below the wrist's centre, and the turn asked of the wrist.
+    fn estimate_tilt(&mut self, ctx: &PlanContext<'_, Self>) {
+        let c = &self.config;
+        let axis = self.frame.axis();
+        // The wrist's centre P is W's origin (nominal); the lever is how far the tip is below it.
+        let lever = -ctx.pose().tip.dot(&axis);
+        if lever < c.bore.tilt_min_lever_m {
+            return;
+        }
+        let t = self.frame.to_task(&ctx.pose().tip);
+        let offset = self
+            .frame
+            .dir_to_world(&(Vector3::new(t.x, t.y, 0.0) - self.fine.centre));
+        // Pushed toward +offset by a bore that leans that way going down: the hole's axis must
+        // turn about axis × offset.
+        self.fine.tilt = axis.cross(&offset) / lever;
+        self.fine.turn = self.fine.tilt * c.bore.tilt_gain_per_s;
+    }
+
+    /// Depth reached: stop at the programmed depth, laterally where the tip is.
+    fn begin_stop(&mut self, ctx: &mut PlanContext<'_, Self>) {
+        let depth = ctx.task().insertion_depth_m;
+        let t = self.frame.to_task(&ctx.pose().tip);
+        self.hold = self.frame.to_world(&Vector3::new(t.x, t.y, -depth));
+        let sp = ctx.tracker_mut();
+        sp.vel = Vector3::zeros();
+        self.fine.settle_ticks = 0;
+        self.stage = RccStage::Stopping;
+    }
+}

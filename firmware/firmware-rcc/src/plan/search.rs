@@ -1,0 +1,222 @@
+//! The tilt-and-slide search (mechanics.md §6), for a peg that rests on the hole's face (no
+//! chamfer, a lateral error beyond the clearance) or on the chamfer's lower ridge (a tilted peg the
+//! chamfer centred off the axis — the chamfer alone cannot tell an offset from a tilt).
+//!
+//! The translator cannot tilt the peg; the wrist can tilt the hole. With a relative tilt β the
+//! peg's face meets the hole's at a single leading corner instead of a circle, and a peg moved a
+//! distance δ away from that corner's side has the corner over the mouth. Down until it touches,
+//! then slide toward the corner's side: the corner drops into the mouth and, sliding on, catches
+//! the bore's far wall, whose curvature centres it — the translator now knows where the mouth is,
+//! within the clearance. Then the wrist rights the hole while the peg is pushed down and toward
+//! the far wall, and the insertion goes on in the bore from the mouth's centre.
+//!
+//! Steps: lift along the axis (the rim rises r·β as the hole tilts); tilt; offset; descend
+//! (guarded); slide; right. The search gives up — hole not found — when the slide has gone its
+//! reach without catching a wall.
+
+use super::{FineState, RccStage, ticks};
+use crate::agent::RccMachine;
+use agent_core::machine::PlanContext;
+use nalgebra::Vector3;
+use protocol::FaultReason;
+
+/// The steps of the search.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SearchStep {
+    /// Back off along the axis.
+    Lift,
+    /// The wrist tilts the hole by β.
+    Tilt,
+    /// The peg moves δ away from the leading corner's side.
+    Offset,
+    /// Down (guarded) until the peg touches the face.
+    Descend,
+    /// Toward the corner's side until the corner catches the bore's far wall.
+    Slide,
+    /// The wrist rights the hole.
+    Right,
+}
+
+/// The search's memory.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Search {
+    /// The leading corner's direction (task frame, lateral unit vector).
+    pub(crate) lead: Vector3<f32>,
+    /// How far the peg is moved away from it before going down \[m\].
+    pub(crate) offset: f32,
+    /// The tilt asked of the wrist so far and the tilt wanted (W, rotation vectors) \[rad\].
+    pub(crate) asked: Vector3<f32>,
+    pub(crate) want: Vector3<f32>,
+    /// Where the step started (task frame): the stuck point, then the touch point.
+    pub(crate) start: Vector3<f32>,
+    /// Ticks in the step, and ticks the far-wall criterion has held.
+    pub(crate) ticks: u32,
+    pub(crate) blocked_ticks: u32,
+}
+
+impl Default for Search {
+    fn default() -> Self {
+        Self {
+            lead: Vector3::x(),
+            offset: 0.0,
+            asked: Vector3::zeros(),
+            want: Vector3::zeros(),
+            start: Vector3::zeros(),
+            ticks: 0,
+            blocked_ticks: 0,
+        }
+    }
+}
+
+impl RccMachine {
+    /// Starts the search from where the peg stands (`ridge`: stuck after sliding on a chamfer,
+    /// so the mouth is near).
+    pub(crate) fn start_search(&mut self, ctx: &PlanContext<'_, Self>, ridge: bool) {
+        let s = &self.config.search;
+        let start = self.frame.to_task(&ctx.pose().tip);
+        self.fine.search = Search {
+            lead: Vector3::x(),
+            offset: if ridge {
+                s.offset_ridge_m
+            } else {
+                s.offset_face_m
+            },
+            start,
+            ..Search::default()
+        };
+        self.goto_step(SearchStep::Lift);
+    }
+
+    fn goto_step(&mut self, step: SearchStep) {
+        self.fine.search.ticks = 0;
+        self.fine.search.blocked_ticks = 0;
+        self.stage = RccStage::Search(step);
+    }
+
+    /// One tick of the search.
+    pub(crate) fn search(&mut self, ctx: &mut PlanContext<'_, Self>, step: SearchStep) {
+        self.fine.search.ticks += 1;
+        match step {
+            SearchStep::Lift => self.search_lift(ctx),
+            SearchStep::Tilt => self.search_tilt(ctx),
+            SearchStep::Offset => self.search_offset(ctx),
+            SearchStep::Descend => self.search_descend(ctx),
+            SearchStep::Slide => self.search_slide(ctx),
+            SearchStep::Right => self.search_right(ctx),
+        }
+    }
+
+    /// Asks the wrist for a step toward the wanted tilt, at most `rate`; true once there.
+    fn ask_tilt(&mut self, dt: f32, rate: f32) -> bool {
+        let f: &mut FineState = &mut self.fine;
+        let mut d = f.search.want - f.search.asked;
+        let n = agent_core::norm(&d);
+        let step = rate * dt;
+        if n > step {
+            d *= step / n;
+        }
+        f.search.asked += d;
+        f.turn = if dt > 0.0 { d / dt } else { Vector3::zeros() };
+        n <= step
+    }
+
+    /// Moves the set-point to `goal` (task frame) at the search's move limits; true once there.
+    fn move_to(&self, ctx: &mut PlanContext<'_, Self>, goal: &Vector3<f32>) -> bool {
+        let dt = ctx.dt();
+        let w = self.frame.to_world(goal);
+        ctx.tracker_mut()
+            .step(&w, &self.config.search.move_limits, dt)
+    }
+
+    fn search_lift(&mut self, ctx: &mut PlanContext<'_, Self>) {
+        let up = self.fine.search.start + Vector3::new(0.0, 0.0, self.config.search.lift_m);
+        if self.move_to(ctx, &up) {
+            let s = &self.config.search;
+            let lead = self.frame.dir_to_world(&self.fine.search.lead);
+            // The hole's face highest on the lead side: its axis leans away from the corner.
+            self.fine.search.want = lead.cross(&self.frame.axis()) * s.tilt_rad;
+            self.goto_step(SearchStep::Tilt);
+        }
+    }
+
+    fn search_tilt(&mut self, ctx: &mut PlanContext<'_, Self>) {
+        let up = self.fine.search.start + Vector3::new(0.0, 0.0, self.config.search.lift_m);
+        self.move_to(ctx, &up);
+        if self.ask_tilt(ctx.dt(), self.config.search.tilt_rate_rad_s) {
+            self.goto_step(SearchStep::Offset);
+        }
+    }
+
+    fn search_offset(&mut self, ctx: &mut PlanContext<'_, Self>) {
+        let s = self.fine.search;
+        let up = s.start + Vector3::new(0.0, 0.0, self.config.search.lift_m);
+        let goal = up - s.lead * s.offset;
+        if self.move_to(ctx, &goal) {
+            self.goto_step(SearchStep::Descend);
+        }
+    }
+
+    fn search_descend(&mut self, ctx: &mut PlanContext<'_, Self>) {
+        let c = self.config;
+        let (_, sp) = self.task_tip_and_setpoint(ctx);
+        let goal = sp - Vector3::new(0.0, 0.0, 4.0 * c.search.lift_m);
+        let dt = ctx.dt();
+        let lim = agent_core::config::MotionLimits {
+            v_max: c.guard.speed_m_s,
+            a_max: c.search.move_limits.a_max,
+        };
+        let w = self.frame.to_world(&goal);
+        ctx.tracker_mut().step(&w, &lim, dt);
+        let lag = (ctx.pose().tip - ctx.tracker().pos).dot(&self.frame.axis());
+        if lag > c.search.touch_m {
+            self.fine.search.start = self.frame.to_task(&ctx.pose().tip);
+            self.fine.push = c.search.push_n.min(ctx.task().insertion_force_n);
+            self.goto_step(SearchStep::Slide);
+        } else if self.fine.search.ticks > ticks(4.0 * c.search.lift_m / c.guard.speed_m_s, dt) {
+            // Nothing under the peg where the face should be.
+            ctx.trip(FaultReason::HoleNotFound);
+        }
+    }
+
+    fn search_slide(&mut self, ctx: &mut PlanContext<'_, Self>) {
+        let c = self.config;
+        let s = c.search;
+        let dt = ctx.dt();
+        self.push_along_axis(ctx, self.fine.push, c.contact.speed_m_s);
+        let search = self.fine.search;
+        let gone = s.slide_speed_m_s * dt * search.ticks as f32;
+        let target = search.start + search.lead * gone;
+        self.move_lateral_toward(ctx, &target, f32::INFINITY);
+        let t = self.frame.to_task(&ctx.pose().tip);
+        let behind = (target - t).dot(&search.lead);
+        let (kp, _, kd) = c.control.gains.at(ctx.activation());
+        let servo_lag = kd[0] * s.slide_speed_m_s / kp[0].max(1.0);
+        let v_along = self.frame.dir_to_task(ctx.rate()).dot(&search.lead);
+        let blocked = behind > servo_lag + s.slide_block_m
+            && v_along < s.slide_block_frac * s.slide_speed_m_s;
+        let dropped = search.start.z - t.z > s.drop_m;
+        self.fine.search.blocked_ticks = if blocked { search.blocked_ticks + 1 } else { 0 };
+        if dropped && self.fine.search.blocked_ticks >= ticks(s.slide_block_s, dt) {
+            self.fine.search.want = Vector3::zeros();
+            self.goto_step(SearchStep::Right);
+        } else if gone > search.offset + s.reach_m {
+            ctx.trip(FaultReason::HoleNotFound);
+        }
+    }
+
+    fn search_right(&mut self, ctx: &mut PlanContext<'_, Self>) {
+        let c = self.config;
+        let s = c.search;
+        self.push_along_axis(ctx, self.fine.push, c.contact.speed_m_s);
+        let (kp, _, _) = c.control.gains.at(ctx.activation());
+        let t = self.frame.to_task(&ctx.pose().tip);
+        let lead = self.fine.search.lead;
+        let press = Vector3::new(t.x, t.y, 0.0) + lead * (s.press_n / kp[0].max(1.0));
+        self.move_lateral_toward(ctx, &press, f32::INFINITY);
+        if self.ask_tilt(ctx.dt(), s.right_rate_rad_s) {
+            // The corner rests against the far wall: the mouth's centre is a clearance back.
+            self.enter_bore(ctx, false);
+            self.fine.centre = Vector3::new(t.x, t.y, 0.0) - lead * self.config.radial_clearance_m;
+        }
+    }
+}
