@@ -83,7 +83,7 @@ fn bench(c: &mut Criterion) {
         },
     };
     let config = RccAgentConfig {
-        gross_timeout_ticks: u32::MAX,
+        gross_timeout_s: f32::MAX,
         ..RccAgentConfig::default()
     };
     bench_gross_motion(c, "rcc_tick_gross_motion", RccAgent::new(config), &rcc);
@@ -95,7 +95,7 @@ fn bench(c: &mut Criterion) {
         peer: |header| {
             Message::PegState(PegState {
                 header,
-                tip: [0.0, 0.0, 0.05],
+                turn: [0.0, 0.0, 0.05],
                 distance_z: 0.05,
                 state: AgentState::GrossMotion,
                 phase: Phase::Approach,
@@ -103,7 +103,7 @@ fn bench(c: &mut Criterion) {
         },
     };
     let config = CpuAgentConfig {
-        timeout_ticks: u32::MAX,
+        timeout_s: f32::INFINITY,
         ..CpuAgentConfig::default()
     };
     bench_gross_motion(c, "cpu_tick_gross_motion", CpuAgent::new(config), &cpu);

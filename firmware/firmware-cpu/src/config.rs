@@ -8,12 +8,14 @@
 //!   Damping D = 2ζ√(K I), ζ = 1.
 //! - Gross motion: 500 N·m/rad (ω_n ≈ 38 rad/s) on all three axes with integral 2500
 //!   N·m/(rad·s) (corner 5 rad/s, well inside the Routh bound K_P K_D / I), clamped to 2 N·m.
-//! - Fine motion: pitch and yaw compliant at 30 N·m/rad (Franka's examples: 10–20 N·m/rad on
-//!   far lighter arms) so contact moments accommodate the hole to the peg; roll not controlled
-//!   (round parts): zero stiffness, damping only so it cannot drift.
+//! - Fine motion: as stiff as gross motion, with the integral. A compliant wrist would lag its
+//!   set-point by its drive friction over its stiffness (0.25 N·m at 30 N·m/rad is 0.5°, more
+//!   than the whole fit at depth), and the contact moments it should yield to are below that
+//!   friction: the accommodation is the translator's estimate turned into the wrist's
+//!   set-point (`PegState::turn`), which only a stiff wrist follows.
 
 use crate::kinematics::CpuGeometry;
-use agent_core::config::{ActuatorEncoders, LoopConfig, MotionLimits, TaskGains, critical_damping};
+use agent_core::config::{ActuatorEncoders, LoopConfig, MotionLimits, TaskGains};
 use agent_core::law::LawGains;
 
 /// Everything the 3-CPU agent needs.
@@ -40,8 +42,11 @@ pub struct CpuAgentConfig {
     pub payload_com_m: [f32; 3],
     /// Inertia each actuator reflects onto its slide axis \[kg\].
     pub reflected_mass_kg: f32,
-    /// Gross + fine motion longer than this is a `Timeout` \[ticks\].
-    pub timeout_ticks: u32,
+    /// Gross + fine motion longer than this is a `Timeout` \[s\] (time, not ticks: the control
+    /// period is the scenario's).
+    pub timeout_s: f32,
+    /// The fastest turn the translator may ask for in fine motion \[rad/s\].
+    pub max_turn_rad_s: f32,
 }
 
 /// Gravity \[m/s²\].
@@ -55,9 +60,7 @@ impl Default for CpuAgentConfig {
         let i_eq = [inertia; 3];
         let zeta = 1.0;
         let pid = TaskGains::with_damping_ratio([500.0; 3], [2500.0; 3], i_eq, zeta);
-        let mut impedance = TaskGains::with_damping_ratio([30.0, 30.0, 0.0], [0.0; 3], i_eq, zeta);
-        // Roll: no stiffness, but the pitch/yaw damping so it cannot drift.
-        impedance.kd[2] = critical_damping(30.0, inertia, zeta);
+        let impedance = pid;
         Self {
             geometry,
             control: LoopConfig::reference(
@@ -80,7 +83,8 @@ impl Default for CpuAgentConfig {
             payload_mass_kg: 1.0,
             payload_com_m: [0.0, 0.0, -0.02],
             reflected_mass_kg,
-            timeout_ticks: 60_000,
+            timeout_s: 60.0,
+            max_turn_rad_s: 0.2,
         }
     }
 }
@@ -100,5 +104,6 @@ impl CpuAgentConfig {
             && self.payload_mass_kg.is_finite()
             && self.payload_mass_kg >= 0.0
             && self.payload_com_m.iter().all(|x| x.is_finite())
+            && pos(self.max_turn_rad_s)
     }
 }

@@ -1,11 +1,15 @@
 //! The wrist's planners. Gross motion: orientation PID with gravity compensation on a smooth,
 //! rate- and acceleration-limited rotation that aligns the hole axis with the peg's nominal axis.
-//! It follows the translator: fine motion when the translator reports it (the shared law blends
-//! pitch and yaw into a compliant impedance, roll uncontrolled: damping only), inserted when the
-//! translator is.
+//! It follows the translator: fine motion when the translator reports it, inserted when the
+//! translator is. In fine motion the wrist stays stiff (its drive friction, ≈ 0.25 N·m about P,
+//! would hold a compliant wrist at its calibration tilt: the contact moments it should yield to
+//! are smaller) and turns the hole as the translator asks (`PegState::turn`): the translator
+//! senses the contact, the wrist acts on it — a remote centre compliance across the bus.
 
-use crate::agent::CpuMachine;
+use crate::agent::{CpuMachine, exp_rotation};
+use crate::kinematics;
 use agent_core::machine::{Plan, PlanContext, Planner};
+use nalgebra::Vector3;
 use protocol::{AgentState, FaultReason, PegState, Phase};
 
 impl Planner for CpuMachine {
@@ -53,23 +57,36 @@ impl CpuMachine {
             .step(&self.goal, &self.config.gross_limits, dt);
     }
 
-    /// The activation from the translator's mutual distance; inserted when it is. The integral
-    /// is frozen: in contact the parts, not the set-point, decide the orientation.
-    fn follow(&self, ctx: &mut PlanContext<'_, Self>) -> Plan {
+    /// The activation from the translator's mutual distance, the turn it asks for (limited to
+    /// `max_turn`); inserted when it is.
+    fn follow(&mut self, ctx: &mut PlanContext<'_, Self>) -> Plan {
         let d = ctx.peer().map(|p| p.distance_z).unwrap_or(0.0);
         ctx.raise_activation(d);
+        if let Some(p) = ctx.peer() {
+            let turn = Vector3::new(p.turn[0], p.turn[1], p.turn[2]);
+            let n = agent_core::norm(&turn);
+            let max = self.config.max_turn_rad_s;
+            if n.is_finite() && n > 0.0 {
+                let turn = if n > max { turn * (max / n) } else { turn };
+                self.target = exp_rotation(&(turn * ctx.dt())) * self.target;
+                self.goal = kinematics::orientation_error(&self.target, &self.start);
+            }
+        }
         if ctx.peer().is_some_and(|p| p.state == AgentState::Inserted) {
             // The loop holds the pose measured now.
             ctx.to_inserted();
         }
-        Plan {
-            freeze_integral: true,
-            ..Plan::default()
-        }
+        Plan::default()
     }
 
     fn check_timeout(&self, ctx: &mut PlanContext<'_, Self>) {
-        if ctx.ticks_in_motion() > self.config.timeout_ticks {
+        let dt = ctx.dt();
+        let limit = if dt > 0.0 {
+            self.config.timeout_s / dt
+        } else {
+            f32::INFINITY
+        };
+        if ctx.ticks_in_motion() as f32 > limit {
             ctx.trip(FaultReason::Timeout);
         }
     }

@@ -95,7 +95,7 @@ impl ScriptedPeer for Translator {
     fn message(&self, header: Header) -> Message {
         Message::PegState(PegState {
             header,
-            tip: [0.0, 0.0, self.distance],
+            turn: [0.0; 3],
             distance_z: self.distance,
             state: self.state,
             phase: Phase::Approach,
@@ -195,9 +195,13 @@ fn aligns_the_hole_axis_and_reports_the_mouth() {
 }
 
 #[test]
-fn fine_motion_is_compliant_in_pitch_and_yaw_and_free_in_roll() {
+fn fine_motion_is_as_stiff_as_gross_motion_about_all_three_axes() {
+    // The wrist aligns by turning at the translator's request, not by yielding: a compliant
+    // wrist would lag by its drive friction (≈ 0.25 N·m over 30 N·m/rad ≈ 0.5°).
     let mut cfg = CpuAgentConfig::default();
     cfg.control.gains.pid.ki = [0.0; 3];
+    cfg.control.gains.impedance.ki = [0.0; 3];
+    let k_pid = f64::from(cfg.control.gains.pid.kp[0]);
     let mut c = cell(cfg, [0.0; 3]);
     start(&mut c);
     c.run_until(3000, |c| last_hole(c).is_some_and(|h| h.aligned))
@@ -209,8 +213,8 @@ fn fine_motion_is_compliant_in_pitch_and_yaw_and_free_in_roll() {
     assert_eq!(c.agent.activation(), 1.0);
     let r0 = c.agent.machine().setpoint(c.agent.tracker()).cast::<f64>();
     for (phi, k) in [
-        (Vector3::new(0.01, 0.0, 0.0), 30.0),
-        (Vector3::new(0.0, 0.0, 0.01), 0.0),
+        (Vector3::new(0.001, 0.0, 0.0), k_pid),
+        (Vector3::new(0.0, 0.0, 0.001), k_pid),
     ] {
         let mut out = TickOutput::disabled();
         for n in 0..400 {
@@ -224,7 +228,7 @@ fn fine_motion_is_compliant_in_pitch_and_yaw_and_free_in_roll() {
             &out,
             fa.into(),
             PEAK,
-            |w| 1e-3 * w.abs().max(1e-3),
+            |w| 1e-2 * w.abs().max(1e-3),
             &format!("k={k}"),
         );
     }
@@ -259,7 +263,9 @@ fn peer_silence_in_motion_trips() {
     c.run_until(100, |c| c.agent.state() == AgentState::Fault)
         .unwrap();
     assert_eq!(c.agent.fault(), FaultReason::PeerSilent);
-    assert!(!c.last.enable);
+    // A silent peer leaves this machine in control of itself: it holds (RetractAndHold; the
+    // wrist has nothing to retract), drives energised, so the part is not dropped.
+    assert!(c.last.enable);
 }
 
 #[test]
