@@ -147,7 +147,8 @@ fn agent_silenced_mid_insertion_the_other_safe_stops_within_two_ticks_of_its_wat
             t <= limit + 2,
             "faulted at {t}, more than 2 ticks after the limit {limit}"
         );
-        // Safe stop: its drives are disabled from then on (the plant applies its commands).
+        // Safe stop on a silent peer: it still controls itself, so it holds (the translator
+        // after backing off) with its drives energised from then on — it drops nothing.
         let tail = &r.recorder.ticks[(t as usize + 2).min(r.recorder.ticks.len() - 1)..];
         for rec in tail {
             let enabled = match other {
@@ -155,8 +156,8 @@ fn agent_silenced_mid_insertion_the_other_safe_stops_within_two_ticks_of_its_wat
                 _ => rec.cmd.cpu_enable,
             };
             assert!(
-                !enabled,
-                "{other:?} drives still enabled at tick {}",
+                enabled,
+                "{other:?} drives disabled at tick {} in a holding safe stop",
                 rec.tick
             );
         }

@@ -1,0 +1,124 @@
+//! The contact phase judged by the plant's truth: how gently and how quickly the peg goes in, and
+//! how it stops when it cannot. The bounds are issue 12's targets; the forces are the plant's
+//! physical peak over its sub-steps (an impact lasts ≈ 3 ms, a per-tick sample misses most of it).
+
+use hal_sim::FaultInjection;
+use hil_tests::run_in_process;
+use pkm_cell::lockstep::{RunOptions, RunResult};
+use pkm_cell::timeline::CellPhase;
+use pkm_cell::{Scenario, Verdict};
+
+fn bundled(name: &str) -> Scenario {
+    let path = format!("{}/../scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    Scenario::load(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+fn run(sc: &Scenario) -> RunResult {
+    run_in_process(sc, &RunOptions::default(), FaultInjection::NONE)
+}
+
+/// Seconds from the first contact the plant saw to the agents' "inserted".
+fn contact_to_inserted_s(r: &RunResult) -> Option<f64> {
+    let contact = [
+        CellPhase::ChamferCrossing,
+        CellPhase::OnePoint,
+        CellPhase::TwoPoint,
+        CellPhase::LineContact,
+    ]
+    .iter()
+    .filter_map(|p| r.timeline.first_tick(*p))
+    .min()?;
+    let inserted = r.timeline.first_tick(CellPhase::Inserted)?;
+    Some(f64::from(inserted - contact) * f64::from(r.period_us) * 1e-6)
+}
+
+fn summary(r: &RunResult) -> String {
+    format!(
+        "{}, start→inserted {:?} s, contact→inserted {:?} s, peak {:.1} N, depth {:?} m",
+        r.verdict,
+        r.insertion_time_s(),
+        contact_to_inserted_s(r),
+        r.peak_force_n,
+        r.final_sample().map(|s| s.depth_m)
+    )
+}
+
+/// Inserted, to the programmed depth and not past it (a jam that lets go must not throw the peg).
+fn assert_inserted_to_depth(sc: &Scenario, r: &RunResult) {
+    assert!(
+        matches!(r.verdict, Verdict::Inserted { .. }),
+        "{}",
+        summary(r)
+    );
+    let depth = r.final_sample().map(|s| s.depth_m).unwrap_or(0.0);
+    let want = sc.control.insertion_depth_m;
+    assert!(
+        (depth - want).abs() < 0.6e-3,
+        "true depth {depth} m, programmed {want} m"
+    );
+}
+
+#[test]
+fn the_reference_inserts_within_four_and_a_half_seconds_at_under_sixty_newtons() {
+    let sc = bundled("reference");
+    let r = run(&sc);
+    eprintln!("reference: {}", summary(&r));
+    assert_inserted_to_depth(&sc, &r);
+    assert!(r.insertion_time_s().unwrap() <= 4.5, "{}", summary(&r));
+    assert!(contact_to_inserted_s(&r).unwrap() <= 1.5, "{}", summary(&r));
+    assert!(r.peak_force_n <= 60.0, "{}", summary(&r));
+}
+
+#[test]
+fn a_peg_on_the_face_ends_hole_not_found_at_the_impact_force_and_is_lifted_off() {
+    let sc = bundled("hole-not-found");
+    let r = run(&sc);
+    eprintln!("hole-not-found: {}", summary(&r));
+    assert!(
+        matches!(r.verdict, Verdict::HoleNotFound { .. }),
+        "{}",
+        summary(&r)
+    );
+    assert!(r.peak_force_n <= 100.0, "{}", summary(&r));
+    // The safe stop retracts and holds: the translator does not come to rest on the part.
+    let end = r.final_sample().unwrap();
+    assert!(
+        end.contact_force_n() < 1.0,
+        "resting on the part with {} N",
+        end.contact_force_n()
+    );
+}
+
+#[test]
+fn a_lateral_error_near_the_chamfer_width_is_captured_gently() {
+    // Failure mechanism 1 of issue 12: a stiff x-y loop held the peg on the chamfer beyond
+    // ≈ 0.4 mm; the soft lateral axes let the chamfer move it.
+    let mut sc = bundled("reference");
+    sc.placement.rcc_base_offset_m = [3.2e-4, -3.2e-4, 0.0];
+    sc.placement.cpu_base_tilt_deg = [0.0, 0.0, 0.0];
+    let r = run(&sc);
+    eprintln!("0.45 mm lateral: {}", summary(&r));
+    assert_inserted_to_depth(&sc, &r);
+    assert!(r.peak_force_n <= 110.0, "{}", summary(&r));
+    assert!(contact_to_inserted_s(&r).unwrap() <= 2.5, "{}", summary(&r));
+}
+
+#[test]
+fn a_tilt_beyond_the_wedging_angle_is_aligned_by_the_wrist_in_the_bore() {
+    // Failure mechanism 3: with a relative tilt above c/μ (0.23° here) the peg wedged in
+    // two-point contact; the translator's tilt estimate turns the wrist and the peg goes in.
+    let mut sc = bundled("reference");
+    sc.placement.rcc_base_offset_m = [0.0, 0.0, 0.0];
+    sc.placement.cpu_base_tilt_deg = [0.0, 0.4, 0.0];
+    sc.friction.mu = 0.3;
+    let r = run(&sc);
+    eprintln!("0.4° tilt, μ 0.3: {}", summary(&r));
+    assert_inserted_to_depth(&sc, &r);
+    assert!(r.peak_force_n <= 60.0, "{}", summary(&r));
+    let end = r.final_sample().unwrap();
+    assert!(
+        end.tilt_rad < 0.4f64.to_radians() / 2.0,
+        "the wrist left {} rad of the 0.4° tilt",
+        end.tilt_rad
+    );
+}
