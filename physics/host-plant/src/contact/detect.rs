@@ -282,17 +282,14 @@ fn refine(ci: &Circle, sweep: f64, other: &Profile, mut psi: f64) -> Option<Foun
 /// ½kδ² there has the gradient of the Lagrangian of max_ψ min(δ_a, δ_b): −(λ∇δ_a + (1−λ)∇δ_b)
 /// with λ from ψ-stationarity, λδ_a′ + (1−λ)δ_b′ = 0 — a blend of the two faces' normals that
 /// moves continuously from one face to the other (using the nearest face's normal alone is not
-/// the gradient and pumps energy in). None if it is not a maximum or a plane is involved (planes
-/// are distributed contacts, [`plane`]).
+/// the gradient and pumps energy in). None if it is not a maximum. A plane may be one of the two
+/// faces: a rim crossing the plane's edge (see [`edge_kinks`]).
 fn ridge(
     ci: &Circle,
     other: &Profile,
     (pa, a): (f64, usize),
     (pb, b): (f64, usize),
 ) -> Option<Found> {
-    if other.prims[a].as_plane().is_some() || other.prims[b].as_plane().is_some() {
-        return None;
-    }
     let gap = |psi: f64| {
         let (x, dx, ddx) = ci.at(psi);
         let m = meridian(&x, &dx, &ddx);
@@ -385,10 +382,19 @@ fn seed_angle(ci: &Circle, seed: &Shape) -> f64 {
 }
 
 fn deepest(ci: &Circle, sweep: f64, other: &Profile, psi0: f64) -> Option<(Raw, usize)> {
-    let Found { psi, x, e, ridge } = refine(ci, sweep, other, psi0)?;
+    point_contact(refine(ci, sweep, other, psi0)?, sweep, other)
+}
+
+/// The point contact at a deepest point, and the primitive it is attributed to.
+fn point_contact(found: Found, sweep: f64, other: &Profile) -> Option<(Raw, usize)> {
+    let Found { psi, x, e, ridge } = found;
     let depth = sweep - e.sd;
     let prim = ridge.map_or(e.prim, |r| r.1);
-    if !(depth > 0.0 && depth <= MAX_DEPTH) || other.prims[prim].as_plane().is_some() {
+    // a smooth deepest point on a plane is that plane's distributed contact ([`plane`]); a kink
+    // on a plane's edge is a point contact
+    if !(depth > 0.0 && depth <= MAX_DEPTH)
+        || (ridge.is_none() && other.prims[prim].as_plane().is_some())
+    {
         return None;
     }
     // on a ridge the force is k·δ·|g| along g (g the blended gradient), U = ½kδ² still
@@ -476,15 +482,57 @@ fn intersect(a: ArcSet, b: ArcSet, out: &mut [(f64, f64); 2]) -> usize {
     n
 }
 
-/// Distributed contact of a probe circle with a plane ⟂ the other axis.
-#[allow(clippy::too_many_arguments)]
-fn plane(
-    ci: &Circle,
-    sweep: f64,
+/// A plane ⟂ the other axis: sd = σ(z − z0) on its radial window [r_lo, r_hi].
+#[derive(Clone, Copy)]
+struct PlaneFace {
     z0: f64,
     sigma: f64,
     r_lo: f64,
     r_hi: f64,
+}
+
+/// Contacts of a probe circle with a plane ⟂ the other axis (primitive `qi`): the kinks where
+/// the circle crosses the face's edge with a maximum there ([`edge_kinks`]), and the distributed
+/// contact ([`distributed`]) unless a kink is deeper (then the circle's deepest point is on the
+/// edge, not on the face: its refinement stopped short of it).
+fn plane(ci: &Circle, sweep: f64, face: PlaneFace, other: &Profile, qi: usize) -> [Option<Raw>; 3] {
+    let [k0, k1] = edge_kinks(ci, sweep, face, other, qi);
+    let kink = [k0, k1].iter().flatten().fold(0.0f64, |m, r| m.max(r.depth));
+    let dist = distributed(ci, sweep, face, other, qi).filter(|d| d.depth >= kink);
+    [dist, k0, k1]
+}
+
+/// Radial window of a plane face on a probe circle: the arc where r ≥ r_lo (or r ≤ r_hi), from
+/// the first harmonic r² ≈ K0 + 2ρ(P cos ψ + Q sin ψ), with K0 and the amplitude 2ρ√(P² + Q²).
+fn radial_window(ci: &Circle, r_lo: f64, r_hi: f64) -> (Option<ArcSet>, f64, f64) {
+    let p = ci.c.x * ci.e1.x + ci.c.y * ci.e1.y;
+    let q = ci.c.x * ci.e2.x + ci.c.y * ci.e2.y;
+    let k0 = ci.c.x * ci.c.x
+        + ci.c.y * ci.c.y
+        + ci.rho * ci.rho * (1.0 - 0.5 * (ci.e1.z * ci.e1.z + ci.e2.z * ci.e2.z));
+    let m = 2.0 * ci.rho * (p * p + q * q).sqrt();
+    let phw = libm::atan2(q, p);
+    let win = if r_lo > 0.0 {
+        arc_where(k0 - r_lo * r_lo, m, phw)
+    } else if r_hi.is_finite() {
+        arc_where(r_hi * r_hi - k0, m, phw + PI)
+    } else {
+        Some(ArcSet { c: 0.0, hw: PI })
+    };
+    (win, k0, m)
+}
+
+/// Distributed contact of a probe circle with a plane face whose deepest point is a smooth one
+/// on the face.
+fn distributed(
+    ci: &Circle,
+    sweep: f64,
+    PlaneFace {
+        z0,
+        sigma,
+        r_lo,
+        r_hi,
+    }: PlaneFace,
     other: &Profile,
     qi: usize,
 ) -> Option<Raw> {
@@ -499,21 +547,8 @@ fn plane(
         return None;
     }
     let pos = arc_where(d0, amp, libm::atan2(b, a))?;
-    // radial window from r² ≈ K0 + 2ρ(P cos ψ + Q sin ψ)
-    let p = ci.c.x * ci.e1.x + ci.c.y * ci.e1.y;
-    let q = ci.c.x * ci.e2.x + ci.c.y * ci.e2.y;
-    let k0 = ci.c.x * ci.c.x
-        + ci.c.y * ci.c.y
-        + ci.rho * ci.rho * (1.0 - 0.5 * (ci.e1.z * ci.e1.z + ci.e2.z * ci.e2.z));
-    let m = 2.0 * ci.rho * (p * p + q * q).sqrt();
-    let phw = libm::atan2(q, p);
-    let win = if r_lo > 0.0 {
-        arc_where(k0 - r_lo * r_lo, m, phw)?
-    } else if r_hi.is_finite() {
-        arc_where(r_hi * r_hi - k0, m, phw + PI)?
-    } else {
-        ArcSet { c: 0.0, hw: PI }
-    };
+    let (win, k0, m) = radial_window(ci, r_lo, r_hi);
+    let win = win?;
     let mut iv = [(0.0, 0.0); 2];
     let n = intersect(pos, win, &mut iv);
     let (mut i0, mut ic, mut is, mut i2, mut len, mut dmax) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0f64);
@@ -560,9 +595,10 @@ fn plane(
     // centroid (so U = ½kδ² and the force along the plane normal are consistent, also where the
     // circle leaves the face), attributed to this plane; only the point of application is the
     // centroid of the distribution (well conditioned when the circle lies flat).
-    let e = refine(ci, sweep, other, libm::atan2(is, ic))?.e;
-    if e.prim != qi {
-        return None;
+    let found = refine(ci, sweep, other, libm::atan2(is, ic))?;
+    let e = found.e;
+    if e.prim != qi || found.ridge.is_some() {
+        return None; // a kink on the face's edge: [`edge_kinks`]
     }
     let dmax = sweep - e.sd;
     if !(dmax > 0.0 && dmax <= MAX_DEPTH) {
@@ -583,6 +619,105 @@ fn plane(
         distributed: true,
         psi: libm::atan2(is, ic),
     })
+}
+
+/// Where a probe circle crosses a plane face's edge with its deepest point beyond the face
+/// (a rim crossing the other part's rim, edge on edge: the peg's bottom rim over the mouth), the
+/// maximum of δ = min(D_plane, D_neighbour) is a kink next to the crossing point, often only µm
+/// from it, which neither face's smooth search reaches. Seeded at the crossings of the circle's
+/// projection with the edge circle (the window's ends, closed form, then exact by Newton on r),
+/// bracketed inwards by the first-order distance to the kink, and solved by [`ridge`]: a point
+/// contact with the blended normal, attributed to the plane (a stable slot), continuous with the
+/// distributed contact where the deepest point leaves the face (there λ → 1).
+fn edge_kinks(
+    ci: &Circle,
+    sweep: f64,
+    face: PlaneFace,
+    other: &Profile,
+    qi: usize,
+) -> [Option<Raw>; 2] {
+    let mut out = [None, None];
+    let (Some(win), _, _) = radial_window(ci, face.r_lo, face.r_hi) else {
+        return out;
+    };
+    let (edge, lower) = if face.r_lo > 0.0 {
+        (face.r_lo, true)
+    } else if face.r_hi.is_finite() {
+        (face.r_hi, false)
+    } else {
+        return out;
+    };
+    if win.hw >= PI || win.hw <= 0.0 {
+        return out;
+    }
+    // the neighbouring face at the edge: the next primitive (the last one's is the previous)
+    let nb = if qi + 1 < other.prims.len() {
+        qi + 1
+    } else {
+        qi.wrapping_sub(1)
+    };
+    if nb >= other.prims.len() || other.prims[nb].as_plane().is_some() {
+        return out;
+    }
+    for (slot, end) in out.iter_mut().zip([win.c + win.hw, win.c - win.hw]) {
+        *slot = edge_kink(ci, sweep, face, other, (qi, nb), (edge, lower, win.hw), end);
+    }
+    out
+}
+
+/// One kink of [`edge_kinks`], from the window's end `psi` (the edge radius, whether it bounds
+/// the face from below, the window's half width).
+fn edge_kink(
+    ci: &Circle,
+    sweep: f64,
+    face: PlaneFace,
+    other: &Profile,
+    (qi, nb): (usize, usize),
+    (edge, lower, hw): (f64, bool, f64),
+    mut psi: f64,
+) -> Option<Raw> {
+    let merid = |psi: f64| {
+        let (x, dx, ddx) = ci.at(psi);
+        meridian(&x, &dx, &ddx)
+    };
+    // the exact crossing r(ψ) = edge (the window is first-order in r²)
+    for _ in 0..2 {
+        let m = merid(psi);
+        if m[2].abs() < 1e-12 {
+            return None; // tangent to the edge circle
+        }
+        psi -= ((m[0] - edge) / m[2]).clamp(-0.05, 0.05);
+    }
+    let m = merid(psi);
+    // the circle's point inside the solid beyond the plane, by `inside`
+    let inside = -face.sigma * (m[1] - face.z0);
+    if !(inside > 0.0 && inside <= MAX_DEPTH) || m[2].abs() < 1e-12 {
+        return None;
+    }
+    // inwards: towards the face (r growing on a lower edge)
+    let dir = if (m[2] > 0.0) == lower { 1.0 } else { -1.0 };
+    // D_nb grows at |r′| and D_plane changes at −σz′ (first order): the kink's distance
+    let closing = m[2].abs() + dir * face.sigma * m[3];
+    if closing <= 1e-15 {
+        return None; // the face's penetration grows inwards as fast: no kink near the edge
+    }
+    // the kink lies within the window (else the deepest point is on the face)
+    let s_max = 2.0 * hw;
+    let mut s = (1.5 * inside / closing).min(s_max);
+    for _ in 0..6 {
+        let mm = merid(psi + dir * s);
+        let gap = other.prim_distance(nb, mm[0], mm[1]).0 - other.prim_distance(qi, mm[0], mm[1]).0;
+        if gap > 0.0 {
+            let found = ridge(ci, other, (psi, nb), (psi + dir * s, qi))?;
+            let (raw, _) = point_contact(found, sweep, other)?;
+            return Some(raw);
+        }
+        if s >= s_max {
+            break;
+        }
+        s = (2.0 * s).min(s_max);
+    }
+    None
 }
 
 /// The probe's own outward direction must lie in its allowed sector (rounded edges).
@@ -658,11 +793,14 @@ fn probe_candidates(
     let mut n = 0;
     let np = other.prims.len();
     for qi in 0..np {
-        if let Some(c) = test_pair(probe, ci, other, qi, &mut seeds, &mut ns, warm(qi))
-            && n < MAX_CAND
+        for c in test_pair(probe, ci, other, qi, &mut seeds, &mut ns, warm(qi))
+            .into_iter()
+            .flatten()
         {
-            out[n] = Some(c);
-            n += 1;
+            if n < MAX_CAND {
+                out[n] = Some(c);
+                n += 1;
+            }
         }
     }
     // ridge seeds between adjacent faces, then the other part's contact points of the last
@@ -706,10 +844,16 @@ fn test_pair(
     seeds: &mut [f64; MAX_SEEDS],
     nseeds: &mut usize,
     warm: Option<f64>,
-) -> Option<(Raw, usize)> {
+) -> [Option<(Raw, usize)>; 3] {
     let prim = &other.prims[qi];
-    if let Some((z0, sigma, lo, hi)) = prim.as_plane() {
-        plane(ci, probe.sweep, z0, sigma, lo, hi, other, qi).map(|r| (r, qi))
+    if let Some((z0, sigma, r_lo, r_hi)) = prim.as_plane() {
+        let face = PlaneFace {
+            z0,
+            sigma,
+            r_lo,
+            r_hi,
+        };
+        plane(ci, probe.sweep, face, other, qi).map(|r| r.map(|r| (r, qi)))
     } else {
         // warm start from the last evaluation's deepest point on this pair, if any
         let psi0 = warm.unwrap_or_else(|| seed_angle(ci, &prim.shape));
@@ -717,13 +861,13 @@ fn test_pair(
             .iter()
             .any(|s| wrap(s - psi0).abs() < SEED_MERGE)
         {
-            return None;
+            return [None; 3];
         }
         if *nseeds < MAX_SEEDS {
             seeds[*nseeds] = psi0;
             *nseeds += 1;
         }
-        deepest(ci, probe.sweep, other, psi0)
+        [deepest(ci, probe.sweep, other, psi0), None, None]
     }
 }
 
