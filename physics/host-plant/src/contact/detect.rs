@@ -228,7 +228,16 @@ struct Found {
 /// the chamfer into the bore): a Newton step from one primitive's piece that lands on another's
 /// (a linear piece overshoots) may bracket it; [`ridge`] solves for it and checks that it is a
 /// maximum inside the solid.
-fn refine(ci: &Circle, sweep: f64, other: &Profile, mut psi: f64) -> Option<Found> {
+///
+/// `plane_ridges`: a kink on a plane's edge ends the search too (else it is stepped over, as the
+/// distributed contact's own refinement wants: its kinks are [`edge_kinks`]).
+fn refine(
+    ci: &Circle,
+    sweep: f64,
+    other: &Profile,
+    mut psi: f64,
+    plane_ridges: bool,
+) -> Option<Found> {
     // previous iterate: ψ, primitive, δ′, sd
     let mut prev: Option<(f64, usize, f64, f64)> = None;
     for it in 0..4 {
@@ -243,6 +252,9 @@ fn refine(ci: &Circle, sweep: f64, other: &Profile, mut psi: f64) -> Option<Foun
             && pprim != e.prim
             && (psd < 0.0 || e.sd < 0.0)
             && pd1 * (psi - pp) > 0.0
+            && (plane_ridges
+                || (other.prims[pprim].as_plane().is_none()
+                    && other.prims[e.prim].as_plane().is_none()))
             && let Some(f) = ridge(ci, other, (pp, pprim), (psi, e.prim))
         {
             return Some(f);
@@ -382,7 +394,7 @@ fn seed_angle(ci: &Circle, seed: &Shape) -> f64 {
 }
 
 fn deepest(ci: &Circle, sweep: f64, other: &Profile, psi0: f64) -> Option<(Raw, usize)> {
-    point_contact(refine(ci, sweep, other, psi0)?, sweep, other)
+    point_contact(refine(ci, sweep, other, psi0, true)?, sweep, other)
 }
 
 /// The point contact at a deepest point, and the primitive it is attributed to.
@@ -497,7 +509,10 @@ struct PlaneFace {
 /// edge, not on the face: its refinement stopped short of it).
 fn plane(ci: &Circle, sweep: f64, face: PlaneFace, other: &Profile, qi: usize) -> [Option<Raw>; 3] {
     let [k0, k1] = edge_kinks(ci, sweep, face, other, qi);
-    let kink = [k0, k1].iter().flatten().fold(0.0f64, |m, r| m.max(r.depth));
+    let kink = [k0, k1]
+        .iter()
+        .flatten()
+        .fold(0.0f64, |m, r| m.max(r.depth));
     let dist = distributed(ci, sweep, face, other, qi).filter(|d| d.depth >= kink);
     [dist, k0, k1]
 }
@@ -595,7 +610,7 @@ fn distributed(
     // centroid (so U = ½kδ² and the force along the plane normal are consistent, also where the
     // circle leaves the face), attributed to this plane; only the point of application is the
     // centroid of the distribution (well conditioned when the circle lies flat).
-    let found = refine(ci, sweep, other, libm::atan2(is, ic))?;
+    let found = refine(ci, sweep, other, libm::atan2(is, ic), false)?;
     let e = found.e;
     if e.prim != qi || found.ridge.is_some() {
         return None; // a kink on the face's edge: [`edge_kinks`]
