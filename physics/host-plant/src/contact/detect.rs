@@ -610,11 +610,21 @@ fn distributed(
     // centroid (so U = ½kδ² and the force along the plane normal are consistent, also where the
     // circle leaves the face), attributed to this plane; only the point of application is the
     // centroid of the distribution (well conditioned when the circle lies flat).
-    let found = refine(ci, sweep, other, libm::atan2(is, ic), false)?;
+    // from the centroid, else from the face's deepest point (the harmonic's peak, when on the
+    // arc): a few µm from the face's edge the steps from the centroid overshoot past the edge
+    let on_face = |f: &Found| f.e.prim == qi && f.ridge.is_none();
+    let found = refine(ci, sweep, other, libm::atan2(is, ic), false)
+        .filter(on_face)
+        .or_else(|| {
+            let inside = iv[..n]
+                .iter()
+                .any(|&(l, u)| wrap(peak - 0.5 * (l + u)).abs() <= 0.5 * (u - l));
+            inside
+                .then(|| refine(ci, sweep, other, peak, false))
+                .flatten()
+                .filter(on_face)
+        })?;
     let e = found.e;
-    if e.prim != qi || found.ridge.is_some() {
-        return None; // a kink on the face's edge: [`edge_kinks`]
-    }
     let dmax = sweep - e.sd;
     if !(dmax > 0.0 && dmax <= MAX_DEPTH) {
         return None;
