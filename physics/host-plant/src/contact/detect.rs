@@ -30,6 +30,15 @@
 //!   r²), and the contact acts at the centroid of that penetration distribution with the depth of
 //!   the solid's signed distance at the deepest point near it (k·δ_max: a sliver of an edge
 //!   crossing a face is as stiff as a point contact, a flat seat is not softer than one).
+//! - Rim crossings (edge on edge: the peg's bottom rim crossing the mouth's rim, no chamfer,
+//!   lateral error beyond the clearance): the circle's deepest point is a kink between a plane
+//!   and its neighbouring face next to where the circle crosses the plane's edge, µm inside the
+//!   radial window, which neither the centroid's nor the faces' seeds reach (the contact was
+//!   found late, with µm of penetration built up: kN impacts). Seeds at the window's ends (the
+//!   crossings of the circle's projection with the edge circle, closed form, made exact by
+//!   Newton on r), bracketed inwards and solved like the ridges; a point contact with the
+//!   blended normal, attributed to the plane. It replaces the distributed contact where it is
+//!   deeper (the deepest point has left the face), continuously: there λ → 1.
 //!
 //! Filters: penetration deeper than [`MAX_DEPTH`] is not a contact with that primitive (the point
 //! lies deep inside the other solid and belongs to a nearer face); two contacts of one probe at the
