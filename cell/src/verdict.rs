@@ -189,7 +189,7 @@ pub enum Claim {
     Inserted,
     /// The translator gave up: the peg stopped on the face.
     HoleNotFound,
-    /// The translator gave up: the peg is stuck in the bore (its planner's `Timeout` there).
+    /// The translator gave up: the peg is stuck in the bore (`Jammed`, or a `Timeout` there).
     Jammed,
 }
 
@@ -253,8 +253,12 @@ pub fn judge(c: &Criteria, ending: Ending, truth: &Truth, belief: &Belief) -> Ve
             reason: FaultReason::HoleNotFound,
             ..
         } => Claim::HoleNotFound,
-        // The translator's planner declares a jam with `Timeout`; anywhere but in the bore a
-        // timeout is a plain fault.
+        // The translator declares a jam (`Jammed`), judged against where the peg truly is; a
+        // `Timeout` in the bore is one too, anywhere else a plain fault.
+        Ending::Fault {
+            node: Node::Rcc,
+            reason: FaultReason::Jammed,
+        } => Claim::Jammed,
         Ending::Fault {
             node: Node::Rcc,
             reason: FaultReason::Timeout,
