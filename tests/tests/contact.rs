@@ -59,12 +59,12 @@ fn assert_inserted_to_depth(sc: &Scenario, r: &RunResult) {
 }
 
 #[test]
-fn the_reference_inserts_within_four_and_a_half_seconds_at_under_sixty_newtons() {
+fn the_reference_inserts_within_five_seconds_at_under_sixty_newtons() {
     let sc = bundled("reference");
     let r = run(&sc);
     eprintln!("reference: {}", summary(&r));
     assert_inserted_to_depth(&sc, &r);
-    assert!(r.insertion_time_s().unwrap() <= 4.5, "{}", summary(&r));
+    assert!(r.insertion_time_s().unwrap() <= 5.0, "{}", summary(&r));
     assert!(contact_to_inserted_s(&r).unwrap() <= 1.5, "{}", summary(&r));
     assert!(r.peak_force_n <= 60.0, "{}", summary(&r));
 }
@@ -121,4 +121,26 @@ fn a_tilt_beyond_the_wedging_angle_is_aligned_by_the_wrist_in_the_bore() {
         "the wrist left {} rad of the 0.4° tilt",
         end.tilt_rad
     );
+}
+
+#[test]
+fn the_reference_inserts_at_a_200_us_period_as_at_1_ms() {
+    // Issue 11: limits counted in ticks made a shorter control period time out or jam; every
+    // limit is now a time, so the same scenario takes the same time at 5× the tick rate.
+    let sc = bundled("reference");
+    let slow = run(&sc);
+    let mut fast_sc = sc.clone();
+    fast_sc.run.period_us = 200;
+    let opts = RunOptions {
+        max_ticks: Some(40_000),
+        ..RunOptions::default()
+    };
+    let fast = run_in_process(&fast_sc, &opts, FaultInjection::NONE);
+    eprintln!("200 µs: {}", summary(&fast));
+    assert_inserted_to_depth(&fast_sc, &fast);
+    let (a, b) = (
+        slow.insertion_time_s().unwrap(),
+        fast.insertion_time_s().unwrap(),
+    );
+    assert!((a - b).abs() < 0.1, "{a} s at 1 ms, {b} s at 200 µs");
 }

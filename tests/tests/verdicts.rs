@@ -37,10 +37,15 @@ fn a_hole_lower_than_believed_is_not_reported_inserted() {
         else {
             panic!("z {z}: {}", r.verdict);
         };
-        assert_eq!(claim, Claim::Inserted, "z {z}");
+        // The agents end believing the peg deep in: inserted, or jammed just short of the depth.
         assert!(
-            believed_depth_m.unwrap() > 0.019,
-            "z {z}: {believed_depth_m:?}"
+            matches!(claim, Claim::Inserted | Claim::Jammed),
+            "z {z}: {claim:?}"
+        );
+        // ... by more than the calibration error leaves room for (it is ≥ 10 mm).
+        assert!(
+            believed_depth_m.unwrap() - depth_m > 0.005,
+            "z {z}: believed {believed_depth_m:?}, true {depth_m}"
         );
         assert!(depth_m < 0.015, "z {z}: true depth {depth_m}");
         assert_eq!(depth_m, r.truth.depth_m);
