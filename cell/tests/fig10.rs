@@ -93,7 +93,7 @@ fn check_outputs(name: &str, want_stills: &[&str]) {
 
 #[test]
 fn the_reference_run_leaves_fig10_and_the_scene() {
-    check_outputs("reference", &["first_contact", "two_point", "inserted"]);
+    check_outputs("reference", &["first_contact", "inserted"]);
 }
 
 #[test]

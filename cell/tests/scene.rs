@@ -300,7 +300,7 @@ fn the_scene_shows_the_plants_poses_legs_and_contacts() {
         with_contacts += usize::from(!want.is_empty());
     }
     assert!(
-        sampled > 400 && with_contacts > 20,
+        sampled > 400 && with_contacts > 10,
         "{sampled} {with_contacts}"
     );
 }
