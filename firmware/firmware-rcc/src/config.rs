@@ -34,8 +34,8 @@ pub struct GuardConfig {
     /// The band: contact is expected from this far above the nominal mouth down to the bottom of
     /// its chamfer (the height calibration's uncertainty plus the stopping distance) \[m\].
     pub band_m: f32,
-    /// Set-point speed inside the band \[m/s\]: 0.8 mm/s meets a 45° chamfer at ≈ 35 N and a flat
-    /// face at ≈ 70 N.
+    /// Set-point speed inside the band \[m/s\]: 0.65 mm/s meets a 45° chamfer at ≈ 40–57 N and a
+    /// flat face at ≈ 95 N (the plant's physical peaks, the reference and hole-not-found).
     pub speed_m_s: f32,
     /// Deceleration from the approach speed down to the band \[m/s²\].
     pub decel_m_s2: f32,
@@ -263,7 +263,7 @@ impl Default for RccAgentConfig {
             0.25,
         );
         // The feed-forward acts on the set-point's (noise-free) velocity, so its Coulomb term
-        // may saturate early: at the guard band's 0.8 mm/s it carries 90 % of the drive friction
+        // may saturate early: at the guard band's 0.65 mm/s it carries 86 % of the drive friction
         // and the slow descent does not stick and lurch.
         control.friction = FrictionComp {
             velocity_scale_m_s: 5.0e-4,
@@ -287,7 +287,7 @@ impl Default for RccAgentConfig {
             reflected_mass_kg,
             guard: GuardConfig {
                 band_m: 5.0e-4,
-                speed_m_s: 8.0e-4,
+                speed_m_s: 6.5e-4,
                 decel_m_s2: 0.1,
                 lag_m: 3.0e-4,
                 slow_lag_m: 5.0e-5,
