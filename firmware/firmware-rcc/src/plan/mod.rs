@@ -1,17 +1,17 @@
-//! The translator's planners. Gross motion ([`gross`]): a smooth set-point to the pre-mate point
+//! The translator's planners. Gross motion (`gross`): a smooth set-point to the pre-mate point
 //! above the hole mouth the wrist reports, then down the hole axis to the switch distance.
 //! Fine motion, one stage at a time:
 //!
-//! - [`approach`]: down the axis, fast to the guard band above the expected contact, then at the
+//! - `approach`: down the axis, fast to the guard band above the expected contact, then at the
 //!   guarded speed (the speed at contact decides the impact) with the lateral axes soft, until
 //!   the agent's own signals show contact — or the tip is in the bore without one;
-//! - [`contact`]: on the chamfer or the face, the programmed force along the axis, the lateral
+//! - `contact`: on the chamfer or the face, the programmed force along the axis, the lateral
 //!   set-point following the tip (the chamfer, not a spring, moves the peg), until the peg drops
-//!   into the bore — or stays still, and the search starts;
-//! - [`bore`]: probe across the mouth for its centre, then push, laterally stiff about that
+//!   into the bore — or stays still: "hole not found" (the search, when it is enabled);
+//! - `bore`: probe across the mouth for its centre, then push, laterally stiff about that
 //!   centre; the lateral offset the wall forces on the peg, over the lever below the wrist's
 //!   centre, is the relative tilt, which the wrist is asked to turn away; stop at the depth;
-//! - [`search`]: tilt-and-slide, for a peg on the face or on the chamfer's lower ridge.
+//! - `search`: tilt-and-slide, for a peg on the face or on the chamfer's lower ridge.
 //!
 //! The axial force is programmed through the set-point: held push/K_z beyond the tip, with a
 //! speed governor, so the peg pushes with the programmed force whatever the stiffness, never
