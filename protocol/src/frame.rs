@@ -2,7 +2,7 @@
 
 use crate::e2e::{self, CRC_LEN, E2eError};
 use crate::ids::{MessageId, Node};
-use crate::layout::WireSize;
+use crate::layout::{MessageKind, WireSize};
 use crate::messages::*;
 use crate::wire::MAX_FRAMES_BEFORE;
 use serde::Serialize;
@@ -232,31 +232,42 @@ impl Finite for Telemetry {
 }
 
 impl Message {
-    /// The identifier this message is sent with.
+    /// The identifier this message is sent with: the layout table's row of its kind and node.
     pub fn id(&self) -> Result<MessageId, EncodeError> {
-        use MessageId as I;
-        Ok(match *self {
-            Message::EmergencyStop(_) => I::EmergencyStop,
-            Message::SupervisorCommand(_) => I::SupervisorCommand,
-            Message::ScenarioParams(_) => I::ScenarioParams,
-            Message::Sensor(Node::Rcc, _) => I::SensorRcc,
-            Message::Sensor(Node::Cpu, _) => I::SensorCpu,
-            Message::Actuator(Node::Rcc, _) => I::ActuatorRcc,
-            Message::Actuator(Node::Cpu, _) => I::ActuatorCpu,
-            Message::HolePose(_) => I::HolePose,
-            Message::PegState(_) => I::PegState,
-            Message::Status(Node::Rcc, _) => I::StatusRcc,
-            Message::Status(Node::Cpu, _) => I::StatusCpu,
-            Message::Heartbeat(Node::Plant, _) => I::HeartbeatPlant,
-            Message::Heartbeat(Node::Rcc, _) => I::HeartbeatRcc,
-            Message::Heartbeat(Node::Cpu, _) => I::HeartbeatCpu,
-            Message::Telemetry(Node::Rcc, _) => I::TelemetryRcc,
-            Message::Telemetry(Node::Cpu, _) => I::TelemetryCpu,
-            Message::Sensor(Node::Plant, _)
-            | Message::Actuator(Node::Plant, _)
-            | Message::Status(Node::Plant, _)
-            | Message::Telemetry(Node::Plant, _) => return Err(EncodeError::InvalidNode),
-        })
+        MessageId::of(self.kind(), self.node()).ok_or(EncodeError::InvalidNode)
+    }
+
+    /// The wire type's kind.
+    pub fn kind(&self) -> MessageKind {
+        use MessageKind as K;
+        match self {
+            Message::EmergencyStop(_) => K::EmergencyStop,
+            Message::SupervisorCommand(_) => K::SupervisorCommand,
+            Message::ScenarioParams(_) => K::ScenarioParams,
+            Message::Sensor(..) => K::Sensor,
+            Message::Actuator(..) => K::Actuator,
+            Message::HolePose(_) => K::HolePose,
+            Message::PegState(_) => K::PegState,
+            Message::Status(..) => K::Status,
+            Message::Heartbeat(..) => K::Heartbeat,
+            Message::Telemetry(..) => K::Telemetry,
+        }
+    }
+
+    /// The node the variant names (`None` for the messages there is one of).
+    pub fn node(&self) -> Option<Node> {
+        match *self {
+            Message::Sensor(n, _)
+            | Message::Actuator(n, _)
+            | Message::Status(n, _)
+            | Message::Heartbeat(n, _)
+            | Message::Telemetry(n, _) => Some(n),
+            Message::EmergencyStop(_)
+            | Message::SupervisorCommand(_)
+            | Message::ScenarioParams(_)
+            | Message::HolePose(_)
+            | Message::PegState(_) => None,
+        }
     }
 
     /// The header every message carries.
@@ -338,7 +349,6 @@ impl Message {
     /// valid: the payload exactly the message's frame length, the message's bytes canonical, the
     /// padding zero, floats finite and ranged fields in range.
     pub fn decode(frame: &Frame) -> Result<Message, DecodeError> {
-        use MessageId as I;
         let raw = frame.id();
         let id = MessageId::from_raw(raw).ok_or(DecodeError::UnknownId(raw))?;
         let b = frame.data();
@@ -347,23 +357,22 @@ impl Message {
             Err(E2eError::TooShort) => return Err(DecodeError::Truncated { id: raw }),
             Err(E2eError::Mismatch { .. }) => return Err(DecodeError::E2e { id: raw }),
         }
-        Ok(match id {
-            I::EmergencyStop => Message::EmergencyStop(de(raw, b)?),
-            I::SupervisorCommand => Message::SupervisorCommand(de(raw, b)?),
-            I::ScenarioParams => Message::ScenarioParams(finite(raw, de(raw, b)?)?),
-            I::SensorRcc => Message::Sensor(Node::Rcc, de(raw, b)?),
-            I::SensorCpu => Message::Sensor(Node::Cpu, de(raw, b)?),
-            I::ActuatorRcc => Message::Actuator(Node::Rcc, ranged(raw, de(raw, b)?)?),
-            I::ActuatorCpu => Message::Actuator(Node::Cpu, ranged(raw, de(raw, b)?)?),
-            I::HolePose => Message::HolePose(finite(raw, de(raw, b)?)?),
-            I::PegState => Message::PegState(finite(raw, de(raw, b)?)?),
-            I::StatusRcc => Message::Status(Node::Rcc, de(raw, b)?),
-            I::StatusCpu => Message::Status(Node::Cpu, de(raw, b)?),
-            I::HeartbeatPlant => Message::Heartbeat(Node::Plant, de(raw, b)?),
-            I::HeartbeatRcc => Message::Heartbeat(Node::Rcc, de(raw, b)?),
-            I::HeartbeatCpu => Message::Heartbeat(Node::Cpu, de(raw, b)?),
-            I::TelemetryRcc => Message::Telemetry(Node::Rcc, ranged(raw, de(raw, b)?)?),
-            I::TelemetryCpu => Message::Telemetry(Node::Cpu, ranged(raw, de(raw, b)?)?),
+        let layout = id.layout();
+        // The table proves every per-node row names its node (routing.rs): `UnknownId` is never
+        // returned here.
+        let node = || layout.node.ok_or(DecodeError::UnknownId(raw));
+        use MessageKind as K;
+        Ok(match layout.kind {
+            K::EmergencyStop => Message::EmergencyStop(de(raw, b)?),
+            K::SupervisorCommand => Message::SupervisorCommand(de(raw, b)?),
+            K::ScenarioParams => Message::ScenarioParams(finite(raw, de(raw, b)?)?),
+            K::Sensor => Message::Sensor(node()?, de(raw, b)?),
+            K::Actuator => Message::Actuator(node()?, ranged(raw, de(raw, b)?)?),
+            K::HolePose => Message::HolePose(finite(raw, de(raw, b)?)?),
+            K::PegState => Message::PegState(finite(raw, de(raw, b)?)?),
+            K::Status => Message::Status(node()?, de(raw, b)?),
+            K::Heartbeat => Message::Heartbeat(node()?, de(raw, b)?),
+            K::Telemetry => Message::Telemetry(node()?, ranged(raw, de(raw, b)?)?),
         })
     }
 }

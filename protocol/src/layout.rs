@@ -1,9 +1,12 @@
 //! The byte layout of every message: one signal table per wire type, in field order.
 //!
-//! This table is the single source of truth for three things:
+//! This table is the single source of truth for four things:
 //! - each message's exact encoded size ([`WireSize::SIZE`]), checked at compile time to fit 32
 //!   bytes and a valid CAN FD length (`const` assertions at the bottom of this file);
 //! - the decoder's length check (a frame must be exactly the padded size);
+//! - the routing ([`crate::routing`]): each identifier's wire type ([`MessageKind`]), sender and
+//!   receivers, so which identifier a [`Message`](crate::Message) goes under, which variant a
+//!   frame decodes to and which node takes it;
 //! - the DBC file ([`crate::dbc`]), whose start bits are the running bit offsets below.
 //!
 //! The tests check the table against what the encoder actually writes (every encoded message is
@@ -157,6 +160,8 @@ pub const fn wire_size(signals: &[Signal]) -> usize {
 
 /// A wire type with a fixed layout.
 pub trait WireSize {
+    /// The [`Message`](crate::Message) variant this type travels in.
+    const KIND: MessageKind;
     /// The fields, in wire order, starting with the E2E CRC.
     const SIGNALS: &'static [Signal];
     /// Exact encoded size in bytes, E2E CRC included.
@@ -208,6 +213,7 @@ const fn f32s(name: &'static str, unit: &'static str, comment: &'static str) -> 
 }
 
 impl WireSize for EmergencyStop {
+    const KIND: MessageKind = MessageKind::EmergencyStop;
     const SIGNALS: &'static [Signal] = &[
         CRC,
         ALIVE,
@@ -223,6 +229,7 @@ impl WireSize for EmergencyStop {
 }
 
 impl WireSize for SupervisorCommand {
+    const KIND: MessageKind = MessageKind::SupervisorCommand;
     const SIGNALS: &'static [Signal] = &[
         CRC,
         ALIVE,
@@ -237,6 +244,7 @@ impl WireSize for SupervisorCommand {
 }
 
 impl WireSize for ScenarioParams {
+    const KIND: MessageKind = MessageKind::ScenarioParams;
     const SIGNALS: &'static [Signal] = &[
         CRC,
         ALIVE,
@@ -273,6 +281,7 @@ impl WireSize for ScenarioParams {
 }
 
 impl WireSize for SensorReadings {
+    const KIND: MessageKind = MessageKind::Sensor;
     const SIGNALS: &'static [Signal] = &[
         CRC,
         ALIVE,
@@ -300,6 +309,7 @@ impl WireSize for SensorReadings {
 }
 
 impl WireSize for ActuatorCommand {
+    const KIND: MessageKind = MessageKind::Actuator;
     const SIGNALS: &'static [Signal] = &[
         CRC,
         ALIVE,
@@ -322,6 +332,7 @@ impl WireSize for ActuatorCommand {
 }
 
 impl WireSize for HolePose {
+    const KIND: MessageKind = MessageKind::HolePose;
     const SIGNALS: &'static [Signal] = &[
         CRC,
         ALIVE,
@@ -344,6 +355,7 @@ impl WireSize for HolePose {
 }
 
 impl WireSize for PegState {
+    const KIND: MessageKind = MessageKind::PegState;
     const SIGNALS: &'static [Signal] = &[
         CRC,
         ALIVE,
@@ -374,6 +386,7 @@ impl WireSize for PegState {
 }
 
 impl WireSize for AgentStatus {
+    const KIND: MessageKind = MessageKind::Status;
     const SIGNALS: &'static [Signal] = &[
         CRC,
         ALIVE,
@@ -403,10 +416,12 @@ impl WireSize for AgentStatus {
 }
 
 impl WireSize for Heartbeat {
+    const KIND: MessageKind = MessageKind::Heartbeat;
     const SIGNALS: &'static [Signal] = &[CRC, ALIVE, TICK, STATE];
 }
 
 impl WireSize for Telemetry {
+    const KIND: MessageKind = MessageKind::Telemetry;
     const SIGNALS: &'static [Signal] = &[
         CRC,
         ALIVE,
@@ -431,12 +446,78 @@ impl WireSize for Telemetry {
     ];
 }
 
+/// The wire types, as the [`Message`](crate::Message) variants carry them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum MessageKind {
+    EmergencyStop,
+    SupervisorCommand,
+    ScenarioParams,
+    Sensor,
+    Actuator,
+    HolePose,
+    PegState,
+    Status,
+    Heartbeat,
+    Telemetry,
+}
+
+impl MessageKind {
+    /// Every kind.
+    pub const ALL: [MessageKind; 10] = [
+        MessageKind::EmergencyStop,
+        MessageKind::SupervisorCommand,
+        MessageKind::ScenarioParams,
+        MessageKind::Sensor,
+        MessageKind::Actuator,
+        MessageKind::HolePose,
+        MessageKind::PegState,
+        MessageKind::Status,
+        MessageKind::Heartbeat,
+        MessageKind::Telemetry,
+    ];
+
+    /// Whether the [`Message`](crate::Message) variant of this kind names a node (there is one
+    /// identifier per node).
+    pub const fn is_per_node(self) -> bool {
+        matches!(
+            self,
+            MessageKind::Sensor
+                | MessageKind::Actuator
+                | MessageKind::Status
+                | MessageKind::Heartbeat
+                | MessageKind::Telemetry
+        )
+    }
+
+    /// Whether this kind goes from one machine to the other (the cooperation frames).
+    pub const fn is_cooperation(self) -> bool {
+        matches!(self, MessageKind::HolePose | MessageKind::PegState)
+    }
+
+    /// The node a per-node message of this kind names, from its row's sender and receivers: the
+    /// machine the sensor readings are for (their one receiver), the sender of any other.
+    const fn named_node(self, sender: Option<Node>, receivers: &[Node]) -> Option<Node> {
+        match self {
+            MessageKind::Sensor => match receivers {
+                [only] => Some(*only),
+                _ => None,
+            },
+            _ if self.is_per_node() => sender,
+            _ => None,
+        }
+    }
+}
+
 /// What the DBC says about one identifier.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct MessageLayout {
     pub id: MessageId,
     /// DBC message name.
     pub name: &'static str,
+    /// The wire type's kind: which [`Message`](crate::Message) variant the frames decode to.
+    pub kind: MessageKind,
+    /// The node the variant names (see [`MessageKind::is_per_node`]); `None` for the others.
+    pub node: Option<Node>,
     /// Exact encoded size.
     pub size: usize,
     /// CAN FD frame length (padded).
@@ -459,6 +540,8 @@ const fn layout<T: WireSize>(
     MessageLayout {
         id,
         name,
+        kind: T::KIND,
+        node: T::KIND.named_node(sender, receivers),
         size: T::SIZE,
         frame_len: T::FRAME_LEN,
         sender,
@@ -468,7 +551,7 @@ const fn layout<T: WireSize>(
     }
 }
 
-const AGENTS: &[Node] = &[Node::Rcc, Node::Cpu];
+const AGENTS: &[Node] = &Node::MACHINES;
 const ALL_NODES: &[Node] = &[Node::Plant, Node::Rcc, Node::Cpu];
 const PLANT: &[Node] = &[Node::Plant];
 const RCC: &[Node] = &[Node::Rcc];

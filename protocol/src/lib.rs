@@ -15,8 +15,8 @@
 //!   fits 32 bytes and a valid FD length.
 //! - [`frame`]: the transport-neutral CAN FD [`Frame`] and [`Message::encode`] /
 //!   [`Message::decode`].
-//! - [`routing`]: who sends and who takes each message (from the layout table), and each
-//!   node's own identifiers.
+//! - [`routing`]: who sends and who takes each message, the identifier of each message and
+//!   each node's own identifiers — all from the layout table.
 //! - [`dbc`]: the DBC generator (`protocol/pkm-cell.dbc`; regenerate with
 //!   `UPDATE_DBC=1 cargo test -p protocol --test dbc`).
 //!

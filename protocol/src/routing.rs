@@ -1,10 +1,58 @@
-//! Who sends and who takes each message, read from the layout table ([`MessageId::layout`]), and
-//! each node's own identifiers. Boards (acceptance filters, bus monitors) and agents (the frames
-//! they stamp) ask here instead of spelling the plan out again.
+//! Who sends and who takes each message, and which identifier each node's messages go under —
+//! all read from the layout table ([`MessageId::layout`]). Boards (acceptance filters, bus
+//! monitors), agents (the frames they stamp), the encoder ([`crate::Message::id`]) and the
+//! decoder ask here instead of spelling the plan out again.
 
 use crate::ids::{MessageId, Node};
+use crate::layout::MessageKind;
+
+/// Slots of [`BY_KIND`] per kind: no node, then one per [`Node`].
+const NODE_SLOTS: usize = 1 + Node::ALL.len();
+
+const fn node_slot(node: Option<Node>) -> usize {
+    match node {
+        None => 0,
+        Some(n) => 1 + n as usize,
+    }
+}
+
+/// The identifier of each (kind, node) the table has, built from the table at compile time. The
+/// build fails if two rows name the same message, or a per-node row names no node.
+const BY_KIND: [[Option<MessageId>; NODE_SLOTS]; MessageKind::ALL.len()] = {
+    let mut table = [[None; NODE_SLOTS]; MessageKind::ALL.len()];
+    let mut i = 0;
+    while i < MessageId::ALL.len() {
+        let id = MessageId::ALL[i];
+        let l = id.layout();
+        assert!(l.node.is_some() == l.kind.is_per_node());
+        let slot = &mut table[l.kind as usize][node_slot(l.node)];
+        assert!(slot.is_none(), "two identifiers for one message");
+        *slot = Some(id);
+        i += 1;
+    }
+    table
+};
+
+// Every node sends a heartbeat (what `Node::heartbeat_id` relies on).
+const _: () = {
+    let mut i = 0;
+    while i < Node::ALL.len() {
+        assert!(BY_KIND[MessageKind::Heartbeat as usize][node_slot(Some(Node::ALL[i]))].is_some());
+        i += 1;
+    }
+};
 
 impl MessageId {
+    /// The identifier of the message of `kind` that names `node` (`None` for the kinds there is
+    /// one of); `None` if the plan has no such message (e.g. a sensor frame for the plant).
+    pub fn of(kind: MessageKind, node: Option<Node>) -> Option<MessageId> {
+        BY_KIND
+            .get(kind as usize)
+            .and_then(|row| row.get(node_slot(node)))
+            .copied()
+            .flatten()
+    }
+
     /// The node that sends this message (`None`: any node may, e.g. the emergency stop).
     pub const fn sender(self) -> Option<Node> {
         self.layout().sender
@@ -28,6 +76,14 @@ impl MessageId {
 }
 
 impl Node {
+    /// The two machines (the agents), in the order per-machine arrays keep them.
+    pub const MACHINES: [Node; 2] = [Node::Rcc, Node::Cpu];
+
+    /// This machine's place in [`Node::MACHINES`] (`None` for the plant).
+    pub fn machine_index(self) -> Option<usize> {
+        Self::MACHINES.iter().position(|&n| n == self)
+    }
+
     /// The other machine (`None` for the plant).
     pub const fn peer(self) -> Option<Node> {
         match self {
@@ -38,56 +94,36 @@ impl Node {
     }
 
     /// The plant's sensor frame for this machine.
-    pub const fn sensor_id(self) -> Option<MessageId> {
-        match self {
-            Node::Rcc => Some(MessageId::SensorRcc),
-            Node::Cpu => Some(MessageId::SensorCpu),
-            Node::Plant => None,
-        }
+    pub fn sensor_id(self) -> Option<MessageId> {
+        MessageId::of(MessageKind::Sensor, Some(self))
     }
 
     /// This machine's drive commands to the plant.
-    pub const fn actuator_id(self) -> Option<MessageId> {
-        match self {
-            Node::Rcc => Some(MessageId::ActuatorRcc),
-            Node::Cpu => Some(MessageId::ActuatorCpu),
-            Node::Plant => None,
-        }
+    pub fn actuator_id(self) -> Option<MessageId> {
+        MessageId::of(MessageKind::Actuator, Some(self))
     }
 
     /// This machine's cooperation frame to its peer.
-    pub const fn cooperation_id(self) -> Option<MessageId> {
-        match self {
-            Node::Rcc => Some(MessageId::PegState),
-            Node::Cpu => Some(MessageId::HolePose),
-            Node::Plant => None,
-        }
+    pub fn cooperation_id(self) -> Option<MessageId> {
+        MessageId::ALL.into_iter().find(|id| {
+            let l = id.layout();
+            l.kind.is_cooperation() && l.sender == Some(self)
+        })
     }
 
     /// This machine's status frame.
-    pub const fn status_id(self) -> Option<MessageId> {
-        match self {
-            Node::Rcc => Some(MessageId::StatusRcc),
-            Node::Cpu => Some(MessageId::StatusCpu),
-            Node::Plant => None,
-        }
+    pub fn status_id(self) -> Option<MessageId> {
+        MessageId::of(MessageKind::Status, Some(self))
     }
 
     /// This node's heartbeat.
-    pub const fn heartbeat_id(self) -> MessageId {
-        match self {
-            Node::Plant => MessageId::HeartbeatPlant,
-            Node::Rcc => MessageId::HeartbeatRcc,
-            Node::Cpu => MessageId::HeartbeatCpu,
-        }
+    pub fn heartbeat_id(self) -> MessageId {
+        // Every node has one (proved at compile time above): the fallback is never taken.
+        MessageId::of(MessageKind::Heartbeat, Some(self)).unwrap_or(MessageId::HeartbeatPlant)
     }
 
     /// This machine's telemetry stream.
-    pub const fn telemetry_id(self) -> Option<MessageId> {
-        match self {
-            Node::Rcc => Some(MessageId::TelemetryRcc),
-            Node::Cpu => Some(MessageId::TelemetryCpu),
-            Node::Plant => None,
-        }
+    pub fn telemetry_id(self) -> Option<MessageId> {
+        MessageId::of(MessageKind::Telemetry, Some(self))
     }
 }

@@ -1,12 +1,15 @@
 //! The routing functions agree with the layout table for every identifier: each node's own IDs
 //! carry the right wire type and name that node as sender (the sensor frame: as its only
-//! receiver), every per-node message of the plan is some node's, and the acceptance rule is the
-//! table's receiver list.
+//! receiver), every per-node message of the plan is some node's, the acceptance rule is the
+//! table's receiver list, and every row round-trips: a message of the row's kind and node is
+//! sent under the row's identifier and decodes back to itself.
 
-use protocol::layout::Signal;
+mod common;
+
+use protocol::layout::{MessageKind, Signal};
 use protocol::{
-    ActuatorCommand, AgentStatus, HolePose, MessageId, Node, PegState, SensorReadings, Telemetry,
-    WireSize,
+    ActuatorCommand, AgentStatus, EncodeError, HolePose, Message, MessageId, Node, PegState,
+    SensorReadings, Telemetry, WireSize,
 };
 
 /// A per-node lookup, the wire type its IDs carry, and whether the node is the sender (else the
@@ -141,4 +144,53 @@ fn peers_are_the_two_machines() {
     assert_eq!(Node::Plant.peer(), None);
     assert_eq!(Node::Plant.status_id(), None);
     assert_eq!(Node::Plant.heartbeat_id(), MessageId::HeartbeatPlant);
+}
+
+/// The samples (hand-written, one per identifier, `common::samples`) against the table: each
+/// row's kind and node are its sample's variant and node, the sample is sent under the row's
+/// identifier and decodes back to itself, and the table's lookup finds the row.
+#[test]
+fn every_row_of_the_table_round_trips() {
+    let samples = common::samples();
+    assert_eq!(samples.len(), MessageId::ALL.len());
+    for ((name, m), id) in samples.iter().zip(MessageId::ALL) {
+        let l = id.layout();
+        assert_eq!(l.name, *name);
+        assert_eq!((m.kind(), m.node()), (l.kind, l.node), "{id:?}");
+        assert_eq!(MessageId::of(l.kind, l.node), Some(id));
+        assert_eq!(m.id(), Ok(id));
+        let f = m.encode().unwrap();
+        assert_eq!(f.id(), id.raw());
+        assert_eq!(Message::decode(&f).unwrap(), *m, "{id:?}");
+    }
+}
+
+#[test]
+fn the_table_has_no_message_for_a_node_that_does_not_send_it() {
+    for kind in [
+        MessageKind::Sensor,
+        MessageKind::Actuator,
+        MessageKind::Status,
+        MessageKind::Telemetry,
+    ] {
+        assert_eq!(MessageId::of(kind, Some(Node::Plant)), None, "{kind:?}");
+        assert_eq!(MessageId::of(kind, None), None, "{kind:?}");
+    }
+    assert_eq!(MessageId::of(MessageKind::HolePose, Some(Node::Cpu)), None);
+    let s = common::samples()[3].1;
+    let Message::Sensor(_, readings) = s else {
+        panic!("sample 3 is a sensor frame: {s:?}")
+    };
+    assert_eq!(
+        Message::Sensor(Node::Plant, readings).id(),
+        Err(EncodeError::InvalidNode)
+    );
+}
+
+#[test]
+fn machines_are_indexed_in_order() {
+    assert_eq!(Node::MACHINES, [Node::Rcc, Node::Cpu]);
+    assert_eq!(Node::Rcc.machine_index(), Some(0));
+    assert_eq!(Node::Cpu.machine_index(), Some(1));
+    assert_eq!(Node::Plant.machine_index(), None);
 }

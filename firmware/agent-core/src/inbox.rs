@@ -2,7 +2,8 @@
 //! at most [`MAX_RX_PER_TICK`] frames are looked at; the rest are counted as rejected.
 
 use protocol::{
-    Command, EmergencyStop, HolePose, Message, Node, PegState, ScenarioParams, SensorReadings,
+    Command, EmergencyStop, HolePose, Message, MessageId, Node, PegState, ScenarioParams,
+    SensorReadings,
 };
 
 /// Most frames processed per tick.
@@ -27,9 +28,9 @@ pub struct Inbox {
 }
 
 impl Inbox {
-    /// Decodes `rx` for `node`. Frames of other nodes' control loop (their sensor/actuator
-    /// frames, everyone's status and telemetry) are ignored without counting; undecodable
-    /// frames are counted as rejected.
+    /// Decodes `rx` for `node`. Frames `node` does not act on (the layout table's receivers:
+    /// the other machine's control-loop frames, everyone's telemetry) are ignored without
+    /// counting; undecodable frames are counted as rejected.
     pub fn parse(node: Node, rx: &[protocol::Frame]) -> Self {
         let mut inbox = Inbox::default();
         let take = rx.get(..MAX_RX_PER_TICK).unwrap_or(rx);
@@ -37,33 +38,52 @@ impl Inbox {
         inbox.rejected = beyond.min(usize::from(u16::MAX)) as u16;
         for f in take {
             match Message::decode(f) {
-                Ok(Message::Sensor(n, s)) if n == node => {
-                    if inbox.sensors.push(s).is_err() {
-                        inbox.rejected = inbox.rejected.saturating_add(1);
-                    }
+                Ok(m) if MessageId::from_raw(f.id()).is_some_and(|id| id.accepts(node)) => {
+                    inbox.take(m)
                 }
-                // The newest by tick (a delay can put an older frame behind a newer one).
-                Ok(Message::HolePose(h)) if node == Node::Rcc => {
-                    if inbox.hole.is_none_or(|o| h.header.tick >= o.header.tick) {
-                        inbox.hole = Some(h);
-                    }
-                }
-                Ok(Message::PegState(p)) if node == Node::Cpu => {
-                    if inbox.peg.is_none_or(|o| p.header.tick >= o.header.tick) {
-                        inbox.peg = Some(p);
-                    }
-                }
-                Ok(Message::SupervisorCommand(c)) => {
-                    if inbox.commands.push(c.command).is_err() {
-                        inbox.rejected = inbox.rejected.saturating_add(1);
-                    }
-                }
-                Ok(Message::ScenarioParams(p)) => inbox.params = Some(p),
-                Ok(Message::EmergencyStop(e)) => inbox.estop = Some(e),
                 Ok(_) => {}
-                Err(_) => inbox.rejected = inbox.rejected.saturating_add(1),
+                Err(_) => inbox.reject(),
             }
         }
         inbox
+    }
+
+    /// Keeps a message this node acts on.
+    fn take(&mut self, m: Message) {
+        match m {
+            Message::Sensor(_, s) => {
+                if self.sensors.push(s).is_err() {
+                    self.reject();
+                }
+            }
+            // The newest by tick (a delay can put an older frame behind a newer one).
+            Message::HolePose(h) => {
+                if self.hole.is_none_or(|o| h.header.tick >= o.header.tick) {
+                    self.hole = Some(h);
+                }
+            }
+            Message::PegState(p) => {
+                if self.peg.is_none_or(|o| p.header.tick >= o.header.tick) {
+                    self.peg = Some(p);
+                }
+            }
+            Message::SupervisorCommand(c) => {
+                if self.commands.push(c.command).is_err() {
+                    self.reject();
+                }
+            }
+            Message::ScenarioParams(p) => self.params = Some(p),
+            Message::EmergencyStop(e) => self.estop = Some(e),
+            // the peer's status and heartbeat are the cell supervisor's business: an agent
+            // watches its peer by the cooperation frames
+            Message::Actuator(..)
+            | Message::Status(..)
+            | Message::Heartbeat(..)
+            | Message::Telemetry(..) => {}
+        }
+    }
+
+    fn reject(&mut self) {
+        self.rejected = self.rejected.saturating_add(1);
     }
 }

@@ -1,0 +1,96 @@
+//! What each agent's inbox keeps of one tick's frames: what it receives by the protocol's table
+//! (its own sensor frame, the peer's cooperation frame, the supervisor's frames), nothing of the
+//! other machine's control loop or its own cooperation frame, and undecodable frames counted.
+
+use agent_core::inbox::Inbox;
+use protocol::{
+    AgentState, Frame, Header, HolePose, Message, Node, PegState, Phase, SensorReadings,
+    SupervisorCommand,
+};
+
+fn header(tick: u32) -> Header {
+    Header { tick, alive: 0 }
+}
+
+fn sensor(node: Node, c0: i32) -> Frame {
+    Message::Sensor(
+        node,
+        SensorReadings {
+            header: header(4),
+            counts: [c0, 0, 0],
+            drive_fault: false,
+        },
+    )
+    .encode()
+    .unwrap()
+}
+
+fn hole(tick: u32) -> Frame {
+    Message::HolePose(HolePose {
+        header: header(tick),
+        mouth: [0.0; 3],
+        axis: [0.0, 0.0, 1.0],
+        state: AgentState::GrossMotion,
+        aligned: false,
+    })
+    .encode()
+    .unwrap()
+}
+
+fn peg(tick: u32) -> Frame {
+    Message::PegState(PegState {
+        header: header(tick),
+        turn: [0.0; 3],
+        distance_z: 0.01,
+        state: AgentState::GrossMotion,
+        phase: Phase::Approach,
+    })
+    .encode()
+    .unwrap()
+}
+
+fn tick_frames() -> Vec<Frame> {
+    vec![
+        sensor(Node::Rcc, 11),
+        sensor(Node::Cpu, 22),
+        hole(3),
+        peg(3),
+        Message::SupervisorCommand(SupervisorCommand {
+            header: header(4),
+            command: protocol::Command::Arm,
+        })
+        .encode()
+        .unwrap(),
+    ]
+}
+
+#[test]
+fn the_translator_keeps_its_sensor_frame_the_hole_pose_and_the_command() {
+    let inbox = Inbox::parse(Node::Rcc, &tick_frames());
+    assert_eq!(inbox.sensors.len(), 1);
+    assert_eq!(inbox.sensors[0].counts[0], 11);
+    assert_eq!(inbox.hole.map(|h| h.header.tick), Some(3));
+    assert!(inbox.peg.is_none());
+    assert_eq!(inbox.commands.as_slice(), &[protocol::Command::Arm]);
+    assert_eq!(inbox.rejected, 0);
+}
+
+#[test]
+fn the_wrist_keeps_its_sensor_frame_the_peg_state_and_the_command() {
+    let inbox = Inbox::parse(Node::Cpu, &tick_frames());
+    assert_eq!(inbox.sensors.len(), 1);
+    assert_eq!(inbox.sensors[0].counts[0], 22);
+    assert_eq!(inbox.peg.map(|p| p.header.tick), Some(3));
+    assert!(inbox.hole.is_none());
+    assert_eq!(inbox.commands.as_slice(), &[protocol::Command::Arm]);
+    assert_eq!(inbox.rejected, 0);
+}
+
+#[test]
+fn the_newest_cooperation_frame_wins_and_undecodable_frames_are_counted() {
+    let garbage = Frame::new(0x200, &[0xAA; 32]).unwrap();
+    let unknown = Frame::new(0x7FF, &[0; 8]).unwrap();
+    let inbox = Inbox::parse(Node::Rcc, &[hole(7), hole(5), garbage, unknown]);
+    assert_eq!(inbox.hole.map(|h| h.header.tick), Some(7));
+    assert_eq!(inbox.rejected, 2);
+}
