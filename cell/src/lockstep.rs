@@ -134,14 +134,14 @@ impl RunResult {
     }
 }
 
-fn idx(node: Node) -> usize {
+/// The plant's duties and enable of `node`'s drives (`None` for the plant).
+fn drive_of(cmd: &mut DriveCommands, node: Node) -> Option<(&mut [f64; 3], &mut bool)> {
     match node {
-        Node::Cpu => 1,
-        _ => 0,
+        Node::Rcc => Some((&mut cmd.rcc, &mut cmd.rcc_enable)),
+        Node::Cpu => Some((&mut cmd.cpu, &mut cmd.cpu_enable)),
+        Node::Plant => None,
     }
 }
-
-const NODES: [Node; 2] = [Node::Rcc, Node::Cpu];
 
 /// After a first wait of `deadline` for an agent that then missed, later waits for it are this
 /// short (it is already late; do not stall the cell on it).
@@ -201,8 +201,14 @@ struct Outcome {
 impl Outcome {
     /// The first fault, with its reason (`None` if no status frame gave it).
     fn fault(&self) -> Option<(Node, FaultReason)> {
-        self.first_fault
-            .map(|n| (n, self.reasons[idx(n)].unwrap_or(FaultReason::None)))
+        self.first_fault.map(|n| (n, self.reason(n)))
+    }
+
+    /// The first fault reason `node`'s status frames gave (`None` if none did).
+    fn reason(&self, node: Node) -> FaultReason {
+        node.machine_index()
+            .and_then(|i| self.reasons.get(i).copied().flatten())
+            .unwrap_or(FaultReason::None)
     }
 
     /// How the run ended, most severe cause first; `stuck`: the agent the supervisor gave up on.
@@ -409,9 +415,8 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
         if both && self.tally.iter().all(|t| t.complete(k) != Some(false)) {
             return Ok(self.port.receive()?);
         }
-        let first_miss = NODES
-            .iter()
-            .any(|n| !got[idx(*n)] && self.drive_watchdogs[idx(*n)].run_of_misses() == 0);
+        let first_miss = (got.iter().zip(&self.drive_watchdogs))
+            .any(|(got, watchdog)| !got && watchdog.run_of_misses() == 0);
         let limit = if both || first_miss {
             deadline
         } else {
@@ -434,57 +439,59 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
         let from = protocol::MessageId::sender_of_raw(frame.id());
         let msg = self.rec.frame(k, frame);
         match &msg {
-            Some(Message::Status(n @ (Node::Rcc | Node::Cpu), st))
-                if st.state == AgentState::Fault =>
-            {
-                self.outcome.reasons[idx(*n)].get_or_insert(st.fault);
+            Some(Message::Status(n, st)) if st.state == AgentState::Fault => {
+                if let Some(reason) = n
+                    .machine_index()
+                    .and_then(|i| self.outcome.reasons.get_mut(i))
+                {
+                    reason.get_or_insert(st.fault);
+                }
             }
             Some(Message::PegState(p)) => {
                 self.believed_depth = Some(Belief::depth_from_distance(p.distance_z));
             }
             _ => {}
         }
-        if let (Some(m), Some(n @ (Node::Rcc | Node::Cpu))) = (&msg, from) {
+        if let (Some(m), Some(tally)) = (
+            &msg,
+            from.and_then(Node::machine_index)
+                .and_then(|i| self.tally.get_mut(i)),
+        ) {
             let t = m.header().tick;
             match m {
-                Message::Actuator(_, a) => self.tally[idx(n)].close(t, a.frames),
-                _ => self.tally[idx(n)].frame(t),
+                Message::Actuator(_, a) => tally.close(t, a.frames),
+                _ => tally.frame(t),
             }
         }
         let Some(Message::Actuator(node, a)) = msg else {
             return;
         };
-        let i = idx(node);
+        let Some(i) = node.machine_index() else {
+            return;
+        };
         if a.header.tick != k || got[i] {
             self.late[i] += 1;
             // A drive takes the newest command it receives: a late one newer than the one in
             // force is applied (and feeds the watchdog); an older one is dropped.
             if a.header.tick < k && self.applied_tick[i].is_none_or(|t| a.header.tick > t) {
                 self.fed_late[i] = true;
-                self.apply(node, &a);
+                self.apply(node, i, &a);
             }
             return;
         }
         got[i] = true;
-        self.apply(node, &a);
+        self.apply(node, i, &a);
     }
 
     /// Puts an actuator command in force (the enable only while the drive watchdog is armed).
-    fn apply(&mut self, node: Node, a: &protocol::ActuatorCommand) {
-        let i = idx(node);
+    fn apply(&mut self, node: Node, i: usize, a: &protocol::ActuatorCommand) {
         self.applied_tick[i] = Some(a.header.tick);
         let duty = a.duty.map(f64::from);
         // A tripped drive watchdog keeps the drives off until the supervisor re-arms it.
         let enable = self.drive_watchdogs[i].command() && a.enable;
-        match node {
-            Node::Cpu => {
-                self.cmd.cpu = duty;
-                self.cmd.cpu_enable = enable;
-            }
-            _ => {
-                self.cmd.rcc = duty;
-                self.cmd.rcc_enable = enable;
-            }
+        if let Some((d, e)) = drive_of(&mut self.cmd, node) {
+            *d = duty;
+            *e = enable;
         }
     }
 
@@ -492,8 +499,7 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
     /// command watchdog de-energises it and the plant reports the agent silent. Notes an agent
     /// process that exited.
     fn account_misses(&mut self, k: u32, got: [bool; 2]) {
-        for node in NODES {
-            let i = idx(node);
+        for (i, node) in Node::MACHINES.into_iter().enumerate() {
             if got[i] {
                 continue;
             }
@@ -502,9 +508,8 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
                 continue;
             }
             if self.drive_watchdogs[i].miss() {
-                match node {
-                    Node::Cpu => self.cmd.cpu_enable = false,
-                    _ => self.cmd.rcc_enable = false,
+                if let Some((_, enable)) = drive_of(&mut self.cmd, node) {
+                    *enable = false;
                 }
                 if self.outcome.silent.is_none() {
                     self.outcome.silent = Some((node, k));
@@ -592,7 +597,7 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
     fn belief(&self) -> Belief {
         let report = |v: &crate::timeline::AgentView, n: Node| AgentReport {
             state: v.state,
-            fault: self.outcome.reasons[idx(n)].unwrap_or(FaultReason::None),
+            fault: self.outcome.reason(n),
         };
         Belief {
             rcc: report(&self.rec.rcc, Node::Rcc),
@@ -626,7 +631,7 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
         // those that came in after.
         let mut belief = self.outcome.belief.unwrap_or_default();
         for (r, n) in [(&mut belief.rcc, Node::Rcc), (&mut belief.cpu, Node::Cpu)] {
-            r.fault = self.outcome.reasons[idx(n)].unwrap_or(FaultReason::None);
+            r.fault = self.outcome.reason(n);
         }
         let verdict = verdict::judge(&self.criteria, ending, &truth, &belief);
         let digest = self.rec.digest();

@@ -63,7 +63,7 @@ impl RemoteAgents {
             kill_at: None,
             deadline: TICK_DEADLINE,
         };
-        for node in [Node::Rcc, Node::Cpu] {
+        for node in Node::MACHINES {
             let mut cmd = make(node);
             cmd.stdin(Stdio::null())
                 .stdout(Stdio::null())
@@ -172,7 +172,7 @@ pub fn wait_for_agents<B: BusPort>(
         }
         let left = timeout.saturating_sub(t0.elapsed());
         if left.is_zero() {
-            let missing: Vec<&str> = [Node::Rcc, Node::Cpu]
+            let missing: Vec<&str> = Node::MACHINES
                 .iter()
                 .zip(seen)
                 .filter(|(_, s)| !s)
@@ -188,12 +188,9 @@ pub fn wait_for_agents<B: BusPort>(
             Ok(Some(f)) => {
                 if let Ok(Message::Heartbeat(node, h)) = Message::decode(&f)
                     && h.header.tick == ANNOUNCE_TICK
+                    && let Some(seen) = node.machine_index().and_then(|i| seen.get_mut(i))
                 {
-                    match node {
-                        Node::Rcc => seen[0] = true,
-                        Node::Cpu => seen[1] = true,
-                        Node::Plant => {}
-                    }
+                    *seen = true;
                 }
             }
             Ok(None) => {}

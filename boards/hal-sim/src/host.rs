@@ -171,12 +171,8 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
 
     /// Sends this board's presence announcement (see [`ANNOUNCE_TICK`]).
     pub fn announce(&mut self) -> Result<(), HostError> {
-        let hb = match self.node {
-            Node::Cpu => Node::Cpu,
-            _ => Node::Rcc,
-        };
         let frame = Message::Heartbeat(
-            hb,
+            self.node,
             protocol::Heartbeat {
                 header: Header {
                     tick: ANNOUNCE_TICK,
