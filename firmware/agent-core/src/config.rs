@@ -220,6 +220,19 @@ pub fn ticks_in(duration_us: u32, period_us: u32) -> u32 {
     (duration_us / period_us.max(1)).max(1)
 }
 
+/// Whole ticks of the control period `dt_s` in `seconds`, at least 1: [`ticks_in`] for the
+/// limits the machines' configurations give in seconds (f32 on the target: the quotient is
+/// truncated, so a limit of n periods may count n − 1 ticks). An infinite time is `u32::MAX`
+/// ticks (never reached by a counter compared with `>`); a NaN or non-positive time or period, 1.
+pub fn ticks_in_s(seconds: f32, dt_s: f32) -> u32 {
+    if dt_s > 0.0 && seconds > 0.0 {
+        // `as` saturates: +∞ → u32::MAX
+        ((seconds / dt_s) as u32).max(1)
+    } else {
+        1
+    }
+}
+
 /// The drives: force ↔ duty scaling and the force limit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DriveConfig {

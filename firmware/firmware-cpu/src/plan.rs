@@ -8,6 +8,7 @@
 
 use crate::agent::{CpuMachine, exp_rotation};
 use crate::kinematics;
+use agent_core::config::ticks_in_s;
 use agent_core::machine::{Plan, PlanContext, Planner};
 use nalgebra::Vector3;
 use protocol::{AgentState, FaultReason, PegState, Phase};
@@ -80,13 +81,7 @@ impl CpuMachine {
     }
 
     fn check_timeout(&self, ctx: &mut PlanContext<'_, Self>) {
-        let dt = ctx.dt();
-        let limit = if dt > 0.0 {
-            self.config.timeout_s / dt
-        } else {
-            f32::INFINITY
-        };
-        if ctx.ticks_in_motion() as f32 > limit {
+        if ctx.ticks_in_motion() > ticks_in_s(self.config.timeout_s, ctx.dt()) {
             ctx.trip(FaultReason::Timeout);
         }
     }

@@ -255,6 +255,23 @@ fn follows_the_translator_to_inserted_and_holds_on_its_fault() {
 }
 
 #[test]
+fn motion_longer_than_the_timeout_is_a_timeout_fault() {
+    let mut cfg = CpuAgentConfig::default();
+    cfg.timeout_s = 0.2;
+    let mut c = cell(cfg, TILT);
+    start(&mut c);
+    // the translator stays in gross motion: the wrist aligns and waits
+    c.run(150);
+    assert_ne!(c.agent.state(), AgentState::Fault);
+    let ticks = c
+        .run_until(200, |c| c.agent.state() == AgentState::Fault)
+        .unwrap();
+    assert_eq!(c.agent.fault(), FaultReason::Timeout);
+    // 0.2 s at 1 ms: the fault within a tick or two of the 200th tick in motion
+    assert!((48..=53).contains(&ticks), "{ticks}");
+}
+
+#[test]
 fn peer_silence_in_motion_trips() {
     let mut c = cell(CpuAgentConfig::default(), TILT);
     start(&mut c);

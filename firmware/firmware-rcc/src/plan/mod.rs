@@ -111,11 +111,7 @@ const GOVERNOR_SPAN: f32 = 0.25;
 
 /// Ticks in `seconds` at the control period `dt` (at least one).
 pub(crate) fn ticks(seconds: f32, dt: f32) -> u32 {
-    if dt > 0.0 && seconds.is_finite() && seconds > 0.0 {
-        ((seconds / dt) as u32).max(1)
-    } else {
-        1
-    }
+    agent_core::config::ticks_in_s(seconds, dt)
 }
 
 impl Planner for RccMachine {
