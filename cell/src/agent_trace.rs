@@ -8,8 +8,8 @@
 //! trajectory digest equals an unwrapped run's).
 
 use crate::error::CellError;
-use crate::inprocess::{self, InProcessAgents};
-use crate::lockstep::{self, RunOptions, RunResult};
+use crate::inprocess;
+use crate::lockstep::{RunOptions, RunResult};
 use crate::scenario::Scenario;
 use crate::scenario_bridge as bridge;
 use agent_core::io::{Agent, TickInput, TickOutput};
@@ -171,29 +171,18 @@ impl RecordedRun {
 
 /// Runs `sc` in process (as `cell run` does, `opts` as given) with both agents recorded.
 pub fn record(sc: &Scenario, opts: &RunOptions) -> Result<RecordedRun, CellError> {
-    let params = bridge::scenario_params(sc)?;
-    let config = bridge::cell_config(sc, &params);
-    let (rcc_cfg, cpu_cfg) = cell_config::agent_configs(&config);
+    let config = bridge::cell_config(sc, &bridge::scenario_params(sc)?);
     let faults = FaultInjection {
         seed: sc.run.seed,
         ..FaultInjection::NONE
     };
-    let (mut agents, mut port) = InProcessAgents::with_agents(
-        Recording::new(RccAgent::new(rcc_cfg)),
-        Recording::new(CpuAgent::new(cpu_cfg)),
-        sc.run.period_us,
-        faults,
-    );
-    let mut plant = bridge::plant(sc)?;
-    let result = lockstep::run(
-        &mut plant,
-        &mut port,
-        &mut agents,
-        params,
-        bridge::max_ticks(sc)?,
-        opts,
-        &mut |_| {},
-    )?;
+    let recorded = |rcc, cpu| {
+        (
+            Recording::new(RccAgent::new(rcc)),
+            Recording::new(CpuAgent::new(cpu)),
+        )
+    };
+    let (result, agents) = inprocess::run_with(sc, opts, faults, recorded, &mut |_| {})?;
 
     // The wrapper must be transparent: an unwrapped run gives the same trajectory.
     let plain = inprocess::run(sc, opts, faults, &mut |_| {})?;

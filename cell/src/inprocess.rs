@@ -5,17 +5,13 @@ use crate::error::CellError;
 use crate::lockstep::{self, AgentSide, Event, RunOptions, RunResult};
 use crate::scenario::Scenario;
 use crate::scenario_bridge as bridge;
+use crate::verdict::node_name;
 use agent_core::io::Agent;
 use firmware_cpu::{CpuAgent, CpuAgentConfig};
 use firmware_rcc::{RccAgent, RccAgentConfig};
 use hal_sim::{AgentHost, FaultInjection, InProcessBus, InProcessPort};
 use protocol::Node;
 use std::time::Duration;
-
-/// The bus's node names.
-pub const PLANT_NODE: &str = "plant";
-pub const RCC_NODE: &str = "rcc";
-pub const CPU_NODE: &str = "cpu";
 
 /// The in-process cell: the bus and the two hosted agents (the firmware's, or any [`Agent`]s in
 /// their place — e.g. wrappers that record what the agents see).
@@ -46,9 +42,9 @@ impl<R: Agent, C: Agent> InProcessAgents<R, C> {
         faults: FaultInjection,
     ) -> (Self, InProcessPort) {
         let bus = InProcessBus::new(faults);
-        let plant_port = bus.attach(PLANT_NODE);
-        let rcc = AgentHost::new(Node::Rcc, rcc, bus.attach(RCC_NODE), period_us);
-        let cpu = AgentHost::new(Node::Cpu, cpu, bus.attach(CPU_NODE), period_us);
+        let plant_port = bus.attach(node_name(Node::Plant));
+        let rcc = AgentHost::new(Node::Rcc, rcc, bus.attach(node_name(Node::Rcc)), period_us);
+        let cpu = AgentHost::new(Node::Cpu, cpu, bus.attach(node_name(Node::Cpu)), period_us);
         (Self { bus, rcc, cpu }, plant_port)
     }
 }
@@ -64,21 +60,11 @@ impl<R: Agent, C: Agent> AgentSide for InProcessAgents<R, C> {
     }
 
     fn silence(&mut self, node: Node) -> bool {
-        let name = match node {
-            Node::Rcc => RCC_NODE,
-            Node::Cpu => CPU_NODE,
-            Node::Plant => PLANT_NODE,
-        };
-        self.bus.set_silenced(name, true)
+        self.bus.set_silenced(node_name(node), true)
     }
 
     fn bus_off(&mut self, node: Node) -> bool {
-        let name = match node {
-            Node::Rcc => RCC_NODE,
-            Node::Cpu => CPU_NODE,
-            Node::Plant => PLANT_NODE,
-        };
-        self.bus.set_bus_off(name)
+        self.bus.set_bus_off(node_name(node))
     }
 
     fn exited(&mut self) -> Option<(Node, String)> {
@@ -97,11 +83,25 @@ pub fn run(
     faults: FaultInjection,
     on_event: &mut dyn FnMut(Event),
 ) -> Result<RunResult, CellError> {
+    let firmware = |rcc, cpu| (RccAgent::new(rcc), CpuAgent::new(cpu));
+    run_with(sc, opts, faults, firmware, on_event).map(|(result, _)| result)
+}
+
+/// [`run`] with the agents `make` builds from the scenario's agent configurations (the
+/// firmware's, or wrappers around it); returns the agents after the run with its result.
+pub fn run_with<R: Agent, C: Agent>(
+    sc: &Scenario,
+    opts: &RunOptions,
+    faults: FaultInjection,
+    make: impl FnOnce(RccAgentConfig, CpuAgentConfig) -> (R, C),
+    on_event: &mut dyn FnMut(Event),
+) -> Result<(RunResult, InProcessAgents<R, C>), CellError> {
     let params = bridge::scenario_params(sc)?;
     let (rcc, cpu) = bridge::agent_configs(sc, &params);
+    let (rcc, cpu) = make(rcc, cpu);
     let mut plant = bridge::plant(sc)?;
-    let (mut agents, mut port) = InProcessAgents::new(rcc, cpu, sc.run.period_us, faults);
-    lockstep::run(
+    let (mut agents, mut port) = InProcessAgents::with_agents(rcc, cpu, sc.run.period_us, faults);
+    let result = lockstep::run(
         &mut plant,
         &mut port,
         &mut agents,
@@ -109,5 +109,6 @@ pub fn run(
         bridge::max_ticks(sc)?,
         opts,
         on_event,
-    )
+    )?;
+    Ok((result, agents))
 }
