@@ -5,7 +5,7 @@
 //!   bytes and a valid CAN FD length (`const` assertions at the bottom of this file);
 //! - the decoder's length check (a frame must be exactly the padded size);
 //! - the routing ([`crate::routing`]): each identifier's wire type ([`MessageKind`]), sender and
-//!   receivers, so which identifier a [`Message`](crate::Message) goes under, which variant a
+//!   receivers, so which identifier a [`Message`] goes under, which variant a
 //!   frame decodes to and which node takes it;
 //! - the DBC file ([`crate::dbc`]), whose start bits are the running bit offsets below.
 //!
@@ -160,7 +160,7 @@ pub const fn wire_size(signals: &[Signal]) -> usize {
 
 /// A wire type with a fixed layout.
 pub trait WireSize {
-    /// The [`Message`](crate::Message) variant this type travels in.
+    /// The [`Message`] variant this type travels in.
     const KIND: MessageKind;
     /// The fields, in wire order, starting with the E2E CRC.
     const SIGNALS: &'static [Signal];
@@ -446,7 +446,7 @@ impl WireSize for Telemetry {
     ];
 }
 
-/// The wire types, as the [`Message`](crate::Message) variants carry them.
+/// The wire types, as the [`Message`] variants carry them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum MessageKind {
     EmergencyStop,
@@ -476,7 +476,7 @@ impl MessageKind {
         MessageKind::Telemetry,
     ];
 
-    /// Whether the [`Message`](crate::Message) variant of this kind names a node (there is one
+    /// Whether the [`Message`] variant of this kind names a node (there is one
     /// identifier per node).
     pub const fn is_per_node(self) -> bool {
         matches!(
@@ -514,7 +514,7 @@ pub struct MessageLayout {
     pub id: MessageId,
     /// DBC message name.
     pub name: &'static str,
-    /// The wire type's kind: which [`Message`](crate::Message) variant the frames decode to.
+    /// The wire type's kind: which [`Message`] variant the frames decode to.
     pub kind: MessageKind,
     /// The node the variant names (see [`MessageKind::is_per_node`]); `None` for the others.
     pub node: Option<Node>,
