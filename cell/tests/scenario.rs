@@ -233,7 +233,6 @@ fn scenario_ranges_wider_than_the_agents_accept_are_rejected_naming_the_key() {
 /// activation kind.
 #[test]
 fn validation_takes_only_what_the_agents_take() {
-    use agent_core::config::ActivationParams;
     use agent_core::supervision::TaskParams;
     use pkm_cell::scenario_bridge::scenario_params;
     let base = deep_bore();
@@ -272,15 +271,8 @@ fn validation_takes_only_what_the_agents_take() {
                 };
                 accepted += 1;
                 let p = scenario_params(&sc).expect("a valid scenario's frame");
-                let task = TaskParams {
-                    activation: ActivationParams {
-                        kind: p.activation,
-                        switch_distance_m: p.switch_distance_m,
-                        blend_width_m: p.blend_width_m,
-                    },
-                    insertion_force_n: p.insertion_force_n,
-                    insertion_depth_m: p.insertion_depth_m,
-                };
+                // what an agent takes from the frame (and checks before it uses it)
+                let task = TaskParams::default().with_scenario(&p);
                 assert!(
                     task.is_valid(),
                     "{kind}: {key} = {v} passed validation: {task:?}"
