@@ -185,6 +185,7 @@ impl Machine for RccMachine {
                 | RccStage::Contact
                 | RccStage::Bore
                 | RccStage::Stopping
+                | RccStage::Cone
                 | RccStage::Search(_)
         );
         let e = &self.config.end;

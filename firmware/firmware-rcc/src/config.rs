@@ -114,6 +114,21 @@ pub struct BoreConfig {
     pub jam_s: f32,
 }
 
+/// The cone sweep for a peg stuck on the chamfer's lower ridge: the wrist sweeps the hole's axis
+/// around cones of these half-angles while the peg is pushed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConeConfig {
+    pub enabled: bool,
+    /// Half-angles of the cones, in order \[rad\] (each covers the tilts within the chamfer's
+    /// tolerance, ≈ 0.1°, of it).
+    pub half_angles_rad: [f32; 2],
+    /// One turn around a cone takes this long \[s\] (the peg must slide r·θ while the sweep
+    /// passes the right direction).
+    pub period_s: f32,
+    /// The rate the wrist is asked to tilt at onto a cone \[rad/s\].
+    pub radial_rate_rad_s: f32,
+}
+
 /// The tilt-and-slide search (mechanics.md §6): for a peg that rests on the face (no chamfer, a
 /// lateral error beyond the clearance) or is stuck on the chamfer's lower ridge (a tilted peg the
 /// chamfer centred off the axis).
@@ -208,6 +223,7 @@ pub struct RccAgentConfig {
     pub guard: GuardConfig,
     pub contact: ContactConfig,
     pub bore: BoreConfig,
+    pub cone: ConeConfig,
     pub search: SearchConfig,
     pub end: EndDetection,
     /// Gross motion longer than this is a `Timeout` \[s\].
@@ -321,6 +337,12 @@ impl Default for RccAgentConfig {
                 tilt_min_lever_m: 1.5e-3,
                 progress_m: 1.0e-4,
                 jam_s: 0.5,
+            },
+            cone: ConeConfig {
+                enabled: true,
+                half_angles_rad: [0.25_f32.to_radians(), 0.45_f32.to_radians()],
+                period_s: 3.0,
+                radial_rate_rad_s: 0.05,
             },
             search: SearchConfig {
                 enabled: false,
@@ -445,6 +467,9 @@ impl RccAgentConfig {
             ]
             .into_iter()
             .all(pos)
+            && self.cone.half_angles_rad.into_iter().all(nonneg)
+            && pos(self.cone.period_s)
+            && pos(self.cone.radial_rate_rad_s)
             && nonneg(s.push_n)
             && nonneg(s.press_n)
             && frac(s.slide_block_frac)

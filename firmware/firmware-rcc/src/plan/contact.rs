@@ -36,9 +36,14 @@ impl RccMachine {
             // within r·θ), or on the face where it touched (the mouth anywhere within the lateral
             // uncertainty).
             let t = self.frame.to_task(&ctx.pose().tip);
-            let slid = Vector3::new(t.x, t.y, 0.0) - self.fine.contact_lat;
+            // Slid since the guard band (a chamfer can slide the soft peg before the contact
+            // is detected).
+            let from = self.fine.band_lat.unwrap_or(self.fine.contact_lat);
+            let slid = Vector3::new(t.x, t.y, 0.0) - from;
             let ridge = agent_core::norm(&slid) > c.bore.probe_min_slide_m;
-            if c.search.enabled {
+            if ridge && c.cone.enabled {
+                self.start_cone();
+            } else if c.search.enabled {
                 self.start_search(ctx, ridge);
             } else {
                 ctx.trip(FaultReason::HoleNotFound);

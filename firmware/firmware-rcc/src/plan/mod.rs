@@ -11,6 +11,8 @@
 //! - `bore`: probe across the mouth for its centre, then push, laterally stiff about that
 //!   centre; the lateral offset the wall forces on the peg, over the lever below the wrist's
 //!   centre, is the relative tilt, which the wrist is asked to turn away; stop at the depth;
+//! - `cone`: a peg stuck on the chamfer's lower ridge (a relative tilt): the wrist sweeps the
+//!   hole's axis around a cone until the peg drops in;
 //! - `search`: tilt-and-slide, for a peg on the face or on the chamfer's lower ridge.
 //!
 //! The axial force is programmed through the set-point: held push/K_z beyond the tip, with a
@@ -19,6 +21,7 @@
 
 mod approach;
 mod bore;
+mod cone;
 mod contact;
 mod gross;
 mod search;
@@ -47,6 +50,8 @@ pub enum RccStage {
     Bore,
     /// Depth reached: the controlled stop.
     Stopping,
+    /// On the chamfer's ridge: the wrist sweeps the hole's axis around a cone.
+    Cone,
     /// The tilt-and-slide search.
     Search(SearchStep),
 }
@@ -80,6 +85,7 @@ pub struct FineState {
     /// The relative tilt the translator estimates (W, rotation vector that turns the hole onto
     /// the peg) \[rad\]; zero when it has no estimate.
     pub(crate) tilt: Vector3<f32>,
+    pub(crate) cone: cone::Cone,
     pub(crate) search: search::Search,
 }
 
@@ -100,6 +106,7 @@ impl Default for FineState {
             settle_ticks: 0,
             turn: Vector3::zeros(),
             tilt: Vector3::zeros(),
+            cone: cone::Cone::default(),
             search: search::Search::default(),
         }
     }
@@ -154,6 +161,10 @@ impl Planner for RccMachine {
                 self.stopping(ctx);
                 true
             }
+            RccStage::Cone => {
+                self.cone(ctx);
+                true
+            }
             RccStage::Search(step) => {
                 self.search(ctx, step);
                 true
@@ -177,7 +188,7 @@ impl Planner for RccMachine {
             AgentState::GrossMotion => Phase::Approach,
             AgentState::FineMotion => match self.stage {
                 _ if activation < 1.0 => Phase::Switch,
-                RccStage::Contact => Phase::ChamferCrossing,
+                RccStage::Contact | RccStage::Cone => Phase::ChamferCrossing,
                 // Inside the bore the contacts are not observable without a force sensor; the
                 // plant's ContactState has the truth.
                 RccStage::Bore | RccStage::Stopping => Phase::LineContact,
