@@ -93,6 +93,10 @@ pub struct BoreConfig {
     pub speed_m_s: f32,
     /// Deceleration to the programmed depth \[m/s²\].
     pub decel_m_s2: f32,
+    /// Near the mouth the insertion speed is at most this × the depth \[1/s\]: the tilt servo
+    /// (gain `tilt_gain_per_s`) keeps the relative tilt times the depth — what decides two-point
+    /// contact — shrinking only while the depth grows slower than that gain × the depth.
+    pub entry_rate_per_s: f32,
     /// Probe across the mouth after sliding in off the chamfer: only after a slide longer than
     /// this \[m\] ...
     pub probe_min_slide_m: f32,
@@ -112,6 +116,11 @@ pub struct BoreConfig {
     /// Jammed: less than `progress_m` of depth in `jam_s` at the programmed force \[m, s\].
     pub progress_m: f32,
     pub jam_s: f32,
+    /// Wedged: after `relief_after_s` without progress the push is taken off for `relief_s`
+    /// (repeatedly, every `relief_after_s + relief_s`), so the wrist can turn the hole the
+    /// wedge holds — the wrist's drives cannot beat the friction of a pushed two-point contact.
+    pub relief_after_s: f32,
+    pub relief_s: f32,
 }
 
 /// The cone sweep for a peg stuck on the chamfer's lower ridge: the wrist sweeps the hole's axis
@@ -311,7 +320,7 @@ impl Default for RccAgentConfig {
                 slow_s: 0.005,
                 sideways_m_s: 3.0e-4,
                 collision_lag_m: 1.0e-3,
-                slid_m: 3.0e-5,
+                slid_m: 1.2e-5,
             },
             contact: ContactConfig {
                 force_ramp_s: 0.03,
@@ -328,7 +337,8 @@ impl Default for RccAgentConfig {
             bore: BoreConfig {
                 speed_m_s: 0.025,
                 decel_m_s2: 0.1,
-                probe_min_slide_m: 2.0e-5,
+                entry_rate_per_s: 5.0,
+                probe_min_slide_m: 5.0e-6,
                 probe_speed_m_s: 3.0e-4,
                 probe_block_m: 6.0e-6,
                 probe_max_m: 8.0e-5,
@@ -336,7 +346,9 @@ impl Default for RccAgentConfig {
                 tilt_gain_per_s: 20.0,
                 tilt_min_lever_m: 1.5e-3,
                 progress_m: 1.0e-4,
-                jam_s: 0.5,
+                jam_s: 1.2,
+                relief_after_s: 0.1,
+                relief_s: 0.15,
             },
             cone: ConeConfig {
                 enabled: true,
@@ -438,12 +450,15 @@ impl RccAgentConfig {
             && [
                 b.speed_m_s,
                 b.decel_m_s2,
+                b.entry_rate_per_s,
                 b.probe_speed_m_s,
                 b.probe_block_m,
                 b.probe_max_m,
                 b.tilt_min_lever_m,
                 b.progress_m,
                 b.jam_s,
+                b.relief_after_s,
+                b.relief_s,
             ]
             .into_iter()
             .all(pos)

@@ -26,7 +26,8 @@ impl RccMachine {
         let t = self.frame.to_task(&ctx.pose().tip);
         let f = &mut self.fine;
         f.centre = Vector3::new(t.x, t.y, 0.0);
-        let slide = f.centre - f.contact_lat;
+        // Slid since the guard band (the chamfer can slide the soft peg before a contact is seen).
+        let slide = f.centre - f.band_lat.unwrap_or(f.contact_lat);
         f.probe = if slid && agent_core::norm(&slide) > c.bore.probe_min_slide_m {
             Some((slide / agent_core::norm(&slide), 0.0))
         } else {
@@ -54,8 +55,14 @@ impl RccMachine {
         let v = c
             .bore
             .speed_m_s
-            .min(c.guard.speed_m_s + fpu_sqrt::sqrtf(2.0 * c.bore.decel_m_s2 * left));
-        self.push_along_axis(ctx, self.fine.push, v);
+            .min(c.guard.speed_m_s + fpu_sqrt::sqrtf(2.0 * c.bore.decel_m_s2 * left))
+            .min(
+                c.guard
+                    .speed_m_s
+                    .max(c.bore.entry_rate_per_s * -self.distance),
+            );
+        let push = if self.wedged(dt) { 0.0 } else { self.fine.push };
+        self.push_along_axis(ctx, push, v);
         let centre = self.fine.centre;
         self.move_lateral_toward(ctx, &centre, f32::INFINITY);
         self.estimate_tilt(ctx);
@@ -72,6 +79,14 @@ impl RccMachine {
         if self.fine.since_progress >= ticks(c.bore.jam_s, dt) {
             ctx.trip(FaultReason::Jammed);
         }
+    }
+
+    /// True while the push is off to relieve a wedge (see `BoreConfig::relief_s`).
+    fn wedged(&self, dt: f32) -> bool {
+        let b = &self.config.bore;
+        let after = ticks(b.relief_after_s, dt);
+        let cycle = after + ticks(b.relief_s, dt);
+        self.fine.since_progress >= after && self.fine.since_progress % cycle >= after
     }
 
     /// The probe across the mouth: the x-y set-point moves along the slide direction until the
