@@ -124,6 +124,43 @@ fn a_tilt_beyond_the_wedging_angle_is_aligned_by_the_wrist_in_the_bore() {
 }
 
 #[test]
+fn ridge_stuck_peg_is_freed_by_the_cone() {
+    // Mission trial 2 (seed 1): a lateral error with a 0.39° tilt. The chamfer centres the tilted
+    // peg r·θ off the axis, where its edge straddles the chamfer's lower ridge and friction holds
+    // it: "hole not found" at 0.5 mm. The wrist sweeping the hole's axis around a cone takes the
+    // relative tilt through ≈ 0 and the peg drops in.
+    let mut sc = bundled("reference");
+    sc.placement.rcc_base_offset_m = [-4.0e-5, -1.11e-4, 0.0];
+    sc.placement.cpu_base_tilt_deg = [0.388, -0.032, 0.0];
+    sc.parts.peg_diameter_m = sc.parts.hole_diameter_m - 8.4e-6;
+    sc.friction.mu = 0.257;
+    let r = run(&sc);
+    eprintln!("ridge-stuck: {}", summary(&r));
+    assert_inserted_to_depth(&sc, &r);
+    assert!(r.peak_force_n <= 100.0, "{}", summary(&r));
+    assert!(contact_to_inserted_s(&r).unwrap() <= 6.0, "{}", summary(&r));
+}
+
+#[test]
+fn wedged_peg_near_the_axis_is_relieved_and_inserted() {
+    // Mission trial 36 (seed 1): 23 µm lateral, 0.45° tilt, μ 0.3, 13.7 µm clearance. The peg
+    // entered with a slide too short to be noticed, so the mouth's centre was not probed and the
+    // tilt estimate read zero while the peg wedged at 4.7 mm; it entered the bore at 25 mm/s,
+    // faster than the wrist could turn. Now: the slide counted from the guard band, the speed
+    // near the mouth bounded by the depth, the push taken off while wedged.
+    let mut sc = bundled("reference");
+    sc.placement.rcc_base_offset_m = [-1.2e-6, -2.3e-5, 0.0];
+    sc.placement.cpu_base_tilt_deg = [-0.299, -0.331, 0.0];
+    sc.parts.peg_diameter_m = sc.parts.hole_diameter_m - 13.7e-6;
+    sc.friction.mu = 0.298;
+    let r = run(&sc);
+    eprintln!("wedged near the axis: {}", summary(&r));
+    assert_inserted_to_depth(&sc, &r);
+    // The wedge itself (before the push comes off) is ≈ 116 N.
+    assert!(r.peak_force_n <= 150.0, "{}", summary(&r));
+}
+
+#[test]
 fn the_reference_inserts_at_a_200_us_period_as_at_1_ms() {
     // Issue 11: limits counted in ticks made a shorter control period time out or jam; every
     // limit is now a time, so the same scenario takes the same time at 5× the tick rate.
