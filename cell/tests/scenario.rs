@@ -33,7 +33,7 @@ fn paper_hardest_and_hole_not_found_are_the_reference_with_three_changes() {
     assert_eq!(plant_params(&sc), hardest);
 
     let mut not_found = hardest;
-    not_found.placement.rcc_base_offset_m = [2.0e-4, 0.0, 0.0];
+    not_found.placement.rcc_base_offset_m = [4.0e-3, 0.0, 0.0];
     let sc = Scenario::load(root("hole-not-found.toml")).unwrap();
     assert_eq!(plant_params(&sc), not_found);
 }
@@ -44,6 +44,7 @@ fn bundled_scenarios_load() {
         "reference.toml",
         "paper-hardest.toml",
         "hole-not-found.toml",
+        "no-chamfer-offset.toml",
     ] {
         let sc = Scenario::load(root(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
         assert!(!sc.name.is_empty());

@@ -70,7 +70,7 @@ fn the_reference_inserts_within_five_seconds_at_under_sixty_newtons() {
 }
 
 #[test]
-fn a_peg_on_the_face_ends_hole_not_found_at_the_impact_force_and_is_lifted_off() {
+fn a_peg_beyond_the_search_ends_hole_not_found_at_the_impact_force_and_is_lifted_off() {
     let sc = bundled("hole-not-found");
     let r = run(&sc);
     eprintln!("hole-not-found: {}", summary(&r));
@@ -158,6 +158,19 @@ fn wedged_peg_near_the_axis_is_relieved_and_inserted() {
     assert_inserted_to_depth(&sc, &r);
     // The wedge itself (before the push comes off) is ≈ 116 N.
     assert!(r.peak_force_n <= 150.0, "{}", summary(&r));
+}
+
+#[test]
+fn no_chamfer_offset_is_found_by_the_tilt_and_slide_search() {
+    // Issue 13: no chamfer and a 0.5 mm lateral error (40× the radial clearance) ended "hole not
+    // found" on the face. The wrist tilts the hole, the translator slides its leading corner into
+    // the mouth until it catches the far wall, probes back for the near one, and goes in.
+    let sc = bundled("no-chamfer-offset");
+    let r = run(&sc);
+    eprintln!("no-chamfer-offset: {}", summary(&r));
+    assert_inserted_to_depth(&sc, &r);
+    assert!(r.peak_force_n <= 150.0, "{}", summary(&r));
+    assert!(contact_to_inserted_s(&r).unwrap() <= 8.0, "{}", summary(&r));
 }
 
 #[test]

@@ -42,7 +42,7 @@ use std::path::{Path, PathBuf};
 use toml::{Table, Value};
 
 /// The bundled scenarios a spec's `base` can name.
-pub const BUNDLED_SCENARIOS: [(&str, &str); 3] = [
+pub const BUNDLED_SCENARIOS: [(&str, &str); 4] = [
     (
         "reference",
         include_str!("../../../scenarios/reference.toml"),
@@ -54,6 +54,10 @@ pub const BUNDLED_SCENARIOS: [(&str, &str); 3] = [
     (
         "hole-not-found",
         include_str!("../../../scenarios/hole-not-found.toml"),
+    ),
+    (
+        "no-chamfer-offset",
+        include_str!("../../../scenarios/no-chamfer-offset.toml"),
     ),
 ];
 

@@ -143,10 +143,7 @@ pub struct ConeConfig {
 /// chamfer centred off the axis).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SearchConfig {
-    /// Off by default: in the plant the search's edge-on-edge contacts (the tilted face's rim
-    /// crossing the peg's) give kN spikes (a 100-trial mission sweep: peaks 2–18 kN, 8 of 44
-    /// chamfer-less trials found). Until that is understood a stuck peg ends "hole not found"
-    /// after the retract, gently.
+    /// Off: a peg stuck on the face ends "hole not found" at once (after the retract).
     pub enabled: bool,
     /// Back off this far along the axis before tilting (the rim rises r·β when the hole tilts) \[m\].
     pub lift_m: f32,
@@ -357,7 +354,7 @@ impl Default for RccAgentConfig {
                 radial_rate_rad_s: 0.05,
             },
             search: SearchConfig {
-                enabled: false,
+                enabled: true,
                 lift_m: 6.0e-4,
                 tilt_rad: 0.026,
                 tilt_rate_rad_s: 0.15,
@@ -367,13 +364,13 @@ impl Default for RccAgentConfig {
                 move_limits: limits(2.0e-3, 0.05),
                 touch_m: 4.0e-5,
                 push_n: 8.0,
-                slide_speed_m_s: 1.0e-3,
+                slide_speed_m_s: 1.5e-3,
                 drop_m: 1.0e-4,
                 slide_block_m: 1.5e-5,
                 slide_block_frac: 0.3,
                 slide_block_s: 0.02,
                 press_n: 2.0,
-                reach_m: 1.5e-3,
+                reach_m: 1.2e-3,
             },
             end: EndDetection {
                 depth_tolerance_m: 5.0e-4,

@@ -20,6 +20,9 @@ use agent_core::machine::PlanContext;
 use nalgebra::Vector3;
 use protocol::FaultReason;
 
+/// The lead directions tried in turn (task frame x, y): one, its opposite, the two square to it.
+const LEADS: [[f32; 2]; 4] = [[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]];
+
 /// The steps of the search.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SearchStep {
@@ -49,6 +52,10 @@ pub struct Search {
     pub(crate) want: Vector3<f32>,
     /// Where the step started (task frame): the stuck point, then the touch point.
     pub(crate) start: Vector3<f32>,
+    /// The stuck point (task frame), where each attempt starts from.
+    pub(crate) origin: Vector3<f32>,
+    /// Which of the lead directions is being tried.
+    pub(crate) attempt: usize,
     /// Ticks in the step, and ticks the far-wall criterion has held.
     pub(crate) ticks: u32,
     pub(crate) blocked_ticks: u32,
@@ -62,6 +69,8 @@ impl Default for Search {
             asked: Vector3::zeros(),
             want: Vector3::zeros(),
             start: Vector3::zeros(),
+            origin: Vector3::zeros(),
+            attempt: 0,
             ticks: 0,
             blocked_ticks: 0,
         }
@@ -75,15 +84,32 @@ impl RccMachine {
         let s = &self.config.search;
         let start = self.frame.to_task(&ctx.pose().tip);
         self.fine.search = Search {
-            lead: Vector3::x(),
+            lead: Vector3::new(LEADS[0][0], LEADS[0][1], 0.0),
             offset: if ridge {
                 s.offset_ridge_m
             } else {
                 s.offset_face_m
             },
             start,
+            origin: start,
             ..Search::default()
         };
+        self.goto_step(SearchStep::Lift);
+    }
+
+    /// The next lead direction from the stuck point, or "hole not found" when all were tried.
+    /// Moved away from its lead by the offset, the peg's leading corner is over the mouth for a
+    /// hole anywhere within the offset, except nearly square to the lead: there the far rim
+    /// lifts the peg as it slides; the next directions cover that.
+    fn next_attempt(&mut self, ctx: &mut PlanContext<'_, Self>) {
+        let search = &mut self.fine.search;
+        search.attempt += 1;
+        let Some(lead) = LEADS.get(search.attempt) else {
+            ctx.trip(FaultReason::HoleNotFound);
+            return;
+        };
+        search.lead = Vector3::new(lead[0], lead[1], 0.0);
+        search.start = search.origin;
         self.goto_step(SearchStep::Lift);
     }
 
@@ -174,7 +200,7 @@ impl RccMachine {
             self.goto_step(SearchStep::Slide);
         } else if self.fine.search.ticks > ticks(4.0 * c.search.lift_m / c.guard.speed_m_s, dt) {
             // Nothing under the peg where the face should be.
-            ctx.trip(FaultReason::HoleNotFound);
+            self.next_attempt(ctx);
         }
     }
 
@@ -200,7 +226,7 @@ impl RccMachine {
             self.fine.search.want = Vector3::zeros();
             self.goto_step(SearchStep::Right);
         } else if gone > search.offset + s.reach_m {
-            ctx.trip(FaultReason::HoleNotFound);
+            self.next_attempt(ctx);
         }
     }
 
@@ -214,9 +240,11 @@ impl RccMachine {
         let press = Vector3::new(t.x, t.y, 0.0) + lead * (s.press_n / kp[0].max(1.0));
         self.move_lateral_toward(ctx, &press, f32::INFINITY);
         if self.ask_tilt(ctx.dt(), s.right_rate_rad_s) {
-            // The corner rests against the far wall: the mouth's centre is a clearance back.
+            // The corner rests against the far wall: probe back across the mouth for the near
+            // one (the true clearance is not the nominal); the centre is half-way.
             self.enter_bore(ctx, false);
-            self.fine.centre = Vector3::new(t.x, t.y, 0.0) - lead * self.config.radial_clearance_m;
+            self.fine.centre = Vector3::new(t.x, t.y, 0.0);
+            self.fine.probe = Some((-lead, 0.0));
         }
     }
 }

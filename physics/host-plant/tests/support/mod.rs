@@ -17,10 +17,10 @@ pub fn paper_hardest() -> PlantParams {
 }
 
 /// The plant of `scenarios/hole-not-found.toml` (checked as [`paper_hardest`]): no hole chamfer
-/// and a 0.2 mm lateral error, more than the 12 µm radial clearance.
+/// and a 4 mm lateral error, beyond the translator's search.
 pub fn hole_not_found() -> PlantParams {
     let mut p = paper_hardest();
-    p.placement.rcc_base_offset_m = [2.0e-4, 0.0, 0.0];
+    p.placement.rcc_base_offset_m = [4.0e-3, 0.0, 0.0];
     p
 }
 
