@@ -70,7 +70,7 @@ fn the_reference_inserts_within_five_seconds_at_under_sixty_newtons() {
 }
 
 #[test]
-fn a_peg_on_the_face_ends_hole_not_found_at_the_impact_force_and_is_lifted_off() {
+fn a_peg_beyond_the_search_ends_hole_not_found_at_the_impact_force_and_is_lifted_off() {
     let sc = bundled("hole-not-found");
     let r = run(&sc);
     eprintln!("hole-not-found: {}", summary(&r));
@@ -121,6 +121,56 @@ fn a_tilt_beyond_the_wedging_angle_is_aligned_by_the_wrist_in_the_bore() {
         "the wrist left {} rad of the 0.4° tilt",
         end.tilt_rad
     );
+}
+
+#[test]
+fn ridge_stuck_peg_is_freed_by_the_cone() {
+    // Mission trial 2 (seed 1): a lateral error with a 0.39° tilt. The chamfer centres the tilted
+    // peg r·θ off the axis, where its edge straddles the chamfer's lower ridge and friction holds
+    // it: "hole not found" at 0.5 mm. The wrist sweeping the hole's axis around a cone takes the
+    // relative tilt through ≈ 0 and the peg drops in.
+    let mut sc = bundled("reference");
+    sc.placement.rcc_base_offset_m = [-4.0e-5, -1.11e-4, 0.0];
+    sc.placement.cpu_base_tilt_deg = [0.388, -0.032, 0.0];
+    sc.parts.peg_diameter_m = sc.parts.hole_diameter_m - 8.4e-6;
+    sc.friction.mu = 0.257;
+    let r = run(&sc);
+    eprintln!("ridge-stuck: {}", summary(&r));
+    assert_inserted_to_depth(&sc, &r);
+    assert!(r.peak_force_n <= 100.0, "{}", summary(&r));
+    assert!(contact_to_inserted_s(&r).unwrap() <= 6.0, "{}", summary(&r));
+}
+
+#[test]
+fn wedged_peg_near_the_axis_is_relieved_and_inserted() {
+    // Mission trial 36 (seed 1): 23 µm lateral, 0.45° tilt, μ 0.3, 13.7 µm clearance. The peg
+    // entered with a slide too short to be noticed, so the mouth's centre was not probed and the
+    // tilt estimate read zero while the peg wedged at 4.7 mm; it entered the bore at 25 mm/s,
+    // faster than the wrist could turn. Now: the slide counted from the guard band, the speed
+    // near the mouth bounded by the depth, the push taken off while wedged.
+    let mut sc = bundled("reference");
+    sc.placement.rcc_base_offset_m = [-1.2e-6, -2.3e-5, 0.0];
+    sc.placement.cpu_base_tilt_deg = [-0.299, -0.331, 0.0];
+    sc.parts.peg_diameter_m = sc.parts.hole_diameter_m - 13.7e-6;
+    sc.friction.mu = 0.298;
+    let r = run(&sc);
+    eprintln!("wedged near the axis: {}", summary(&r));
+    assert_inserted_to_depth(&sc, &r);
+    // The wedge itself (before the push comes off) is ≈ 116 N.
+    assert!(r.peak_force_n <= 150.0, "{}", summary(&r));
+}
+
+#[test]
+fn no_chamfer_offset_is_found_by_the_tilt_and_slide_search() {
+    // Issue 13: no chamfer and a 0.5 mm lateral error (40× the radial clearance) ended "hole not
+    // found" on the face. The wrist tilts the hole, the translator slides its leading corner into
+    // the mouth until it catches the far wall, probes back for the near one, and goes in.
+    let sc = bundled("no-chamfer-offset");
+    let r = run(&sc);
+    eprintln!("no-chamfer-offset: {}", summary(&r));
+    assert_inserted_to_depth(&sc, &r);
+    assert!(r.peak_force_n <= 150.0, "{}", summary(&r));
+    assert!(contact_to_inserted_s(&r).unwrap() <= 8.0, "{}", summary(&r));
 }
 
 #[test]

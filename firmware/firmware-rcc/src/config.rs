@@ -93,6 +93,10 @@ pub struct BoreConfig {
     pub speed_m_s: f32,
     /// Deceleration to the programmed depth \[m/s²\].
     pub decel_m_s2: f32,
+    /// Near the mouth the insertion speed is at most this × the depth \[1/s\]: the tilt servo
+    /// (gain `tilt_gain_per_s`) keeps the relative tilt times the depth — what decides two-point
+    /// contact — shrinking only while the depth grows slower than that gain × the depth.
+    pub entry_rate_per_s: f32,
     /// Probe across the mouth after sliding in off the chamfer: only after a slide longer than
     /// this \[m\] ...
     pub probe_min_slide_m: f32,
@@ -112,6 +116,26 @@ pub struct BoreConfig {
     /// Jammed: less than `progress_m` of depth in `jam_s` at the programmed force \[m, s\].
     pub progress_m: f32,
     pub jam_s: f32,
+    /// Wedged: after `relief_after_s` without progress the push is taken off for `relief_s`
+    /// (repeatedly, every `relief_after_s + relief_s`), so the wrist can turn the hole the
+    /// wedge holds — the wrist's drives cannot beat the friction of a pushed two-point contact.
+    pub relief_after_s: f32,
+    pub relief_s: f32,
+}
+
+/// The cone sweep for a peg stuck on the chamfer's lower ridge: the wrist sweeps the hole's axis
+/// around cones of these half-angles while the peg is pushed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConeConfig {
+    pub enabled: bool,
+    /// Half-angles of the cones, in order \[rad\] (each covers the tilts within the chamfer's
+    /// tolerance, ≈ 0.1°, of it).
+    pub half_angles_rad: [f32; 2],
+    /// One turn around a cone takes this long \[s\] (the peg must slide r·θ while the sweep
+    /// passes the right direction).
+    pub period_s: f32,
+    /// The rate the wrist is asked to tilt at onto a cone \[rad/s\].
+    pub radial_rate_rad_s: f32,
 }
 
 /// The tilt-and-slide search (mechanics.md §6): for a peg that rests on the face (no chamfer, a
@@ -119,10 +143,7 @@ pub struct BoreConfig {
 /// chamfer centred off the axis).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SearchConfig {
-    /// Off by default: in the plant the search's edge-on-edge contacts (the tilted face's rim
-    /// crossing the peg's) give kN spikes (a 100-trial mission sweep: peaks 2–18 kN, 8 of 44
-    /// chamfer-less trials found). Until that is understood a stuck peg ends "hole not found"
-    /// after the retract, gently.
+    /// Off: a peg stuck on the face ends "hole not found" at once (after the retract).
     pub enabled: bool,
     /// Back off this far along the axis before tilting (the rim rises r·β when the hole tilts) \[m\].
     pub lift_m: f32,
@@ -208,6 +229,7 @@ pub struct RccAgentConfig {
     pub guard: GuardConfig,
     pub contact: ContactConfig,
     pub bore: BoreConfig,
+    pub cone: ConeConfig,
     pub search: SearchConfig,
     pub end: EndDetection,
     /// Gross motion longer than this is a `Timeout` \[s\].
@@ -295,7 +317,7 @@ impl Default for RccAgentConfig {
                 slow_s: 0.005,
                 sideways_m_s: 3.0e-4,
                 collision_lag_m: 1.0e-3,
-                slid_m: 3.0e-5,
+                slid_m: 1.2e-5,
             },
             contact: ContactConfig {
                 force_ramp_s: 0.03,
@@ -312,7 +334,8 @@ impl Default for RccAgentConfig {
             bore: BoreConfig {
                 speed_m_s: 0.025,
                 decel_m_s2: 0.1,
-                probe_min_slide_m: 2.0e-5,
+                entry_rate_per_s: 5.0,
+                probe_min_slide_m: 5.0e-6,
                 probe_speed_m_s: 3.0e-4,
                 probe_block_m: 6.0e-6,
                 probe_max_m: 8.0e-5,
@@ -320,10 +343,18 @@ impl Default for RccAgentConfig {
                 tilt_gain_per_s: 20.0,
                 tilt_min_lever_m: 1.5e-3,
                 progress_m: 1.0e-4,
-                jam_s: 0.5,
+                jam_s: 1.2,
+                relief_after_s: 0.1,
+                relief_s: 0.15,
+            },
+            cone: ConeConfig {
+                enabled: true,
+                half_angles_rad: [0.25_f32.to_radians(), 0.45_f32.to_radians()],
+                period_s: 3.0,
+                radial_rate_rad_s: 0.05,
             },
             search: SearchConfig {
-                enabled: false,
+                enabled: true,
                 lift_m: 6.0e-4,
                 tilt_rad: 0.026,
                 tilt_rate_rad_s: 0.15,
@@ -333,13 +364,13 @@ impl Default for RccAgentConfig {
                 move_limits: limits(2.0e-3, 0.05),
                 touch_m: 4.0e-5,
                 push_n: 8.0,
-                slide_speed_m_s: 1.0e-3,
+                slide_speed_m_s: 1.5e-3,
                 drop_m: 1.0e-4,
                 slide_block_m: 1.5e-5,
                 slide_block_frac: 0.3,
                 slide_block_s: 0.02,
                 press_n: 2.0,
-                reach_m: 1.5e-3,
+                reach_m: 1.2e-3,
             },
             end: EndDetection {
                 depth_tolerance_m: 5.0e-4,
@@ -416,12 +447,15 @@ impl RccAgentConfig {
             && [
                 b.speed_m_s,
                 b.decel_m_s2,
+                b.entry_rate_per_s,
                 b.probe_speed_m_s,
                 b.probe_block_m,
                 b.probe_max_m,
                 b.tilt_min_lever_m,
                 b.progress_m,
                 b.jam_s,
+                b.relief_after_s,
+                b.relief_s,
             ]
             .into_iter()
             .all(pos)
@@ -445,6 +479,9 @@ impl RccAgentConfig {
             ]
             .into_iter()
             .all(pos)
+            && self.cone.half_angles_rad.into_iter().all(nonneg)
+            && pos(self.cone.period_s)
+            && pos(self.cone.radial_rate_rad_s)
             && nonneg(s.push_n)
             && nonneg(s.press_n)
             && frac(s.slide_block_frac)
