@@ -45,8 +45,8 @@ impl<A> Recording<A> {
 }
 
 impl<A: Agent> Agent for Recording<A> {
-    fn tick(&mut self, input: &TickInput<'_>) -> TickOutput {
-        let out = self.inner.tick(input);
+    fn tick(&mut self, input: &TickInput<'_>, out: &mut TickOutput) {
+        self.inner.tick(input, out);
         let tick = u32::try_from(self.records.len()).unwrap_or(u32::MAX);
         match heapless::Vec::from_slice(input.rx) {
             Ok(rx) => self.records.push(Record {
@@ -62,7 +62,6 @@ impl<A: Agent> Agent for Recording<A> {
                 self.overflow.get_or_insert(tick);
             }
         }
-        out
     }
     fn state(&self) -> AgentState {
         self.inner.state()

@@ -752,7 +752,7 @@ mod tests {
     }
 
     impl Agent for Echo {
-        fn tick(&mut self, input: &TickInput<'_>) -> TickOutput {
+        fn tick(&mut self, input: &TickInput<'_>, out: &mut TickOutput) {
             let k = (input.now_us / 1000) as u32;
             for f in input.rx {
                 match Message::decode(f) {
@@ -792,7 +792,7 @@ mod tests {
                 }
                 _ => {}
             }
-            let mut out = TickOutput::disabled();
+            out.clear();
             if matches!(self.state, AgentState::GrossMotion | AgentState::FineMotion) {
                 out.duty = [0.1; 3];
                 out.enable = true;
@@ -810,7 +810,7 @@ mod tests {
                     },
                 );
                 let _ = out.tx.push(hb.encode().unwrap());
-                return out;
+                return;
             }
             let status = Message::Status(
                 self.node,
@@ -829,7 +829,6 @@ mod tests {
             );
             self.alive = self.alive.wrapping_add(1);
             let _ = out.tx.push(status.encode().unwrap());
-            out
         }
         fn state(&self) -> AgentState {
             self.state

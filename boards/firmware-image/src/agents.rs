@@ -1,7 +1,7 @@
 //! Both agents' tick with black-boxed inputs: counts, time and a received-frame slice the
 //! optimiser knows nothing about, so every decode/supervision/control path stays in the image.
 
-use agent_core::{Agent, TickInput};
+use agent_core::{Agent, TickInput, TickOutput};
 use core::hint::black_box;
 use firmware_cpu::{CpuAgent, CpuAgentConfig};
 use firmware_rcc::{RccAgent, RccAgentConfig};
@@ -38,8 +38,11 @@ pub fn audit(a: &mut Agents) {
         counts: black_box([0, 0, 0]),
         rx: &rx,
     };
-    black_box(a.rcc.tick(&input));
-    black_box(a.cpu.tick(&input));
+    let mut out = TickOutput::disabled();
+    a.rcc.tick(&input, &mut out);
+    black_box(&out);
+    a.cpu.tick(&input, &mut out);
+    black_box(&out);
     black_box((a.rcc.state(), a.rcc.phase(), a.rcc.fault()));
     black_box((a.cpu.state(), a.cpu.phase(), a.cpu.fault()));
 }

@@ -95,8 +95,8 @@ pub const TICK_WINDOW: usize = 16 * 1024;
 
 /// Runs one tick in its own frame, so the stack below the caller's pointer is the tick's.
 #[inline(never)]
-fn call_tick<A: Agent>(agent: &mut A, input: &TickInput<'_>) -> TickOutput {
-    agent.tick(input)
+fn call_tick<A: Agent>(agent: &mut A, input: &TickInput<'_>, out: &mut TickOutput) {
+    agent.tick(input, out)
 }
 
 fn compare(tick: u32, host: &crate::trace::Record, out: &TickOutput) -> Option<Mismatch> {
@@ -175,6 +175,7 @@ pub fn replay<A: Agent>(
         return Err(ReplayError::WrongNode);
     }
     let mut agent = make(&header.config);
+    let mut out = TickOutput::disabled();
     let mut r = Replay {
         ticks: 0,
         mismatched_ticks: 0,
@@ -213,7 +214,7 @@ pub fn replay<A: Agent>(
         let sp_at_call = stack::sp();
         r.call_depth_bytes = stack::stack_top().saturating_sub(sp_at_call);
         let t0 = counter.map(Counter::mark);
-        let out = call_tick(&mut agent, &input);
+        call_tick(&mut agent, &input, &mut out);
         if let (Some(c), Some(t0)) = (counter, t0) {
             let n = c.instructions_since(t0);
             r.insns_total += n;

@@ -409,13 +409,13 @@ mod tests {
     }
 
     impl Agent for Probe {
-        fn tick(&mut self, input: &TickInput<'_>) -> TickOutput {
+        fn tick(&mut self, input: &TickInput<'_>, out: &mut TickOutput) {
             self.seen.push((
                 input.now_us,
                 input.counts,
                 input.rx.iter().map(|f| f.id()).collect(),
             ));
-            let mut out = TickOutput::disabled();
+            out.clear();
             out.duty = [input.counts[0] as f32 / 1000.0, 0.0, 0.0];
             out.enable = true;
             let peg = Message::PegState(protocol::PegState {
@@ -429,7 +429,6 @@ mod tests {
                 phase: Phase::None,
             });
             let _ = out.tx.push(peg.encode().unwrap());
-            out
         }
         fn state(&self) -> AgentState {
             AgentState::Idle

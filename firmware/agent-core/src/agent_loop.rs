@@ -356,7 +356,7 @@ impl<M: Planner> AgentLoop<M> {
 }
 
 impl<M: Planner> Agent for AgentLoop<M> {
-    fn tick(&mut self, input: &TickInput<'_>) -> TickOutput {
+    fn tick(&mut self, input: &TickInput<'_>, out: &mut TickOutput) {
         // Parse.
         let inbox = Inbox::parse(M::NODE, input.rx);
         let arrived = M::Peer::take(&inbox);
@@ -406,8 +406,8 @@ impl<M: Planner> Agent for AgentLoop<M> {
         self.supervision.set_phase(phase);
 
         // Law, efforts, duties; hold in fault.
-        let mut out = TickOutput::disabled();
-        let (error, effort) = self.drive(&mut out, measured, &rate, plan);
+        out.clear();
+        let (error, effort) = self.drive(out, measured, &rate, plan);
         if !out.enable {
             out.duty = [0.0; 3];
         }
@@ -428,7 +428,6 @@ impl<M: Planner> Agent for AgentLoop<M> {
         }
         self.supervision
             .finish(&mut out.tx, &error, &effort, self.activation);
-        out
     }
 
     fn state(&self) -> AgentState {

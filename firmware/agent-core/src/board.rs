@@ -191,11 +191,15 @@ where
     }
     report.rx_frames = rx.len() as u8;
 
-    let out = agent.tick(&crate::io::TickInput {
-        now_us,
-        counts,
-        rx: &rx,
-    });
+    let mut out = crate::io::TickOutput::disabled();
+    agent.tick(
+        &crate::io::TickInput {
+            now_us,
+            counts,
+            rx: &rx,
+        },
+        &mut out,
+    );
 
     for (i, (drive, duty)) in io.drives.iter_mut().zip(out.duty.iter()).enumerate() {
         if let Err(error) = drive.apply(*duty, out.enable) {

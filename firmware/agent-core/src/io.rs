@@ -38,12 +38,22 @@ impl TickOutput {
             tx: heapless::Vec::new(),
         }
     }
+
+    /// Back to drives off, nothing to send (what a tick starts from), in place.
+    pub fn clear(&mut self) {
+        self.duty = [0.0; 3];
+        self.enable = false;
+        self.tx.clear();
+    }
 }
 
 /// A control agent: one call per control period.
 pub trait Agent {
-    /// Runs one control tick. Never panics; the returned duties are finite and within \[-1, 1\].
-    fn tick(&mut self, input: &TickInput<'_>) -> TickOutput;
+    /// Runs one control tick, writing its output into `out`, which it overwrites entirely (what
+    /// `out` held before does not matter). Never panics; the duties are finite and within
+    /// \[-1, 1\]. The caller owns the output: returned by value, its ≈ 0.6 KiB would be copied
+    /// every tick.
+    fn tick(&mut self, input: &TickInput<'_>, out: &mut TickOutput);
     /// Supervisory state after the last tick.
     fn state(&self) -> AgentState;
     /// Assembly phase estimate after the last tick.

@@ -59,9 +59,9 @@ struct Fake {
     seen: Option<(u64, [i32; 3], Vec<Frame>)>,
 }
 impl Agent for Fake {
-    fn tick(&mut self, i: &TickInput<'_>) -> TickOutput {
+    fn tick(&mut self, i: &TickInput<'_>, out: &mut TickOutput) {
         self.seen = Some((i.now_us, i.counts, i.rx.to_vec()));
-        self.out.clone()
+        out.clone_from(&self.out);
     }
     fn state(&self) -> AgentState {
         AgentState::Idle

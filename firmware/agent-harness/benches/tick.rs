@@ -2,7 +2,7 @@
 //! warm-started forward kinematics, set-point, control law, Jacobian force map, 4 frames
 //! encoded). The input frames are built outside the timed routine.
 
-use agent_core::{Agent, TickInput};
+use agent_core::{Agent, TickInput, TickOutput};
 use agent_harness::Bus;
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use firmware_cpu::{CpuAgent, CpuAgentConfig};
@@ -28,13 +28,15 @@ fn frames(bus: &mut Bus, s: &Setup, k: u32, cmd: Option<Command>) -> Vec<Frame> 
 fn bench_gross_motion(c: &mut Criterion, name: &str, mut agent: impl Agent, s: &Setup) {
     let mut bus = Bus::new(s.node);
     let mut k = 0u32;
+    let mut out = TickOutput::disabled();
     for cmd in [None, Some(Command::Arm), None, Some(Command::Start), None] {
         let rx = frames(&mut bus, s, k, cmd);
-        agent.tick(&TickInput {
+        let input = TickInput {
             now_us: u64::from(k) * 1000,
             counts: s.counts,
             rx: &rx,
-        });
+        };
+        agent.tick(&input, &mut out);
         k += 1;
     }
     assert_eq!(
@@ -50,11 +52,12 @@ fn bench_gross_motion(c: &mut Criterion, name: &str, mut agent: impl Agent, s: &
                 (k, frames(&mut bus, s, k, None))
             },
             |(k, rx)| {
-                agent.tick(&TickInput {
+                let input = TickInput {
                     now_us: u64::from(k) * 1000,
                     counts: s.counts,
                     rx: &rx,
-                })
+                };
+                agent.tick(&input, &mut out);
             },
             BatchSize::SmallInput,
         )

@@ -173,11 +173,15 @@ impl<A: Agent, P: ToyPlant, S: ScriptedPeer> Cell<A, P, S> {
     /// Runs the agent on `rx` at tick k with the plant's counts; checks the duties and records
     /// the output; advances k. The plant is not stepped.
     pub fn tick_on(&mut self, rx: &[Frame]) -> TickOutput {
-        let out = self.agent.tick(&TickInput {
-            now_us: u64::from(self.k) * PERIOD_US,
-            counts: self.plant.counts(),
-            rx,
-        });
+        let mut out = TickOutput::disabled();
+        self.agent.tick(
+            &TickInput {
+                now_us: u64::from(self.k) * PERIOD_US,
+                counts: self.plant.counts(),
+                rx,
+            },
+            &mut out,
+        );
         for d in out.duty {
             assert!(d.is_finite() && (-1.0..=1.0).contains(&d), "duty {d}");
         }
