@@ -358,7 +358,8 @@ impl<M: Planner> AgentLoop<M> {
 impl<M: Planner> Agent for AgentLoop<M> {
     fn tick(&mut self, input: &TickInput<'_>, out: &mut TickOutput) {
         // Parse.
-        let inbox = Inbox::parse(M::NODE, input.rx);
+        let mut inbox = Inbox::default();
+        inbox.fill(M::NODE, input.rx);
         let arrived = M::Peer::take(&inbox);
         if let Some(a) = arrived
             && self.peer.is_none_or(|p| a.header().tick > p.header().tick)

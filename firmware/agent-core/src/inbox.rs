@@ -32,6 +32,15 @@ impl Inbox {
     /// frames are counted as rejected.
     pub fn parse(node: Node, rx: &[protocol::Frame]) -> Self {
         let mut inbox = Inbox::default();
+        inbox.fill(node, rx);
+        inbox
+    }
+
+    /// [`Inbox::parse`] into `self`, emptied first: the tick's inbox without the copies of a
+    /// returned one (216 bytes, twice).
+    pub fn fill(&mut self, node: Node, rx: &[protocol::Frame]) {
+        *self = Inbox::default();
+        let inbox = self;
         let take = rx.get(..MAX_RX_PER_TICK).unwrap_or(rx);
         let beyond = rx.len().saturating_sub(MAX_RX_PER_TICK);
         inbox.rejected = beyond.min(usize::from(u16::MAX)) as u16;
@@ -64,6 +73,5 @@ impl Inbox {
                 Err(_) => inbox.rejected = inbox.rejected.saturating_add(1),
             }
         }
-        inbox
     }
 }
