@@ -2,7 +2,8 @@
 //! recovery) and a warm-started Newton iteration on the Euler angles (control loop).
 use super::{
     CpuGeometry, KinError, euler_from_rotation, inverse::jacobian_det_ratio,
-    inverse::jacobian_euler, rotation_from_euler, workspace::check_workspace,
+    inverse::jacobian_euler_at, rotation::EulerTrig, rotation_from_euler,
+    workspace::check_workspace,
 };
 use fpu_sqrt::sqrtf;
 use libm::atan2f;
@@ -133,6 +134,8 @@ pub fn forward_any(g: &CpuGeometry, a: &[f32; 3]) -> Result<Matrix3<f32>, KinErr
 /// Warm-started Newton on the Euler angles, e ← e + (J_s T)⁻¹ (a − a(e)), from `guess` (e.g.
 /// the last tick's orientation), at most [`NEWTON_MAX_ITER`] iterations; the result is checked
 /// against the safe set. `NotConverged` if the slide residual stays above 0.1 µm.
+// Inlined, with `newton`: through calls, the rotation is copied in and out of each `Result`.
+#[inline(always)]
 pub fn forward_warm(
     g: &CpuGeometry,
     a: &[f32; 3],
@@ -148,10 +151,13 @@ pub fn forward_warm(
 }
 
 /// Bounded Newton iteration on the Euler angles; no limits checked.
+#[inline(always)]
 fn newton(g: &CpuGeometry, a: &[f32; 3], guess: &Matrix3<f32>) -> Result<Matrix3<f32>, KinError> {
     let target = Vector3::new(a[0], a[1], a[2]);
     let mut e = euler_from_rotation(guess);
-    let mut r = rotation_from_euler(&e);
+    // The angles' sines and cosines once per iterate, for both R and the Jacobian.
+    let mut trig = EulerTrig::of(&e);
+    let mut r = trig.rotation();
     let mut converged = false;
     for _ in 0..NEWTON_MAX_ITER {
         let res = target - slides(g, &r);
@@ -159,7 +165,7 @@ fn newton(g: &CpuGeometry, a: &[f32; 3], guess: &Matrix3<f32>) -> Result<Matrix3
             converged = true;
             break;
         }
-        let je = jacobian_euler(g, &e);
+        let je = jacobian_euler_at(g, &r, &trig);
         // det(J_s T) = det J_s · cos β: refuse near-singular steps (also gimbal lock of the guess).
         if !(je.determinant().abs() >= NEWTON_DET_MIN * g.d * g.d * g.d) {
             return Err(KinError::Singular);
@@ -169,7 +175,8 @@ fn newton(g: &CpuGeometry, a: &[f32; 3], guess: &Matrix3<f32>) -> Result<Matrix3
         if !e.iter().all(|v| v.is_finite()) {
             return Err(KinError::NotConverged);
         }
-        r = rotation_from_euler(&e);
+        trig = EulerTrig::of(&e);
+        r = trig.rotation();
     }
     if !converged && !((target - slides(g, &r)).amax() <= RESIDUAL_TOL) {
         return Err(KinError::NotConverged);

@@ -1,6 +1,6 @@
 //! Closed-form inverse kinematics, Jacobians and torque map of the 3-CPU wrist.
 use super::{CpuGeometry, KinError, workspace::check_workspace, workspace::is_rotation};
-use agent_core::trig::sin_cos;
+use super::rotation::EulerTrig;
 use nalgebra::{Matrix3, Vector3};
 
 fn finite(m: &Matrix3<f32>) -> bool {
@@ -54,14 +54,24 @@ pub fn jacobian_det_ratio(r: &Matrix3<f32>) -> f32 {
 
 /// T(α, β) with ω = T [α̇, β̇, γ̇]ᵀ for R = R_x(α) R_y(β) R_z(γ).
 pub fn euler_rate_map(e: &Vector3<f32>) -> Matrix3<f32> {
-    let (sa, ca) = sin_cos(e.x);
-    let (sb, cb) = sin_cos(e.y);
+    rate_map(&EulerTrig::of(e))
+}
+
+fn rate_map(t: &EulerTrig) -> Matrix3<f32> {
+    let EulerTrig { sa, ca, sb, cb, .. } = *t;
     Matrix3::new(1.0, 0.0, sb, 0.0, ca, -sa * cb, 0.0, sa, ca * cb)
 }
 
 /// J_s·T: ȧ = (J_s T) [α̇, β̇, γ̇]ᵀ, at the orientation given by Euler angles e (rad).
 pub fn jacobian_euler(g: &CpuGeometry, e: &Vector3<f32>) -> Matrix3<f32> {
-    jacobian(g, &super::rotation_from_euler(e)) * euler_rate_map(e)
+    let t = EulerTrig::of(e);
+    jacobian_euler_at(g, &t.rotation(), &t)
+}
+
+/// [`jacobian_euler`] with the rotation and the angles' sines and cosines at hand (the same
+/// bits, without computing them again).
+pub(crate) fn jacobian_euler_at(g: &CpuGeometry, r: &Matrix3<f32>, t: &EulerTrig) -> Matrix3<f32> {
+    jacobian(g, r) * rate_map(t)
 }
 
 /// Actuator (slide) forces f_a = J_s⁻ᵀ τ balancing the torque τ about P (N·m, fixed frame),

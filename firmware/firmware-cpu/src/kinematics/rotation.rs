@@ -7,20 +7,58 @@ use nalgebra::{Matrix3, Vector3};
 
 /// R = R_x(α) R_y(β) R_z(γ) from e = [α, β, γ] (rad).
 pub fn rotation_from_euler(e: &Vector3<f32>) -> Matrix3<f32> {
-    let (sa, ca) = sin_cos(e.x);
-    let (sb, cb) = sin_cos(e.y);
-    let (sg, cg) = sin_cos(e.z);
-    Matrix3::new(
-        cb * cg,
-        -cb * sg,
-        sb,
-        ca * sg + sa * sb * cg,
-        ca * cg - sa * sb * sg,
-        -sa * cb,
-        sa * sg - ca * sb * cg,
-        sa * cg + ca * sb * sg,
-        ca * cb,
-    )
+    EulerTrig::of(e).rotation()
+}
+
+/// The sines and cosines of a set of Euler angles, computed once for everything built from them
+/// (the rotation, the rate map): the same bits as computing them for each.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct EulerTrig {
+    pub(crate) sa: f32,
+    pub(crate) ca: f32,
+    pub(crate) sb: f32,
+    pub(crate) cb: f32,
+    sg: f32,
+    cg: f32,
+}
+
+impl EulerTrig {
+    pub(crate) fn of(e: &Vector3<f32>) -> Self {
+        let (sa, ca) = sin_cos(e.x);
+        let (sb, cb) = sin_cos(e.y);
+        let (sg, cg) = sin_cos(e.z);
+        Self {
+            sa,
+            ca,
+            sb,
+            cb,
+            sg,
+            cg,
+        }
+    }
+
+    /// R = R_x(α) R_y(β) R_z(γ).
+    pub(crate) fn rotation(&self) -> Matrix3<f32> {
+        let Self {
+            sa,
+            ca,
+            sb,
+            cb,
+            sg,
+            cg,
+        } = *self;
+        Matrix3::new(
+            cb * cg,
+            -cb * sg,
+            sb,
+            ca * sg + sa * sb * cg,
+            ca * cg - sa * sb * sg,
+            -sa * cb,
+            sa * sg - ca * sb * cg,
+            sa * cg + ca * sb * sg,
+            ca * cb,
+        )
+    }
 }
 
 /// [α, β, γ] (rad) with β ∈ [−90°, 90°]; at β = ±90° (gimbal lock) γ is set to 0. Never NaN for
