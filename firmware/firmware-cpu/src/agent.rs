@@ -142,17 +142,32 @@ impl Machine for CpuMachine {
         )
     }
 
+    /// `r` is a measured pose: the forward kinematics checked it is a rotation in the safe set,
+    /// so J_s and its inverse are built once here, for the gravity forces and the wrench map
+    /// alike (`kinematics::actuator_forces` would check the rotation and invert J_s again).
+    // `!(det >= min)`: a NaN fails the guard.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
     fn force_map(&self, r: &Matrix3<f32>, _axes: Axes) -> Result<ForceMap, FaultReason> {
         let c = &self.config;
         // g(q): cancel the payload's gravity torque about P, τ_g = −(R c) × m g.
         let com = r * Vector3::new(c.payload_com_m[0], c.payload_com_m[1], c.payload_com_m[2]);
         let tau_g = -com.cross(&Vector3::new(0.0, 0.0, -c.payload_mass_kg * G));
-        let gravity = kinematics::actuator_forces(&c.geometry, r, &tau_g)?;
+        if !tau_g.iter().all(|v| v.is_finite()) {
+            return Err(KinError::NonFinite.into());
+        }
+        if !(kinematics::jacobian_det_ratio(r) >= c.geometry.det_min) {
+            return Err(KinError::Singular.into());
+        }
         let js = kinematics::jacobian(&c.geometry, r);
         let js_inv_t = js
             .transpose()
             .try_inverse()
-            .ok_or(FaultReason::Singularity)?;
+            .ok_or(FaultReason::from(KinError::Singular))?;
+        // τ = J_sᵀ f_a.
+        let gravity = js_inv_t * tau_g;
+        if !gravity.iter().all(|v| v.is_finite()) {
+            return Err(KinError::Singular.into());
+        }
         Ok(ForceMap {
             // Paper's Jᵀ: platform-frame torque → actuator forces = J_s⁻ᵀ R.
             wrench_to_forces: js_inv_t * r,
