@@ -73,6 +73,22 @@ pub fn singular_values_3x3(j: &Matrix3<f32>) -> [f32; 3] {
     v
 }
 
+/// Whether `inverse_condition(j) >= floor`, decided the same way but mostly without the Jacobi
+/// sweeps (a safe-set check per tick needs only the decision). With M = JᵀJ and its eigenvalues
+/// λ₁ ≥ λ₂ ≥ λ₃: λ₁ ≤ tr M and λ₁λ₂ ≤ (tr M)²/4, so λ₃ = det M/(λ₁λ₂) ≥ 4 det M/(tr M)² and
+/// σ_min/σ_max ≥ 2|det J|/(tr M)^{3/2}. When that bound clears the floor by a margin far above
+/// its rounding and Jacobi's error (relative 1e-3, absolute 1e-5; Jacobi's is ~1e-4 at cond 20),
+/// Jacobi would find the matrix conditioned too, and it is not run; otherwise it decides.
+pub fn conditioned_at_least(j: &Matrix3<f32>, floor: f32) -> bool {
+    let tr = j.iter().map(|x| x * x).sum::<f32>();
+    let det = j.determinant().abs();
+    let bound = 2.0 * det / (tr * sqrtf(tr));
+    if bound >= floor * (1.0 + 1.0e-3) + 1.0e-5 {
+        return true;
+    }
+    inverse_condition(j) >= floor
+}
+
 /// σ_min/σ_max of `j` in [0, 1]: 0 when singular (or non-finite), 1 for an orthogonal matrix.
 pub fn inverse_condition(j: &Matrix3<f32>) -> f32 {
     let [smax, _, smin] = singular_values_3x3(j);

@@ -1,8 +1,8 @@
 //! The safe set of the 3-RCC platform: workspace, stroke, joint limits, conditioning.
 use super::{
     KinError, LegFrame, RccGeometry, RccJoints, inverse::inverse_with, inverse::jacobian_with,
-    inverse_condition,
 };
+use agent_core::conditioning::conditioned_at_least;
 use fpu_sqrt::sqrtf;
 use nalgebra::Vector3;
 
@@ -49,7 +49,7 @@ pub(super) fn guarded_inverse(
         }
     }
     let jt = jacobian_with(g, legs, p)?;
-    if !(inverse_condition(&jt) >= g.inv_cond_min) {
+    if !conditioned_at_least(&jt, g.inv_cond_min) {
         return Err(KinError::Singular);
     }
     Ok(j)
