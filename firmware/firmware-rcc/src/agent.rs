@@ -44,6 +44,9 @@ pub struct RccMachine {
     pub(crate) fine: FineState,
     /// The legs' unit vectors of `config.geometry` (three sin/cos), computed once.
     pub(crate) legs: [LegFrame; 3],
+    /// The gross-motion path's ends (platform positions) last found inside the safe set: the
+    /// check is a pure function of them, so it runs again only when the hole frame moves them.
+    pub(crate) safe_goals: Option<[Vector3<f32>; 2]>,
 }
 
 impl RccMachine {
@@ -133,6 +136,7 @@ impl Machine for RccMachine {
             hold: Vector3::zeros(),
             distance: 0.0,
             fine: FineState::default(),
+            safe_goals: None,
         }
     }
 

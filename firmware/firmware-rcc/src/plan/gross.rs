@@ -20,16 +20,19 @@ impl RccMachine {
         let aligned = ctx.peer().is_some_and(|h| h.aligned);
         let premate = self.frame.mouth + axis * h;
         let bottom = self.frame.mouth - axis * depth;
-        for goal in [premate, bottom] {
-            if let Err(e) =
-                crate::kinematics::check_workspace(&c.geometry, &self.platform_of(&goal))
-            {
-                ctx.trip(match FaultReason::from(e) {
-                    FaultReason::NonFinite => FaultReason::NonFinite,
-                    _ => FaultReason::Unreachable,
-                });
-                return;
+        let goals = [self.platform_of(&premate), self.platform_of(&bottom)];
+        if self.safe_goals != Some(goals) {
+            for goal in &goals {
+                if let Err(e) = crate::kinematics::check_workspace_with(&c.geometry, &self.legs, goal)
+                {
+                    ctx.trip(match FaultReason::from(e) {
+                        FaultReason::NonFinite => FaultReason::NonFinite,
+                        _ => FaultReason::Unreachable,
+                    });
+                    return;
+                }
             }
+            self.safe_goals = Some(goals);
         }
         let dt = ctx.dt();
         match self.stage {
