@@ -51,6 +51,22 @@ pub fn try_normalize(v: &nalgebra::Vector3<f32>, min_norm: f32) -> Option<nalgeb
 /// `x` limited to \[lo, hi\] without `f32::clamp`'s panic on bounds that are NaN or reversed
 /// (with such bounds the result is still one of the inputs, and the callers validate bounds).
 /// A NaN `x` gives `lo` when `lo` is a number.
+#[inline]
 pub fn clampf(x: f32, lo: f32, hi: f32) -> f32 {
-    x.max(lo).min(hi)
+    minf(maxf(x, lo), hi)
+}
+
+/// `x.max(y)` as the M4F computes it — the C library's `fmaxf` (compiler-builtins: `y` if `x`
+/// is NaN or below `y`, else `x`) — but inline: the M4F's FPU has no max instruction, so
+/// `f32::max` is a library call there. Written out, the host computes the same bits.
+#[inline(always)]
+pub fn maxf(x: f32, y: f32) -> f32 {
+    if x.is_nan() || x < y { y } else { x }
+}
+
+/// `x.min(y)` as the M4F's `fminf` computes it (`x` if `y` is NaN or `x` is below `y`, else
+/// `y`), inline; see [`maxf`].
+#[inline(always)]
+pub fn minf(x: f32, y: f32) -> f32 {
+    if y.is_nan() || x < y { x } else { y }
 }

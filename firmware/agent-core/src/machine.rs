@@ -189,7 +189,7 @@ impl<M: Machine> PlanContext<'_, M> {
     /// the activation now in effect.
     pub fn raise_activation(&mut self, distance: f32) -> f32 {
         let f = crate::activation::activation(&self.supervision.task().activation, distance);
-        *self.activation = self.activation.max(f);
+        *self.activation = crate::maxf(*self.activation, f);
         *self.activation
     }
 

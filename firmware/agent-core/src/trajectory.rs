@@ -32,9 +32,10 @@ impl Tracker {
             return false;
         }
         let speed = if dist > 0.0 {
-            fpu_sqrt::sqrtf(2.0 * lim.a_max * dist)
-                .min(lim.v_max)
-                .min(dist / dt)
+            crate::minf(
+                crate::minf(fpu_sqrt::sqrtf(2.0 * lim.a_max * dist), lim.v_max),
+                dist / dt,
+            )
         } else {
             0.0
         };

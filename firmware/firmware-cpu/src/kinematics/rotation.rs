@@ -79,7 +79,7 @@ pub fn euler_from_rotation(r: &Matrix3<f32>) -> Vector3<f32> {
 fn quaternion(r: &Matrix3<f32>) -> (f32, f32, f32, f32) {
     let tr = r.m11 + r.m22 + r.m33;
     let (w, x, y, z) = if tr >= r.m11 && tr >= r.m22 && tr >= r.m33 {
-        let s = 2.0 * sqrtf((1.0 + tr).max(0.0));
+        let s = 2.0 * sqrtf(agent_core::maxf(1.0 + tr, 0.0));
         (
             0.25 * s,
             (r.m32 - r.m23) / s,
@@ -87,7 +87,7 @@ fn quaternion(r: &Matrix3<f32>) -> (f32, f32, f32, f32) {
             (r.m21 - r.m12) / s,
         )
     } else if r.m11 >= r.m22 && r.m11 >= r.m33 {
-        let s = 2.0 * sqrtf((1.0 + r.m11 - r.m22 - r.m33).max(0.0));
+        let s = 2.0 * sqrtf(agent_core::maxf(1.0 + r.m11 - r.m22 - r.m33, 0.0));
         (
             (r.m32 - r.m23) / s,
             0.25 * s,
@@ -95,7 +95,7 @@ fn quaternion(r: &Matrix3<f32>) -> (f32, f32, f32, f32) {
             (r.m13 + r.m31) / s,
         )
     } else if r.m22 >= r.m33 {
-        let s = 2.0 * sqrtf((1.0 + r.m22 - r.m11 - r.m33).max(0.0));
+        let s = 2.0 * sqrtf(agent_core::maxf(1.0 + r.m22 - r.m11 - r.m33, 0.0));
         (
             (r.m13 - r.m31) / s,
             (r.m12 + r.m21) / s,
@@ -103,7 +103,7 @@ fn quaternion(r: &Matrix3<f32>) -> (f32, f32, f32, f32) {
             (r.m23 + r.m32) / s,
         )
     } else {
-        let s = 2.0 * sqrtf((1.0 + r.m33 - r.m11 - r.m22).max(0.0));
+        let s = 2.0 * sqrtf(agent_core::maxf(1.0 + r.m33 - r.m11 - r.m22, 0.0));
         (
             (r.m21 - r.m12) / s,
             (r.m13 + r.m31) / s,
