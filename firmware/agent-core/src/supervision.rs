@@ -308,7 +308,7 @@ impl Supervision {
         }
         // This tick by the clock (the plant's tick of this tick's sensor frame when it came on
         // time): one stamp per tick, in order, also when the sensor frame is lost or late.
-        let clock = (now / u64::from(self.cfg.period_us.max(1))) as u32;
+        let clock = crate::watchdog::ticks_of(now, self.cfg.period_us) as u32;
         self.tick = fresh_tick.map_or(clock, |t| t.max(clock));
         self.reading_gap = match (fresh_tick, before) {
             (Some(t), Some(b)) => t.saturating_sub(b).max(1),

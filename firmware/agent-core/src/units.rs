@@ -51,7 +51,8 @@ impl CountScale {
     /// exact; saturates rather than overflowing.
     pub fn position_um(&self, counts: i32) -> I48F16 {
         // counts·lead / 2^bits as a Q48.16 number: (counts·lead) << (16 − bits) when bits ≤ 16.
-        let raw = i64::from(counts).saturating_mul(self.lead_um);
+        // |i32 · u32| < 2^63: the product cannot overflow (no saturation needed).
+        let raw = i64::from(counts).wrapping_mul(self.lead_um);
         let bits_q = if self.bits <= 16 {
             raw.checked_shl(16 - self.bits)
                 .filter(|v| v >> (16 - self.bits) == raw)
@@ -64,7 +65,11 @@ impl CountScale {
 
     /// Position for `counts` \[m\], f32 for the control math.
     pub fn position_m(&self, counts: i32) -> f32 {
-        self.position_um(counts).to_num::<f32>() * 1.0e-6
+        // `to_num::<f32>()`'s value — the Q48.16 number rounded to nearest, ties to even — as
+        // the raw integer's conversion (Rust's `as` rounds the same way) scaled by 2^-16, which
+        // is exact: the same bits for a fraction of the generic routine's instructions.
+        let um = self.position_um(counts).to_bits() as f32 * (1.0 / 65536.0);
+        um * 1.0e-6
     }
 
     /// One count \[m\].

@@ -4,6 +4,16 @@
 
 use protocol::Header;
 
+/// `now_us / period_us` (`period_us` 0 counts as 1), with the M4F's 32-bit divide while the time
+/// fits 32 bits (the first 71 minutes): a 64-bit division is a library call there.
+pub fn ticks_of(now_us: u64, period_us: u32) -> u64 {
+    let p = period_us.max(1);
+    match u32::try_from(now_us) {
+        Ok(n) => u64::from(n / p),
+        Err(_) => now_us / u64::from(p),
+    }
+}
+
 /// How a received frame relates to the previous one of its stream.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Freshness {
