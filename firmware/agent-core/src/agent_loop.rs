@@ -176,7 +176,7 @@ impl<M: Planner> AgentLoop<M> {
         if !self.supervision.drives_active() {
             return;
         }
-        if rate.norm() > self.velocity_limit {
+        if crate::norm(rate) > self.velocity_limit {
             self.supervision.trip(FaultReason::VelocityLimit);
         }
         if !rate.iter().all(|x| x.is_finite()) {
