@@ -1,6 +1,6 @@
 //! Closed-form inverse kinematics, Jacobians and torque map of the 3-CPU wrist.
-use super::{CpuGeometry, KinError, workspace::check_workspace, workspace::is_rotation};
 use super::rotation::EulerTrig;
+use super::{CpuGeometry, KinError, workspace::check_workspace, workspace::is_rotation};
 use nalgebra::{Matrix3, Vector3};
 
 fn finite(m: &Matrix3<f32>) -> bool {

@@ -23,7 +23,8 @@ impl RccMachine {
         let goals = [self.platform_of(&premate), self.platform_of(&bottom)];
         if self.safe_goals != Some(goals) {
             for goal in &goals {
-                if let Err(e) = crate::kinematics::check_workspace_with(&c.geometry, &self.legs, goal)
+                if let Err(e) =
+                    crate::kinematics::check_workspace_with(&c.geometry, &self.legs, goal)
                 {
                     ctx.trip(match FaultReason::from(e) {
                         FaultReason::NonFinite => FaultReason::NonFinite,
