@@ -67,3 +67,37 @@ proptest! {
         prop_assert!((fa.dot(&(j * pdot)) - f.dot(&pdot)).abs() < 1e-3);
     }
 }
+
+proptest! {
+    /// The safe-set check's shortcut decides as Jacobi does: `conditioned_at_least(j, floor)` is
+    /// `inverse_condition(j) >= floor`, for matrices of every conditioning (a third row near a
+    /// combination of the first two gives the near-singular ones) and floors on both sides.
+    #[test]
+    fn the_conditioning_shortcut_decides_as_jacobi(
+        a in prop::array::uniform9(-1.0f32..1.0),
+        mix in (-1.0f32..1.0, -1.0f32..1.0),
+        near in 0.0f32..1.0,
+        floor in 0.0f32..0.6,
+    ) {
+        let mut j = nalgebra::Matrix3::from_row_slice(&a);
+        let combo = j.row(0) * mix.0 + j.row(1) * mix.1;
+        let third = combo * (1.0 - near) + j.row(2) * near;
+        j.set_row(2, &third);
+        prop_assert_eq!(
+            agent_core::conditioning::conditioned_at_least(&j, floor),
+            k::inverse_condition(&j) >= floor,
+            "j {:?} floor {}", j, floor
+        );
+    }
+
+    /// The shortcut's bound is one: 2|det J|/(tr JᵀJ)^{3/2} ≤ σ_min/σ_max (to rounding).
+    #[test]
+    fn the_conditioning_bound_is_below_the_inverse_condition(a in prop::array::uniform9(-1.0f32..1.0)) {
+        let j = nalgebra::Matrix3::from_row_slice(&a);
+        let tr: f64 = a.iter().map(|x| f64::from(*x) * f64::from(*x)).sum();
+        let bound = 2.0 * f64::from(j.determinant().abs()) / tr.powf(1.5);
+        let sv = j.map(f64::from).svd(false, false).singular_values;
+        let ic = sv.min() / sv.max();
+        prop_assert!(bound <= ic * (1.0 + 1e-4) + 1e-6, "bound {} 1/cond {}", bound, ic);
+    }
+}
