@@ -85,10 +85,13 @@ fn bench(c: &mut Criterion) {
             })
         },
     };
-    let config = RccAgentConfig {
+    let mut config = RccAgentConfig {
         gross_timeout_s: f32::MAX,
         ..RccAgentConfig::default()
     };
+    // The encoders never move here, so the set-point runs away from the platform: the gross
+    // motion's collision guard would (rightly) trip and the bench time faulted ticks.
+    config.guard.collision_lag_m = f32::MAX;
     bench_gross_motion(c, "rcc_tick_gross_motion", RccAgent::new(config), &rcc);
 
     let cpu = Setup {
