@@ -176,7 +176,7 @@ impl<M: Planner> AgentLoop<M> {
         if !self.supervision.drives_active() {
             return;
         }
-        if rate.norm() > self.velocity_limit {
+        if crate::norm(rate) > self.velocity_limit {
             self.supervision.trip(FaultReason::VelocityLimit);
         }
         if !rate.iter().all(|x| x.is_finite()) {
@@ -356,9 +356,10 @@ impl<M: Planner> AgentLoop<M> {
 }
 
 impl<M: Planner> Agent for AgentLoop<M> {
-    fn tick(&mut self, input: &TickInput<'_>) -> TickOutput {
+    fn tick(&mut self, input: &TickInput<'_>, out: &mut TickOutput) {
         // Parse.
-        let inbox = Inbox::parse(M::NODE, input.rx);
+        let mut inbox = Inbox::default();
+        inbox.fill(M::NODE, input.rx);
         let arrived = M::Peer::take(&inbox);
         if let Some(a) = arrived
             && self.peer.is_none_or(|p| a.header().tick > p.header().tick)
@@ -406,8 +407,8 @@ impl<M: Planner> Agent for AgentLoop<M> {
         self.supervision.set_phase(phase);
 
         // Law, efforts, duties; hold in fault.
-        let mut out = TickOutput::disabled();
-        let (error, effort) = self.drive(&mut out, measured, &rate, plan);
+        out.clear();
+        let (error, effort) = self.drive(out, measured, &rate, plan);
         if !out.enable {
             out.duty = [0.0; 3];
         }
@@ -428,7 +429,6 @@ impl<M: Planner> Agent for AgentLoop<M> {
         }
         self.supervision
             .finish(&mut out.tx, &error, &effort, self.activation);
-        out
     }
 
     fn state(&self) -> AgentState {
