@@ -12,7 +12,7 @@ use crate::inprocess::{self, InProcessAgents};
 use crate::lockstep::{self, RunOptions, RunResult};
 use crate::scenario::Scenario;
 use crate::scenario_bridge as bridge;
-use agent_core::io::{Agent, TickInput, TickOutput};
+use agent_core::io::{Agent, CanState, TickInput, TickOutput};
 use agent_trace::{CellConfig, Header, Record, TraceNode};
 use firmware_cpu::CpuAgent;
 use firmware_rcc::RccAgent;
@@ -26,6 +26,10 @@ pub struct Recording<A> {
     records: Vec<Record>,
     /// A tick whose input could not be recorded (more frames than the board hands over).
     overflow: Option<u32>,
+    /// A tick whose board values the trace does not carry: the replay derives the samples and
+    /// the drive-fault line from the recorded sensor frames, as the HIL board does, and takes
+    /// the CAN controller as error active.
+    not_replayable: Option<u32>,
 }
 
 impl<A> Recording<A> {
@@ -35,6 +39,7 @@ impl<A> Recording<A> {
             inner,
             records: Vec::new(),
             overflow: None,
+            not_replayable: None,
         }
     }
 
@@ -48,6 +53,9 @@ impl<A: Agent> Agent for Recording<A> {
     fn tick(&mut self, input: &TickInput<'_>) -> TickOutput {
         let out = self.inner.tick(input);
         let tick = u32::try_from(self.records.len()).unwrap_or(u32::MAX);
+        if input.can != CanState::ErrorActive {
+            self.not_replayable.get_or_insert(tick);
+        }
         match heapless::Vec::from_slice(input.rx) {
             Ok(rx) => self.records.push(Record {
                 tick,
@@ -93,6 +101,12 @@ impl AgentTrace {
         if let Some(t) = rec.overflow {
             return Err(CellError::Output(format!(
                 "trace of {node:?}: tick {t} had more frames than a board hands over"
+            )));
+        }
+        if let Some(t) = rec.not_replayable {
+            return Err(CellError::Output(format!(
+                "trace of {node:?}: at tick {t} its CAN controller was not error active (a trace \
+                 replays only a healthy bus)"
             )));
         }
         Ok(AgentTrace {

@@ -23,6 +23,8 @@ pub struct InProcessAgents<R = RccAgent, C = CpuAgent> {
     pub bus: InProcessBus,
     pub rcc: AgentHost<R, InProcessPort>,
     pub cpu: AgentHost<C, InProcessPort>,
+    /// One tick \[µs\].
+    period_us: u32,
 }
 
 impl InProcessAgents {
@@ -49,7 +51,15 @@ impl<R: Agent, C: Agent> InProcessAgents<R, C> {
         let plant_port = bus.attach(PLANT_NODE);
         let rcc = AgentHost::new(Node::Rcc, rcc, bus.attach(RCC_NODE), period_us);
         let cpu = AgentHost::new(Node::Cpu, cpu, bus.attach(CPU_NODE), period_us);
-        (Self { bus, rcc, cpu }, plant_port)
+        (
+            Self {
+                bus,
+                rcc,
+                cpu,
+                period_us,
+            },
+            plant_port,
+        )
     }
 }
 
@@ -72,13 +82,15 @@ impl<R: Agent, C: Agent> AgentSide for InProcessAgents<R, C> {
         self.bus.set_silenced(name, true)
     }
 
-    fn bus_off(&mut self, node: Node) -> bool {
+    fn bus_off(&mut self, node: Node, recovery_us: Option<u32>) -> bool {
         let name = match node {
             Node::Rcc => RCC_NODE,
             Node::Cpu => CPU_NODE,
             Node::Plant => PLANT_NODE,
         };
-        self.bus.set_bus_off(name)
+        // two delivery rounds per tick (`run_agents`), the recovery rounded up to whole ticks
+        let rounds = recovery_us.map(|us| 2 * us.div_ceil(self.period_us.max(1)));
+        self.bus.set_bus_off(name, rounds)
     }
 
     fn exited(&mut self) -> Option<(Node, String)> {

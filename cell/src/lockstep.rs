@@ -28,9 +28,9 @@ pub trait AgentSide {
     fn run_agents(&mut self, tick: u32) -> Result<(), CellError>;
     /// Silences an agent (fault injection). Returns false if this side cannot.
     fn silence(&mut self, node: Node) -> bool;
-    /// Puts an agent's CAN controller bus-off (fault injection: deaf and mute). Returns false if
-    /// this side cannot.
-    fn bus_off(&mut self, _node: Node) -> bool {
+    /// Puts an agent's CAN controller bus-off (fault injection: deaf and mute), recovering after
+    /// `recovery_us` (`None`: it stays bus-off). Returns false if this side cannot.
+    fn bus_off(&mut self, _node: Node, _recovery_us: Option<u32>) -> bool {
         false
     }
     /// An agent known to be gone (its process exited), and how.
@@ -39,6 +39,11 @@ pub trait AgentSide {
     /// returns (in-process: no wall clock at all).
     fn deadline(&self) -> Option<Duration>;
 }
+
+/// A CAN controller's bus-off recovery at 1 Mbit/s: 128 occurrences of 11 recessive bits
+/// (ISO 11898-1) \[µs\]. The FDCAN starts it at once when its driver recovers automatically
+/// (embassy's does).
+pub const BUS_OFF_RECOVERY_US: u32 = 128 * 11;
 
 /// When to silence an agent (fault injection).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -58,6 +63,9 @@ pub struct RunOptions {
     pub silence: Option<(Node, SilenceTrigger)>,
     /// An agent's controller goes bus-off (neither sends nor receives) once the trigger fires.
     pub bus_off: Option<(Node, SilenceTrigger)>,
+    /// How long the bus-off controller takes to recover \[µs\] (`None`: it does not; see
+    /// [`BUS_OFF_RECOVERY_US`]).
+    pub bus_off_recovery_us: Option<u32>,
     /// Pace ticks to the wall clock (for real hardware in the loop).
     pub paced: bool,
 }
@@ -69,6 +77,7 @@ impl Default for RunOptions {
             linger_ticks: 60,
             silence: None,
             bus_off: None,
+            bus_off_recovery_us: Some(BUS_OFF_RECOVERY_US),
             paced: false,
         }
     }
@@ -370,7 +379,7 @@ impl<'r, P: PlantModel, B: BusPort, A: AgentSide> Lockstep<'r, P, B, A> {
         let bus_off = self.opts.bus_off.filter(|(_, t)| fired(*t));
         let done = match (silence, bus_off) {
             (Some((node, _)), _) => self.agents.silence(node),
-            (None, Some((node, _))) => self.agents.bus_off(node),
+            (None, Some((node, _))) => self.agents.bus_off(node, self.opts.bus_off_recovery_us),
             (None, None) => false,
         };
         if done {

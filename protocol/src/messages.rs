@@ -46,6 +46,9 @@ pub enum FaultReason {
     Jammed,
     /// Contact where none was expected (a fast move, above the guard band): stopped.
     Collision,
+    /// The node's CAN controller went bus-off (too many bus errors): it stopped and holds;
+    /// reported once the controller has recovered.
+    BusOff,
 }
 
 /// Supervisory state of an agent.
@@ -296,7 +299,7 @@ all_variants! {
     FaultReason: [
         None, PlantSilent, PeerSilent, StaleFrame, RepeatedFrame, StrokeLimit, VelocityLimit,
         ForceLimit, Singularity, NonFinite, Unreachable, EmergencyStop, BadParameter, DriveFault,
-        HoleNotFound, Timeout, Jammed, Collision,
+        HoleNotFound, Timeout, Jammed, Collision, BusOff,
     ];
     AgentState: [Idle, Ready, GrossMotion, FineMotion, Inserted, Fault];
     Phase: [None, Approach, Switch, ChamferCrossing, OnePoint, TwoPoint, LineContact, Seated, Search];

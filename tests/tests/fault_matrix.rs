@@ -24,8 +24,9 @@ enum Inject {
     SilentAtTick(Node, u32),
     /// The node stops sending once the peg is this deep in the bore \[m\].
     SilentAtDepth(Node, f64),
-    /// The node's CAN controller goes bus-off (neither sends nor receives) from a tick.
-    BusOffAtTick(Node, u32),
+    /// The node's CAN controller goes bus-off (neither sends nor receives) from a tick; it
+    /// recovers after the recovery sequence (1.4 ms), or with `false` never (a dead transceiver).
+    BusOffAtTick(Node, u32, bool),
     /// The wrist's base this far off in z, unknown to the agents (a calibration error) \[m\].
     HoleOffsetZ(f64),
     /// The bundled hole-not-found scenario (the translator searches and gives up).
@@ -113,13 +114,18 @@ const MATRIX: &[Row] = &[
         verdict: "agent-silent",
     },
     Row {
-        fault: "3-RCC bus-off in gross motion (0.5 s)",
-        inject: Inject::BusOffAtTick(Node::Rcc, 500),
-        verdict: "agent-silent",
+        fault: "3-RCC bus-off in gross motion (0.5 s), recovers in 1.4 ms: safe stop, BusOff",
+        inject: Inject::BusOffAtTick(Node::Rcc, 500, true),
+        verdict: "fault",
     },
     Row {
-        fault: "3-CPU bus-off in the approach (2.5 s)",
-        inject: Inject::BusOffAtTick(Node::Cpu, 2500),
+        fault: "3-CPU bus-off in the approach (2.5 s), recovers in 1.4 ms: safe stop, BusOff",
+        inject: Inject::BusOffAtTick(Node::Cpu, 2500, true),
+        verdict: "fault",
+    },
+    Row {
+        fault: "3-RCC bus-off for good in gross motion (0.5 s)",
+        inject: Inject::BusOffAtTick(Node::Rcc, 500, false),
         verdict: "agent-silent",
     },
     Row {
@@ -179,7 +185,12 @@ fn run_row(inject: Inject) -> RunResult {
         Inject::SilentAtDepth(node, d) => {
             opts.silence = Some((node, SilenceTrigger::AtDepth(d)));
         }
-        Inject::BusOffAtTick(node, t) => opts.bus_off = Some((node, SilenceTrigger::AtTick(t))),
+        Inject::BusOffAtTick(node, t, recovers) => {
+            opts.bus_off = Some((node, SilenceTrigger::AtTick(t)));
+            if !recovers {
+                opts.bus_off_recovery_us = None;
+            }
+        }
         Inject::MaxTicks(n) => opts.max_ticks = Some(n),
         Inject::Nothing | Inject::HoleOffsetZ(_) | Inject::HoleNotFound => {}
     }
@@ -189,9 +200,9 @@ fn run_row(inject: Inject) -> RunResult {
 /// Which node a silence row silences (the verdict must name it).
 fn silenced(inject: Inject) -> Option<Node> {
     match inject {
-        Inject::SilentAtTick(n, _) | Inject::SilentAtDepth(n, _) | Inject::BusOffAtTick(n, _) => {
-            Some(n)
-        }
+        Inject::SilentAtTick(n, _)
+        | Inject::SilentAtDepth(n, _)
+        | Inject::BusOffAtTick(n, _, _) => Some(n),
         _ => None,
     }
 }
@@ -213,6 +224,29 @@ fn every_fault_of_the_matrix_gets_its_verdict() {
         }
     }
     assert!(wrong.is_empty(), "{wrong:#?}");
+}
+
+/// Issue 11: a bus-off agent stopped only when the watchdogs noticed its silence (the plant's
+/// PlantSilent, the verdict "agent silent"); the controller state now comes through the board,
+/// so it stops at once with `BusOff`, holds, and says so once its controller has recovered.
+#[test]
+fn bus_off_is_a_safe_stop_with_reason_bus_off() {
+    for (node, tick) in [(Node::Rcc, 500), (Node::Cpu, 2500)] {
+        let r = run_row(Inject::BusOffAtTick(node, tick, true));
+        assert_eq!(
+            r.verdict,
+            Verdict::Fault {
+                node,
+                reason: protocol::FaultReason::BusOff
+            },
+            "{node:?}"
+        );
+        assert_eq!(
+            r.silent, None,
+            "{node:?}: stopped by itself, not by the drive watchdog"
+        );
+        assert_eq!(r.silenced_at, Some(tick));
+    }
 }
 
 /// The README's fault-matrix table is this matrix, with the exit codes of the verdicts.

@@ -25,6 +25,11 @@
 //! ```
 //!
 //! Nothing may follow the last record.
+//!
+//! The board's other inputs to a tick are not recorded: the replay derives the encoder sample
+//! stamps and the drive-fault level from the plant's sensor frames in `rx`, as the HIL board does
+//! (`agent_core::hil_sensor::SensorLatch`), and takes the CAN controller as error active (`cell
+//! trace` refuses a run where it was not).
 #![no_std]
 #![forbid(unsafe_code)]
 

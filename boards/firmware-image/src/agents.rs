@@ -1,7 +1,7 @@
 //! Both agents' tick with black-boxed inputs: counts, time and a received-frame slice the
 //! optimiser knows nothing about, so every decode/supervision/control path stays in the image.
 
-use agent_core::{Agent, TickInput};
+use agent_core::{Agent, CanState, SampleStamp, TickInput};
 use core::hint::black_box;
 use firmware_cpu::{CpuAgent, CpuAgentConfig};
 use firmware_rcc::{RccAgent, RccAgentConfig};
@@ -33,9 +33,20 @@ pub fn audit(a: &mut Agents) {
             let _ = rx.push(f);
         }
     }
+    let stamps: [(u32, u8); 4] = black_box([(0, 0); 4]);
+    let n = black_box(1usize).min(stamps.len());
+    let samples = stamps.map(|(tick, seq)| SampleStamp { tick, seq });
+    let can = match black_box(0u8) {
+        0 => CanState::ErrorActive,
+        1 => CanState::ErrorPassive,
+        _ => CanState::BusOff,
+    };
     let input = TickInput {
         now_us: black_box(1000),
         counts: black_box([0, 0, 0]),
+        samples: samples.get(..n).unwrap_or(&[]),
+        drive_fault: black_box(false),
+        can,
         rx: &rx,
     };
     black_box(a.rcc.tick(&input));

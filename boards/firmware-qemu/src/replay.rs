@@ -4,7 +4,8 @@
 use crate::insns::Counter;
 use crate::stack::{self, Watermark};
 use crate::trace::{CellConfig, TraceError, TraceNode, TraceReader};
-use agent_core::io::{Agent, TickInput, TickOutput};
+use agent_core::hil_sensor::SensorLatch;
+use agent_core::io::{Agent, CanState, TickInput, TickOutput};
 use protocol::Frame;
 
 /// The first difference between the host's output and this target's.
@@ -175,6 +176,12 @@ pub fn replay<A: Agent>(
         return Err(ReplayError::WrongNode);
     }
     let mut agent = make(&header.config);
+    // The trace is of a HIL run: its board read the samples and the drive-fault line from the
+    // plant's sensor frames (kept in the trace), on a bus without bus-off.
+    let mut sensors = SensorLatch::new(match node {
+        TraceNode::Rcc => protocol::Node::Rcc,
+        TraceNode::Cpu => protocol::Node::Cpu,
+    });
     let mut r = Replay {
         ticks: 0,
         mismatched_ticks: 0,
@@ -201,9 +208,13 @@ pub fn replay<A: Agent>(
                 tick: rec.tick,
             });
         }
+        sensors.take(&rec.rx);
         let input = TickInput {
             now_us: rec.now_us,
             counts: rec.counts,
+            samples: sensors.samples(),
+            drive_fault: sensors.drive_fault(),
+            can: CanState::ErrorActive,
             rx: &rec.rx,
         };
         // What ran since the last tick (reading the record, comparing) used the window too.

@@ -1,16 +1,19 @@
 //! A simulated agent board: three PWM channels (embedded-hal 1.0 `SetDutyCycle`), direction and
-//! enable pins (`OutputPin`), three encoders (the project's `Encoder` trait) and a clock.
+//! enable pins (`OutputPin`), drive-fault inputs (`InputPin`), three encoders (the project's
+//! `Encoder` trait), the control clock (`TickClock`) and the encoder sampling (`SampleSource`).
 //!
 //! The peripherals are handles onto one shared register file, as on a real MCU: the firmware
 //! drives them through the traits, and the board turns the register state into the `Actuator`
 //! frame for the plant (duty with the sign from the direction pin, enable = all three enable pins
-//! high), and writes the plant's `Sensor` frames into the encoder registers.
+//! high). The host writes what the plant's `Sensor` frames bring into the registers: the counts,
+//! the sample stamps and the drive-fault level ([`agent_core::hil_sensor`]), and the clock.
 
-use agent_core::board::{Drive, Encoder};
+use agent_core::board::{Drive, Encoder, SampleSource, Samples, TickClock};
+use agent_core::io::SampleStamp;
 use core::convert::Infallible;
-use embedded_hal::digital::{ErrorType as PinErrorType, OutputPin};
+use embedded_hal::digital::{ErrorType as PinErrorType, InputPin, OutputPin};
 use embedded_hal::pwm::{ErrorType as PwmErrorType, SetDutyCycle};
-use protocol::{ActuatorCommand, Header, SensorReadings};
+use protocol::{ActuatorCommand, Header};
 use std::cell::RefCell;
 use std::rc::Rc;
 
@@ -18,13 +21,16 @@ use std::rc::Rc;
 pub const PWM_MAX_DUTY: u16 = 8500;
 
 /// The board's register file.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct Registers {
     pub duty: [u16; 3],
     pub dir: [bool; 3],
     pub enable: [bool; 3],
     pub counts: [i32; 3],
+    /// The drives' fault level (one line for the three: the plant's sensor frame has one flag).
     pub drive_fault: bool,
+    /// Stamps of the samples of the current tick.
+    pub samples: Samples,
     /// Simulated time of the current tick \[µs\].
     pub time_us: u64,
 }
@@ -111,8 +117,51 @@ impl Encoder for SimEncoder {
     }
 }
 
+/// A drive's fault output (all three read the board's one drive-fault line).
+pub struct SimFaultPin {
+    regs: Shared,
+}
+
+impl PinErrorType for SimFaultPin {
+    type Error = Infallible;
+}
+
+impl InputPin for SimFaultPin {
+    fn is_high(&mut self) -> Result<bool, Infallible> {
+        Ok(self.regs.borrow().drive_fault)
+    }
+
+    fn is_low(&mut self) -> Result<bool, Infallible> {
+        Ok(!self.regs.borrow().drive_fault)
+    }
+}
+
+/// The board's control clock (set by the host each tick: the simulation owns time).
+pub struct SimClock {
+    regs: Shared,
+}
+
+impl TickClock for SimClock {
+    fn now_us(&mut self) -> u64 {
+        self.regs.borrow().time_us
+    }
+}
+
+/// The board's encoder sampling: the stamps the host latched for this tick (taken once).
+pub struct SimSampler {
+    regs: Shared,
+}
+
+impl SampleSource for SimSampler {
+    fn take_samples(&mut self, _now_us: u64, out: &mut Samples) {
+        for s in self.regs.borrow_mut().samples.drain(..) {
+            let _ = out.push(s);
+        }
+    }
+}
+
 /// The simulated drive type the firmware sees.
-pub type SimDrive = Drive<SimPwm, SimPin, SimPin>;
+pub type SimDrive = Drive<SimPwm, SimPin, SimPin, SimFaultPin>;
 
 /// A simulated agent board.
 #[derive(Clone, Default)]
@@ -142,7 +191,24 @@ impl SimBoard {
                 ch,
                 kind: PinKind::Enable,
             },
+            fault: SimFaultPin {
+                regs: self.regs.clone(),
+            },
         })
+    }
+
+    /// The control clock.
+    pub fn clock(&self) -> SimClock {
+        SimClock {
+            regs: self.regs.clone(),
+        }
+    }
+
+    /// The encoder sampling.
+    pub fn sampler(&self) -> SimSampler {
+        SimSampler {
+            regs: self.regs.clone(),
+        }
     }
 
     /// The three encoders.
@@ -155,20 +221,33 @@ impl SimBoard {
 
     /// A copy of the register file.
     pub fn registers(&self) -> Registers {
-        *self.regs.borrow()
+        self.regs.borrow().clone()
     }
 
-    /// The board's clock \[µs\] (set by the plant's sensor frames: the plant owns time).
+    /// The board's clock \[µs\].
     pub fn now_us(&self) -> u64 {
         self.regs.borrow().time_us
     }
 
-    /// Latches the plant's sensor frame into the encoder registers and the clock.
-    pub fn apply_sensor(&self, s: &SensorReadings, period_us: u32) {
+    /// Sets the clock for the tick about to run \[µs\].
+    pub fn set_time(&self, time_us: u64) {
+        self.regs.borrow_mut().time_us = time_us;
+    }
+
+    /// Latches a plant's reading into the encoder registers.
+    pub fn latch_counts(&self, counts: [i32; 3]) {
+        self.regs.borrow_mut().counts = counts;
+    }
+
+    /// The stamps of this tick's samples and the drive-fault level (from the plant's sensor
+    /// frames: [`agent_core::hil_sensor::SensorLatch`]).
+    pub fn set_samples(&self, samples: &[SampleStamp], drive_fault: bool) {
         let mut r = self.regs.borrow_mut();
-        r.counts = s.counts;
-        r.drive_fault = s.drive_fault;
-        r.time_us = u64::from(s.header.tick) * u64::from(period_us);
+        r.samples.clear();
+        for s in samples {
+            let _ = r.samples.push(*s);
+        }
+        r.drive_fault = drive_fault;
     }
 
     /// The actuator command the drive registers currently encode; `frames`: the frames sent
@@ -221,19 +300,26 @@ mod tests {
     }
 
     #[test]
-    fn sensor_frames_feed_the_encoders_and_the_clock() {
+    fn the_registers_feed_the_encoders_clock_samples_and_fault_pins() {
+        use agent_core::board::{DriveChannel, Encoder};
         let board = SimBoard::new();
         let mut enc = board.encoders();
-        let s = SensorReadings {
-            header: Header { tick: 42, alive: 0 },
-            counts: [1, -2, i32::MAX],
-            drive_fault: true,
-        };
-        board.apply_sensor(&s, 1000);
+        let mut drives = board.drives();
+        let (mut clock, mut sampler) = (board.clock(), board.sampler());
+        board.latch_counts([1, -2, i32::MAX]);
+        board.set_time(42_000);
+        let stamp = SampleStamp { tick: 42, seq: 7 };
+        board.set_samples(&[stamp], true);
         assert_eq!(enc[0].count().unwrap(), 1);
         assert_eq!(enc[1].count().unwrap(), -2);
         assert_eq!(enc[2].count().unwrap(), i32::MAX);
-        assert_eq!(board.now_us(), 42_000);
-        assert!(board.registers().drive_fault);
+        assert_eq!(clock.now_us(), 42_000);
+        assert!(drives.iter_mut().all(|d| d.faulted()));
+        let mut got = Samples::new();
+        sampler.take_samples(42_000, &mut got);
+        assert_eq!(&got[..], &[stamp]);
+        let mut again = Samples::new();
+        sampler.take_samples(42_000, &mut again);
+        assert!(again.is_empty(), "a sample is taken once");
     }
 }

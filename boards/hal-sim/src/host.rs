@@ -21,12 +21,13 @@
 //! are that many of the peer's frames of k − 1 ([`TickTally`]). A peer that missed a tick is not
 //! waited for again (it is silent: the watchdog's business).
 
-use crate::board::{SimBoard, SimDrive, SimEncoder};
+use crate::board::{SimBoard, SimClock, SimDrive, SimEncoder, SimSampler};
 use crate::error::TransportError;
 use crate::port::BusPort;
 use crate::tally::TickTally;
-use agent_core::board::{BoardError, BoardIo, CanTransport, TickReport, run_tick};
-use agent_core::io::Agent;
+use agent_core::board::{BoardError, BoardIo, CanController, CanTransport, TickReport, run_tick};
+use agent_core::hil_sensor::SensorLatch;
+use agent_core::io::{Agent, CanState};
 use core::convert::Infallible;
 use protocol::{Frame, Header, Message, MessageId, Node};
 use std::collections::VecDeque;
@@ -65,10 +66,15 @@ fn is_sensor_of(node: Node, id: u16) -> bool {
     node.sensor_id().is_some_and(|s| s.raw() == id)
 }
 
-/// The agent's view of the bus: frames released for the current tick.
+/// The agent's view of the bus: frames released for the current tick. The plant's sensor frames
+/// among them are the board's encoder sampling and drive-fault line: what it hands over goes
+/// through the latch into the board's registers (the frames still reach the agent, which
+/// ignores them; a trace keeps them).
 pub struct GatedPort<C> {
     inner: C,
     ready: VecDeque<Frame>,
+    sensors: SensorLatch,
+    board: SimBoard,
 }
 
 impl<C: BusPort> CanTransport for GatedPort<C> {
@@ -79,7 +85,19 @@ impl<C: BusPort> CanTransport for GatedPort<C> {
     }
 
     fn receive(&mut self) -> Result<Option<Frame>, TransportError> {
-        Ok(self.ready.pop_front())
+        let f = self.ready.pop_front();
+        if let Some(f) = &f {
+            self.sensors.offer(f);
+            self.board
+                .set_samples(self.sensors.samples(), self.sensors.drive_fault());
+        }
+        Ok(f)
+    }
+}
+
+impl<C: BusPort> CanController for GatedPort<C> {
+    fn state(&mut self) -> CanState {
+        self.inner.state()
     }
 }
 
@@ -88,13 +106,7 @@ pub struct AgentHost<A, C> {
     node: Node,
     agent: A,
     board: SimBoard,
-    io: BoardIo<
-        crate::board::SimPwm,
-        crate::board::SimPin,
-        crate::board::SimPin,
-        SimEncoder,
-        GatedPort<C>,
-    >,
+    io: BoardIo<[SimDrive; 3], [SimEncoder; 3], GatedPort<C>, SimClock, SimSampler>,
     held: VecDeque<(Option<u32>, Frame)>,
     period_us: u32,
     actuator_alive: u8,
@@ -103,7 +115,7 @@ pub struct AgentHost<A, C> {
     applied_sensor_tick: Option<u32>,
     last_tick: Option<u32>,
     rx_errors: u64,
-    /// The controller reported bus-off.
+    /// The controller has reported bus-off.
     bus_off: bool,
     /// newest tick of the peer's `Actuator` frame seen (the peer's tick is complete)
     peer_done: Option<u32>,
@@ -125,7 +137,11 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
             can: GatedPort {
                 inner: port,
                 ready: VecDeque::new(),
+                sensors: SensorLatch::new(node),
+                board: board.clone(),
             },
+            clock: board.clock(),
+            sampler: board.sampler(),
         };
         Self {
             node,
@@ -201,8 +217,9 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
         self.rx_errors
     }
 
-    /// The controller reported bus-off: the agent hears nothing (its plant watchdog stops it
-    /// safely) and sends nothing (the plant's drive watchdog cuts its drives).
+    /// The controller has reported bus-off (it may have recovered since): while bus-off the
+    /// agent hears and sends nothing; the controller state it reads through the board stops it
+    /// with `BusOff`.
     pub fn bus_off(&self) -> bool {
         self.bus_off
     }
@@ -359,7 +376,7 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
                 && self.applied_sensor_tick.is_none_or(|t| s.header.tick > t)
             {
                 // The registers latch the newest reading, also one that arrived late.
-                self.board.apply_sensor(&s, self.period_us);
+                self.board.latch_counts(s.counts);
                 self.applied_sensor_tick = Some(s.header.tick);
             }
             due_now.push(f);
@@ -369,10 +386,12 @@ impl<A: Agent, C: BusPort> AgentHost<A, C> {
         // them: the agent sees the same order whatever the transport's arrival order was.
         due_now.sort_by_key(|f| f.id());
         self.io.can.ready.extend(due_now);
+        self.io.can.sensors.begin_tick();
 
         self.first_tick.get_or_insert(k);
-        let now_us = u64::from(k) * u64::from(self.period_us);
-        let report = run_tick(&mut self.io, &mut self.agent, now_us).map_err(board_error)?;
+        self.board
+            .set_time(u64::from(k) * u64::from(self.period_us));
+        let report = run_tick(&mut self.io, &mut self.agent).map_err(board_error)?;
         // Anything the agent left unread (drain limit) stays for the next tick.
         self.last_tick = Some(k);
 
@@ -563,6 +582,12 @@ mod tests {
         }
         fn receive(&mut self) -> Result<Option<Frame>, TransportError> {
             Ok(self.0.borrow_mut().pop_front())
+        }
+    }
+
+    impl CanController for Scripted {
+        fn state(&mut self) -> CanState {
+            CanState::ErrorActive
         }
     }
 

@@ -13,7 +13,8 @@
 
 use crate::error::TransportError;
 use crate::port::BusPort;
-use agent_core::board::CanTransport;
+use agent_core::board::{CanController, CanTransport};
+use agent_core::io::CanState;
 use protocol::Frame;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -84,9 +85,12 @@ struct NodeState {
     name: String,
     rx: VecDeque<Frame>,
     silenced: bool,
-    /// Bus-off: sends and receives nothing; `bus_off_reported` once its port said so.
+    /// Bus-off: sends and receives nothing.
     bus_off: bool,
-    bus_off_reported: bool,
+    /// Its port has not yet reported the bus-off (the controller's error frame).
+    bus_off_unreported: bool,
+    /// The delivery round at which a bus-off node has recovered (`None`: it does not).
+    recovers_at: Option<u64>,
 }
 
 struct Core {
@@ -135,7 +139,8 @@ impl InProcessBus {
             rx: VecDeque::new(),
             silenced: false,
             bus_off: false,
-            bus_off_reported: false,
+            bus_off_unreported: false,
+            recovers_at: None,
         });
         InProcessPort {
             bus: self.clone(),
@@ -148,22 +153,27 @@ impl InProcessBus {
         self.core.borrow_mut().faults = faults;
     }
 
-    /// Silences (or revives) the named node: its transmissions are dropped, as if it died.
-    /// Returns false if no node has that name.
     /// Puts the named node's controller bus-off (too many errors): it neither sends nor
     /// receives, and its port's next receive reports [`TransportError::BusOff`] (the error frame
-    /// a controller raises). False if no such node.
-    pub fn set_bus_off(&self, name: &str) -> bool {
+    /// a controller raises). With `recovery_rounds` it is error active again after that many
+    /// delivery rounds (the 128 × 11 recessive bits of the recovery sequence), without it stays
+    /// bus-off (a dead transceiver). False if no such node.
+    pub fn set_bus_off(&self, name: &str, recovery_rounds: Option<u32>) -> bool {
         let mut c = self.core.borrow_mut();
+        let round = c.round;
         let mut found = false;
         for n in c.nodes.iter_mut().filter(|n| n.name == name) {
             n.bus_off = true;
+            n.bus_off_unreported = true;
+            n.recovers_at = recovery_rounds.map(|r| round + u64::from(r));
             n.rx.clear();
             found = true;
         }
         found
     }
 
+    /// Silences (or revives) the named node: its transmissions are dropped, as if it died.
+    /// Returns false if no node has that name.
     pub fn set_silenced(&self, name: &str, silenced: bool) -> bool {
         let mut c = self.core.borrow_mut();
         let mut found = false;
@@ -185,6 +195,12 @@ impl InProcessBus {
         let c = &mut *guard;
         c.round += 1;
         let round = c.round;
+        for n in c.nodes.iter_mut() {
+            if n.bus_off && n.recovers_at.is_some_and(|r| round >= r) {
+                n.bus_off = false;
+                n.recovers_at = None;
+            }
+        }
         let mut due: Vec<Pending> = Vec::new();
         let mut i = 0;
         while i < c.pending.len() {
@@ -259,12 +275,12 @@ impl InProcessBus {
         let Some(n) = c.nodes.get_mut(node) else {
             return Ok(None);
         };
+        if n.bus_off_unreported {
+            n.bus_off_unreported = false;
+            return Err(TransportError::BusOff("in-process bus".to_owned()));
+        }
         if n.bus_off {
             n.rx.clear();
-            if !n.bus_off_reported {
-                n.bus_off_reported = true;
-                return Err(TransportError::BusOff("in-process bus".to_owned()));
-            }
             return Ok(None);
         }
         Ok(n.rx.pop_front())
@@ -332,6 +348,16 @@ impl CanTransport for InProcessPort {
     }
 }
 
+impl CanController for InProcessPort {
+    fn state(&mut self) -> CanState {
+        let c = self.bus.core.borrow();
+        match c.nodes.get(self.node) {
+            Some(n) if n.bus_off => CanState::BusOff,
+            _ => CanState::ErrorActive,
+        }
+    }
+}
+
 impl BusPort for InProcessPort {
     /// Never waits: in-process time advances only when the runner delivers.
     fn receive_timeout(&mut self, _timeout: Duration) -> Result<Option<Frame>, TransportError> {
@@ -394,8 +420,8 @@ mod tests {
         let mut a = bus.attach("a");
         let mut b = bus.attach("b");
         let f = Frame::new(0x100, &[1, 2]).unwrap();
-        assert!(bus.set_bus_off("a"));
-        assert!(!bus.set_bus_off("nobody"));
+        assert!(bus.set_bus_off("a", None));
+        assert!(!bus.set_bus_off("nobody", None));
         a.transmit(&f).unwrap();
         b.transmit(&f).unwrap();
         bus.deliver();
@@ -403,6 +429,31 @@ mod tests {
         assert!(matches!(a.receive(), Err(TransportError::BusOff(_))));
         assert_eq!(a.receive().unwrap(), None, "b's frame did not reach a");
         assert_eq!(bus.counters().dropped_bus_off, 1);
+    }
+
+    #[test]
+    fn a_bus_off_node_recovers_after_its_recovery_rounds_and_its_controller_says_so() {
+        let bus = InProcessBus::new(FaultInjection::NONE);
+        let mut a = bus.attach("a");
+        let mut b = bus.attach("b");
+        let f = Frame::new(0x100, &[1]).unwrap();
+        assert!(bus.set_bus_off("a", Some(2)));
+        assert_eq!(a.state(), CanState::BusOff);
+        a.transmit(&f).unwrap();
+        bus.deliver();
+        assert_eq!(b.receive().unwrap(), None, "still bus-off in round 1");
+        assert_eq!(a.state(), CanState::BusOff);
+        bus.deliver();
+        assert_eq!(a.state(), CanState::ErrorActive, "recovered in round 2");
+        a.transmit(&f).unwrap();
+        b.transmit(&f).unwrap();
+        bus.deliver();
+        assert_eq!(b.receive().unwrap(), Some(f));
+        assert!(
+            matches!(a.receive(), Err(TransportError::BusOff(_))),
+            "the error frame, once"
+        );
+        assert_eq!(a.receive().unwrap(), Some(f), "and hears the bus again");
     }
 
     #[test]

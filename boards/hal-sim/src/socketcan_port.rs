@@ -11,7 +11,8 @@
 
 use crate::error::TransportError;
 use crate::port::BusPort;
-use agent_core::board::CanTransport;
+use agent_core::board::{CanController, CanTransport};
+use agent_core::io::CanState;
 use embedded_can::{Frame as _, Id, StandardId};
 use protocol::Frame;
 use socketcan::{
@@ -49,6 +50,8 @@ pub struct SocketCanPort {
     socket: CanFdSocket,
     iface: String,
     stats: SocketCanStats,
+    /// The controller's state as the last error frame that changed it said.
+    state: CanState,
 }
 
 impl std::fmt::Debug for SocketCanPort {
@@ -80,6 +83,7 @@ impl SocketCanPort {
             socket,
             iface: iface.to_owned(),
             stats: SocketCanStats::default(),
+            state: CanState::ErrorActive,
         })
     }
 
@@ -101,7 +105,15 @@ impl SocketCanPort {
                 self.stats.foreign_frames += 1;
                 return Err(TransportError::Foreign(f.raw_id()));
             }
-            CanAnyFrame::Error(f) => return Err(error_frame(&mut self.stats, *f)),
+            CanAnyFrame::Error(f) => {
+                self.state = match bus_condition(&socketcan::CanError::from(*f)) {
+                    BusCondition::BusOff => CanState::BusOff,
+                    BusCondition::ErrorPassive => CanState::ErrorPassive,
+                    BusCondition::Recovered => CanState::ErrorActive,
+                    BusCondition::Degraded => self.state,
+                };
+                return Err(error_frame(&mut self.stats, *f));
+            }
         };
         match id {
             Id::Standard(sid) => Frame::new(sid.as_raw(), data).map(Some).map_err(|_| {
@@ -206,6 +218,12 @@ impl CanTransport for SocketCanPort {
             Err(e) if e.kind() == io::ErrorKind::WouldBlock => Ok(None),
             Err(e) => Err(TransportError::Io(e)),
         }
+    }
+}
+
+impl CanController for SocketCanPort {
+    fn state(&mut self) -> CanState {
+        self.state
     }
 }
 

@@ -13,7 +13,8 @@
 
 use crate::error::TransportError;
 use crate::port::BusPort;
-use agent_core::board::CanTransport;
+use agent_core::board::{CanController, CanTransport};
+use agent_core::io::CanState;
 use protocol::Frame;
 use std::collections::VecDeque;
 use std::sync::{Arc, Condvar, Mutex, MutexGuard};
@@ -173,6 +174,13 @@ impl CanTransport for ThreadPort {
 
     fn receive(&mut self) -> Result<Option<Frame>, TransportError> {
         Ok(self.take(Instant::now()).ok())
+    }
+}
+
+/// The thread bus models no bus errors: always error active.
+impl CanController for ThreadPort {
+    fn state(&mut self) -> CanState {
+        CanState::ErrorActive
     }
 }
 

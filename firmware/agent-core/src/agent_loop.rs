@@ -370,7 +370,7 @@ impl<M: Planner> Agent for AgentLoop<M> {
             .begin(input, &inbox, arrived.map(|p| p.header()))
             .prev;
 
-        // Measure (once there is a reading: a lost or late first sensor frame is no fault).
+        // Measure (once there is a reading: a lost or late first sample is no fault).
         let rate = if self.supervision.has_reading() {
             self.measure(&input.counts)
         } else {

@@ -1,8 +1,16 @@
 //! What the firmware needs from a board. Peripherals that embedded-hal 1.0 covers (PWM duty,
-//! GPIO) go through its traits; encoders and the CAN FD port, which it does not cover, through
-//! the small traits here. hal-sim implements them for the HIL; an MCU board later.
+//! GPIO in and out) go through its traits; what it does not cover — encoders, the CAN FD port and
+//! its controller state, the control clock and the encoder sampling — through the small traits
+//! here. hal-sim implements them for the HIL (deriving the clock, the samples and the drive-fault
+//! level from the plant's frames on the bus); an MCU board from its timers and pins
+//! (`boards/nucleo-g474`). [`run_tick`] is the same code on both.
+//!
+//! Each of a machine's three drives and encoders may be its own type (on an MCU each sits on its
+//! own timer channel and pins): [`Drives`] and [`Encoders`] are implemented for tuples of three
+//! as well as for arrays.
 
-use embedded_hal::digital::OutputPin;
+use crate::io::{CanState, MAX_SAMPLES, SampleStamp};
+use embedded_hal::digital::{ErrorType as PinErrorType, InputPin, OutputPin};
 use embedded_hal::pwm::SetDutyCycle;
 use protocol::Frame;
 
@@ -11,6 +19,40 @@ use protocol::Frame;
 pub trait Encoder {
     type Error: core::fmt::Debug;
     fn count(&mut self) -> Result<i32, Self::Error>;
+}
+
+/// A machine's three encoders.
+pub trait Encoders {
+    type Error: core::fmt::Debug;
+    /// All three counts; on an error, the index of the encoder that failed (the others after it
+    /// are not read).
+    fn counts(&mut self) -> Result<[i32; 3], (u8, Self::Error)>;
+}
+
+impl<E: Encoder> Encoders for [E; 3] {
+    type Error = E::Error;
+    fn counts(&mut self) -> Result<[i32; 3], (u8, E::Error)> {
+        let mut c = [0i32; 3];
+        for (i, (e, v)) in self.iter_mut().zip(c.iter_mut()).enumerate() {
+            *v = e.count().map_err(|err| (i as u8, err))?;
+        }
+        Ok(c)
+    }
+}
+
+impl<A, B, C> Encoders for (A, B, C)
+where
+    A: Encoder,
+    B: Encoder<Error = A::Error>,
+    C: Encoder<Error = A::Error>,
+{
+    type Error = A::Error;
+    fn counts(&mut self) -> Result<[i32; 3], (u8, A::Error)> {
+        let a = self.0.count().map_err(|e| (0, e))?;
+        let b = self.1.count().map_err(|e| (1, e))?;
+        let c = self.2.count().map_err(|e| (2, e))?;
+        Ok([a, b, c])
+    }
 }
 
 /// A CAN FD port carrying [`Frame`]s (11-bit identifiers).
@@ -22,12 +64,65 @@ pub trait CanTransport {
     fn receive(&mut self) -> Result<Option<Frame>, Self::Error>;
 }
 
+/// The CAN controller's fault-confinement state (the FDCAN's `PSR.EP`/`PSR.BO`, SocketCAN's
+/// error frames, the in-process bus's model).
+pub trait CanController {
+    fn state(&mut self) -> CanState;
+}
+
+/// The board's control clock: monotonic time of the current tick \[µs\] (HIL: the simulation's
+/// tick × period; an MCU: its hardware timer).
+pub trait TickClock {
+    fn now_us(&mut self) -> u64;
+}
+
+/// When the machine's encoders were sampled: the plant's liveness as the agent sees it. The
+/// stamps of the samples taken since the previous tick, oldest first — one per tick normally,
+/// none when a sample was lost, several when late ones came in together (HIL: the plant's
+/// sensor frames; an MCU: one per control tick from its timer).
+pub trait SampleSource {
+    /// Appends this tick's stamps to `out` (at most its capacity; the rest are dropped).
+    fn take_samples(&mut self, now_us: u64, out: &mut Samples);
+}
+
+/// One tick's sample stamps.
+pub type Samples = heapless::Vec<SampleStamp, MAX_SAMPLES>;
+
+/// The sample source of a board that samples its encoders itself at every control tick: one
+/// stamp per tick, numbered by the clock (`now_us / period_us`), its sequence byte the tick's
+/// low byte (so a missed tick shows as a gap, as a lost frame would).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TickSampler {
+    period_us: u32,
+}
+
+impl TickSampler {
+    /// A sampler for a control period of `period_us` (0 counts as 1).
+    pub fn new(period_us: u32) -> Self {
+        Self {
+            period_us: period_us.max(1),
+        }
+    }
+}
+
+impl SampleSource for TickSampler {
+    fn take_samples(&mut self, now_us: u64, out: &mut Samples) {
+        let tick = (now_us / u64::from(self.period_us)) as u32;
+        let _ = out.push(SampleStamp {
+            tick,
+            seq: tick as u8,
+        });
+    }
+}
+
 /// One actuator's drive interface: a current-mode servo drive whose current command is a PWM duty
-/// (magnitude), a direction pin (sign) and an enable pin.
-pub struct Drive<P, D, E> {
+/// (magnitude), a direction pin (sign) and an enable pin, and its fault output (high = fault;
+/// wrap an active-low one in [`ActiveLow`], use [`NoFaultPin`] for a drive without one).
+pub struct Drive<P, D, E, F = NoFaultPin> {
     pub pwm: P,
     pub dir: D,
     pub enable: E,
+    pub fault: F,
 }
 
 /// Errors from a drive's peripherals.
@@ -37,7 +132,49 @@ pub enum DriveError {
     Pin,
 }
 
-impl<P: SetDutyCycle, D: OutputPin, E: OutputPin> Drive<P, D, E> {
+/// The fault input of a drive that has none: never signals.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct NoFaultPin;
+
+impl PinErrorType for NoFaultPin {
+    type Error = core::convert::Infallible;
+}
+
+impl InputPin for NoFaultPin {
+    fn is_high(&mut self) -> Result<bool, Self::Error> {
+        Ok(false)
+    }
+    fn is_low(&mut self) -> Result<bool, Self::Error> {
+        Ok(true)
+    }
+}
+
+/// An input whose active level is low (an open-drain `nFAULT`): reads high when the pin is low.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct ActiveLow<P>(pub P);
+
+impl<P: InputPin> PinErrorType for ActiveLow<P> {
+    type Error = P::Error;
+}
+
+impl<P: InputPin> InputPin for ActiveLow<P> {
+    fn is_high(&mut self) -> Result<bool, Self::Error> {
+        self.0.is_low()
+    }
+    fn is_low(&mut self) -> Result<bool, Self::Error> {
+        self.0.is_high()
+    }
+}
+
+/// One drive as [`run_tick`] uses it.
+pub trait DriveChannel {
+    /// Applies a signed current command as a fraction of peak current (see [`Drive::apply`]).
+    fn apply(&mut self, command: f32, enable: bool) -> Result<(), DriveError>;
+    /// Whether the drive signals a fault; a fault input that cannot be read counts as one.
+    fn faulted(&mut self) -> bool;
+}
+
+impl<P: SetDutyCycle, D: OutputPin, E: OutputPin, F: InputPin> Drive<P, D, E, F> {
     /// Applies a signed current command as a fraction of peak current. Non-finite values and
     /// anything outside [-1, 1] are clamped (non-finite → 0): the drive never sees garbage.
     pub fn apply(&mut self, command: f32, enable: bool) -> Result<(), DriveError> {
@@ -66,6 +203,64 @@ impl<P: SetDutyCycle, D: OutputPin, E: OutputPin> Drive<P, D, E> {
     }
 }
 
+impl<P: SetDutyCycle, D: OutputPin, E: OutputPin, F: InputPin> DriveChannel for Drive<P, D, E, F> {
+    fn apply(&mut self, command: f32, enable: bool) -> Result<(), DriveError> {
+        Drive::apply(self, command, enable)
+    }
+    fn faulted(&mut self) -> bool {
+        self.fault.is_high().unwrap_or(true)
+    }
+}
+
+/// A machine's three drives.
+pub trait Drives {
+    /// Applies the three commands in order; stops at the first drive that refuses (its index).
+    fn apply(&mut self, duty: &[f32; 3], enable: bool) -> Result<(), (u8, DriveError)>;
+    /// Duty 0 and enable low on all three, best effort: a failing drive does not keep the
+    /// others from being disabled.
+    fn disable(&mut self);
+    /// Any of the three signals a fault.
+    fn faulted(&mut self) -> bool;
+}
+
+impl<T: DriveChannel> Drives for [T; 3] {
+    fn apply(&mut self, duty: &[f32; 3], enable: bool) -> Result<(), (u8, DriveError)> {
+        for (i, (d, c)) in self.iter_mut().zip(duty.iter()).enumerate() {
+            d.apply(*c, enable).map_err(|e| (i as u8, e))?;
+        }
+        Ok(())
+    }
+    fn disable(&mut self) {
+        for d in self.iter_mut() {
+            let _ = d.apply(0.0, false);
+        }
+    }
+    fn faulted(&mut self) -> bool {
+        // every input read, also after one that signals (a read may clear a latch)
+        self.iter_mut().fold(false, |any, d| d.faulted() | any)
+    }
+}
+
+impl<A: DriveChannel, B: DriveChannel, C: DriveChannel> Drives for (A, B, C) {
+    fn apply(&mut self, duty: &[f32; 3], enable: bool) -> Result<(), (u8, DriveError)> {
+        let [a, b, c] = *duty;
+        self.0.apply(a, enable).map_err(|e| (0, e))?;
+        self.1.apply(b, enable).map_err(|e| (1, e))?;
+        self.2.apply(c, enable).map_err(|e| (2, e))
+    }
+    fn disable(&mut self) {
+        let _ = self.0.apply(0.0, false);
+        let _ = self.1.apply(0.0, false);
+        let _ = self.2.apply(0.0, false);
+    }
+    fn faulted(&mut self) -> bool {
+        let a = self.0.faulted();
+        let b = self.1.faulted();
+        let c = self.2.faulted();
+        a | b | c
+    }
+}
+
 /// Largest number of received frames handed to the agent in one tick.
 pub const RX_CAPACITY: usize = 16;
 
@@ -73,11 +268,14 @@ pub const RX_CAPACITY: usize = 16;
 /// transport are picked up next tick.
 pub const RX_DRAIN_LIMIT: usize = 2 * RX_CAPACITY;
 
-/// The peripherals one agent's board provides: three actuator drives, three encoders, a CAN port.
-pub struct BoardIo<P, D, E, Enc, Can> {
-    pub drives: [Drive<P, D, E>; 3],
-    pub encoders: [Enc; 3],
+/// The peripherals one agent's board provides: three actuator drives, three encoders, a CAN port
+/// with its controller state, the control clock and the encoder sampling.
+pub struct BoardIo<Dr, En, Can, Clk, Smp> {
+    pub drives: Dr,
+    pub encoders: En,
     pub can: Can,
+    pub clock: Clk,
+    pub sampler: Smp,
 }
 
 /// What happened on the board during one tick (all counts are of this tick only).
@@ -131,80 +329,74 @@ fn keep_frame(buf: &mut heapless::Vec<Frame, RX_CAPACITY>, frame: Frame) -> bool
     }
 }
 
-fn disable_all<P: SetDutyCycle, D: OutputPin, E: OutputPin>(drives: &mut [Drive<P, D, E>; 3]) {
-    for d in drives.iter_mut() {
-        // Best effort: a failing drive must not keep the others from being disabled.
-        let _ = d.apply(0.0, false);
-    }
-}
-
-/// One board tick: read the encoders, drain the received frames (bounded), tick the agent, apply
-/// its drive commands and transmit its frames.
-pub fn run_tick<P, D, E, Enc, Can, A>(
-    io: &mut BoardIo<P, D, E, Enc, Can>,
-    agent: &mut A,
-    now_us: u64,
-) -> Result<TickReport, BoardError<Enc::Error>>
-where
-    P: SetDutyCycle,
-    D: OutputPin,
-    E: OutputPin,
-    Enc: Encoder,
-    Can: CanTransport,
-    A: crate::io::Agent,
-{
-    let mut report = TickReport::default();
-    let mut counts = [0i32; 3];
-    for (i, (enc, c)) in io.encoders.iter_mut().zip(counts.iter_mut()).enumerate() {
-        match enc.count() {
-            Ok(v) => *c = v,
-            Err(error) => {
-                disable_all(&mut io.drives);
-                return Err(BoardError::Encoder {
-                    index: i as u8,
-                    error,
-                });
-            }
-        }
-    }
-
-    let mut rx: heapless::Vec<Frame, RX_CAPACITY> = heapless::Vec::new();
-    let mut calls = 0;
-    loop {
-        if calls >= RX_DRAIN_LIMIT {
-            report.rx_limit_reached = true;
-            break;
-        }
-        calls += 1;
-        match io.can.receive() {
+/// Drains the received frames (bounded) into `rx`.
+fn drain<Can: CanTransport>(
+    can: &mut Can,
+    rx: &mut heapless::Vec<Frame, RX_CAPACITY>,
+    report: &mut TickReport,
+) {
+    for _ in 0..RX_DRAIN_LIMIT {
+        match can.receive() {
             Ok(Some(f)) => {
-                if keep_frame(&mut rx, f) {
+                if keep_frame(rx, f) {
                     report.rx_dropped = report.rx_dropped.saturating_add(1);
                 }
             }
-            Ok(None) => break,
+            Ok(None) => return,
             Err(_) => {
                 report.rx_errors = report.rx_errors.saturating_add(1);
-                break;
+                return;
             }
         }
     }
+    report.rx_limit_reached = true;
+}
+
+/// One board tick: read the clock and the encoders; drain the received frames (bounded); read
+/// the encoders' sample stamps, the drives' fault inputs and the CAN controller's state; tick
+/// the agent; apply its drive commands and transmit its frames.
+pub fn run_tick<Dr, En, Can, Clk, Smp, A>(
+    io: &mut BoardIo<Dr, En, Can, Clk, Smp>,
+    agent: &mut A,
+) -> Result<TickReport, BoardError<En::Error>>
+where
+    Dr: Drives,
+    En: Encoders,
+    Can: CanTransport + CanController,
+    Clk: TickClock,
+    Smp: SampleSource,
+    A: crate::io::Agent,
+{
+    let mut report = TickReport::default();
+    let now_us = io.clock.now_us();
+    let counts = match io.encoders.counts() {
+        Ok(c) => c,
+        Err((index, error)) => {
+            io.drives.disable();
+            return Err(BoardError::Encoder { index, error });
+        }
+    };
+    let mut rx: heapless::Vec<Frame, RX_CAPACITY> = heapless::Vec::new();
+    drain(&mut io.can, &mut rx, &mut report);
     report.rx_frames = rx.len() as u8;
+    // After the drain: the HIL board's samples come with the frames it hands over.
+    let mut samples = Samples::new();
+    io.sampler.take_samples(now_us, &mut samples);
+    let drive_fault = io.drives.faulted();
+    let can = io.can.state();
 
     let out = agent.tick(&crate::io::TickInput {
         now_us,
         counts,
+        samples: &samples,
+        drive_fault,
+        can,
         rx: &rx,
     });
 
-    for (i, (drive, duty)) in io.drives.iter_mut().zip(out.duty.iter()).enumerate() {
-        if let Err(error) = drive.apply(*duty, out.enable) {
-            disable_all(&mut io.drives);
-            return Err(BoardError::Drive {
-                index: i as u8,
-                error,
-            });
-        }
+    if let Err((index, error)) = io.drives.apply(&out.duty, out.enable) {
+        io.drives.disable();
+        return Err(BoardError::Drive { index, error });
     }
 
     for f in out.tx.iter() {

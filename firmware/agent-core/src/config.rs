@@ -153,7 +153,9 @@ impl SafeStop {
             | F::HoleNotFound
             | F::Timeout
             | F::Jammed
-            | F::Collision => true,
+            | F::Collision
+            // The encoders and drives are the board's own, not on the bus.
+            | F::BusOff => true,
         };
         self != SafeStop::Disable && controllable
     }
@@ -167,7 +169,7 @@ pub struct SupervisionConfig {
     /// Plant or peer silence longer than this is a fault \[ms\] (Franka: 20 ms), converted to
     /// ticks of `period_us` ([`SupervisionConfig::watchdog_ticks`]).
     pub watchdog_ms: u8,
-    /// This many consecutive ticks whose sensor frame is stale or repeated is a fault.
+    /// This many consecutive ticks whose encoder sample is stale or repeated is a fault.
     pub max_stale_ticks: u8,
     /// What the drives do in fault.
     pub safe_stop: SafeStop,

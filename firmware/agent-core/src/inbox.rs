@@ -1,22 +1,16 @@
 //! One tick's received frames, decoded and sorted by what the agent does with them. Bounded:
 //! at most [`MAX_RX_PER_TICK`] frames are looked at; the rest are counted as rejected.
 
-use protocol::{
-    Command, EmergencyStop, HolePose, Message, Node, PegState, ScenarioParams, SensorReadings,
-};
+use protocol::{Command, EmergencyStop, HolePose, Message, Node, PegState, ScenarioParams};
 
 /// Most frames processed per tick.
 pub const MAX_RX_PER_TICK: usize = 32;
 /// Most supervisor commands kept per tick (in arrival order).
 pub const MAX_COMMANDS: usize = 4;
-/// Most sensor frames kept per tick.
-pub const MAX_SENSORS: usize = 4;
 
 /// What one tick received.
 #[derive(Debug, Clone, Default)]
 pub struct Inbox {
-    /// Sensor frames for this node, in arrival order (normally exactly one per tick).
-    pub sensors: heapless::Vec<SensorReadings, MAX_SENSORS>,
     pub hole: Option<HolePose>,
     pub peg: Option<PegState>,
     pub commands: heapless::Vec<Command, MAX_COMMANDS>,
@@ -27,9 +21,9 @@ pub struct Inbox {
 }
 
 impl Inbox {
-    /// Decodes `rx` for `node`. Frames of other nodes' control loop (their sensor/actuator
-    /// frames, everyone's status and telemetry) are ignored without counting; undecodable
-    /// frames are counted as rejected.
+    /// Decodes `rx` for `node`. Frames of the control loop (sensor and actuator frames: in the
+    /// HIL the board reads the plant's, [`crate::hil_sensor`]), everyone's status and telemetry
+    /// are ignored without counting; undecodable frames are counted as rejected.
     pub fn parse(node: Node, rx: &[protocol::Frame]) -> Self {
         let mut inbox = Inbox::default();
         let take = rx.get(..MAX_RX_PER_TICK).unwrap_or(rx);
@@ -37,11 +31,6 @@ impl Inbox {
         inbox.rejected = beyond.min(usize::from(u16::MAX)) as u16;
         for f in take {
             match Message::decode(f) {
-                Ok(Message::Sensor(n, s)) if n == node => {
-                    if inbox.sensors.push(s).is_err() {
-                        inbox.rejected = inbox.rejected.saturating_add(1);
-                    }
-                }
                 // The newest by tick (a delay can put an older frame behind a newer one).
                 Ok(Message::HolePose(h)) if node == Node::Rcc => {
                     if inbox.hole.is_none_or(|o| h.header.tick >= o.header.tick) {

@@ -1,5 +1,6 @@
 //! The shared, `no_std`, allocation-free agent core used by both machines' firmware: the board
-//! traits (what the firmware needs from a board), the sans-IO tick interface, and — written once
+//! traits (what the firmware needs from a board) and the HIL board's reading of the plant's sensor
+//! frames, the sans-IO tick interface, and — written once
 //! for both agents — the agent loop ([`agent_loop::AgentLoop`], generic over a [`machine::Machine`]
 //! and its [`machine::Planner`]), the control law, activation function, trajectories, velocity
 //! estimation, watchdogs, the mode machine and the supervision.
@@ -13,6 +14,7 @@ pub mod conditioning;
 pub mod config;
 pub mod filter;
 pub mod friction;
+pub mod hil_sensor;
 pub mod inbox;
 pub mod io;
 pub mod law;
@@ -26,7 +28,7 @@ pub mod units;
 pub mod watchdog;
 
 pub use agent_loop::AgentLoop;
-pub use io::{Agent, MAX_TX_FRAMES, TickInput, TickOutput};
+pub use io::{Agent, CanState, MAX_SAMPLES, MAX_TX_FRAMES, SampleStamp, TickInput, TickOutput};
 pub use machine::{Machine, Plan, PlanContext, Planner};
 
 /// |v|, as nalgebra's `norm` computes it (the same bits) but with the FPU's square root on the

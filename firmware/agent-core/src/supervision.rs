@@ -5,7 +5,7 @@
 
 use crate::config::{ActivationParams, DriveConfig, SafeStop, SupervisionConfig};
 use crate::inbox::Inbox;
-use crate::io::{MAX_TX_FRAMES, TickInput};
+use crate::io::{CanState, MAX_SAMPLES, MAX_TX_FRAMES, TickInput};
 use crate::mode::ModeMachine;
 use crate::tx::TxCounters;
 use crate::watchdog::{Freshness, StreamMonitor};
@@ -105,13 +105,15 @@ pub struct Supervision {
     telemetry_id: Option<MessageId>,
     /// Frames rejected (undecodable, out of range, refused parameters or commands), saturating.
     rejected: u16,
-    /// Tick stamped on outgoing frames: this tick (the plant's tick of the sensor frame answered,
-    /// when it came on time).
+    /// Tick stamped on outgoing frames: this tick (the tick of the encoder sample answered, when
+    /// it came on time).
     tick: u32,
     /// Phase estimate (set by the agent loop).
     phase: Phase,
-    /// Latest sensor frame reported a drive fault.
-    sensor_drive_fault: bool,
+    /// A drive signals a fault (the board's fault inputs, this tick).
+    drive_fault: bool,
+    /// The CAN controller is bus-off (this tick).
+    bus_off: bool,
     sat_run: u16,
     /// Ticks between this tick's fresh sensor reading and the previous one (0: none this tick).
     reading_gap: u32,
@@ -150,7 +152,8 @@ impl Supervision {
             rejected: 0,
             tick: 0,
             phase: Phase::None,
-            sensor_drive_fault: false,
+            drive_fault: false,
+            bus_off: false,
             sat_run: 0,
             reading_gap: 0,
             ticks: 0,
@@ -229,7 +232,7 @@ impl Supervision {
         self.tx.dropped
     }
 
-    /// The tick stamped on outgoing frames: the plant's tick of the sensor frame being answered.
+    /// The tick stamped on outgoing frames: the tick of the encoder sample being answered.
     pub fn tick(&self) -> u32 {
         self.tick
     }
@@ -257,24 +260,25 @@ impl Supervision {
         self.tx.push(tx, &m);
     }
 
-    /// A sensor frame has arrived: the encoder registers hold a reading (before it, they hold
-    /// the reset value, not a measurement).
+    /// An encoder sample has been taken: the encoder registers hold a reading (before it, they
+    /// hold the reset value, not a measurement).
     pub fn has_reading(&self) -> bool {
         self.sensor.last().is_some()
     }
 
-    /// Ticks between this tick's fresh sensor reading and the previous one: 1 normally, more
-    /// after lost or late frames, 0 if no fresh reading came this tick.
+    /// Ticks between this tick's fresh encoder sample and the previous one: 1 normally, more
+    /// after lost or late samples, 0 if no fresh sample came this tick.
     pub fn reading_gap(&self) -> u32 {
         self.reading_gap
     }
 
-    /// The plant's stream is alive and in sequence.
+    /// The plant's stream (the encoder samples) is alive and in sequence, and no drive signals
+    /// a fault.
     pub fn plant_ok(&self, now_us: u64) -> bool {
         self.sensor
             .alive(now_us, self.cfg.period_us, self.watchdog_ticks())
             && self.sensor.bad_run < self.cfg.max_stale_ticks
-            && !self.sensor_drive_fault
+            && !self.drive_fault
     }
 
     /// The peer's stream is alive and in sequence.
@@ -298,16 +302,26 @@ impl Supervision {
 
         let mut fresh_tick = None;
         let before = self.sensor.last().map(|h| h.tick);
-        for s in inbox.sensors.iter() {
-            let k = self.sensor.observe(&s.header, now);
+        let take = input.samples.get(..MAX_SAMPLES).unwrap_or(input.samples);
+        let beyond = input.samples.len() - take.len();
+        self.rejected = self
+            .rejected
+            .saturating_add(beyond.min(usize::from(u16::MAX)) as u16);
+        for s in take {
+            let h = Header {
+                tick: s.tick,
+                alive: s.seq,
+            };
+            let k = self.sensor.observe(&h, now);
             self.last_sensor_kind = k;
             if k == Freshness::Fresh {
-                fresh_tick = Some(s.header.tick);
-                self.sensor_drive_fault = s.drive_fault;
+                fresh_tick = Some(s.tick);
             }
         }
-        // This tick by the clock (the plant's tick of this tick's sensor frame when it came on
-        // time): one stamp per tick, in order, also when the sensor frame is lost or late.
+        self.drive_fault = input.drive_fault;
+        self.bus_off = input.can == CanState::BusOff;
+        // This tick by the clock (the tick of this tick's encoder sample when it came on time):
+        // one stamp per tick, in order, also when the sample is lost or late.
         let clock = (now / u64::from(self.cfg.period_us.max(1))) as u32;
         self.tick = fresh_tick.map_or(clock, |t| t.max(clock));
         self.reading_gap = match (fresh_tick, before) {
@@ -370,7 +384,13 @@ impl Supervision {
         if matches!(state, S::Idle | S::Fault) {
             return;
         }
-        if self.sensor_drive_fault {
+        // Deaf and mute: stop before the watchdogs notice the silence (and say why once the
+        // controller has recovered).
+        if self.bus_off {
+            self.mode.trip(FaultReason::BusOff);
+            return;
+        }
+        if self.drive_fault {
             self.mode.trip(FaultReason::DriveFault);
             return;
         }

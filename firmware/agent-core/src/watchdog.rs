@@ -1,6 +1,6 @@
-//! Liveness and sequence supervision of one incoming stream (the plant's sensor frames, the
-//! peer's cooperation frames), from the header every message carries: the tick it belongs to
-//! and its per-ID alive counter.
+//! Liveness and sequence supervision of one incoming stream (the encoder samples, the
+//! peer's cooperation frames), from the stamp each carries: the tick it belongs to and its
+//! wrapping alive counter.
 
 use protocol::Header;
 

@@ -2,9 +2,10 @@
 //! status counters.
 
 use agent_core::config::{ActivationParams, DriveConfig, SupervisionConfig};
+use agent_core::hil_sensor::SensorLatch;
 use agent_core::inbox::Inbox;
 use agent_core::supervision::{Supervision, TaskParams};
-use agent_core::{TickInput, TickOutput};
+use agent_core::{CanState, TickInput, TickOutput};
 use nalgebra::Vector3;
 use protocol::{
     ActivationKind, AgentState, Command, FaultReason, Frame, Header, Message, Node, ScenarioParams,
@@ -53,12 +54,22 @@ fn cmd(c: Command) -> Frame {
     .unwrap()
 }
 
-fn begin(s: &mut Supervision, k: u32, rx: &[Frame]) {
-    let input = TickInput {
-        now_us: u64::from(k) * 1000,
+/// The input a HIL board makes of `rx` (its sensor frames are the samples).
+fn input<'a>(latch: &'a mut SensorLatch, now_us: u64, rx: &'a [Frame]) -> TickInput<'a> {
+    latch.take(rx);
+    TickInput {
+        now_us,
         counts: [0; 3],
+        samples: latch.samples(),
+        drive_fault: latch.drive_fault(),
+        can: CanState::ErrorActive,
         rx,
-    };
+    }
+}
+
+fn begin(s: &mut Supervision, k: u32, rx: &[Frame]) {
+    let mut latch = SensorLatch::new(Node::Rcc);
+    let input = input(&mut latch, u64::from(k) * 1000, rx);
     let inbox = Inbox::parse(Node::Rcc, rx);
     s.begin(&input, &inbox, Some(Header { tick: k, alive: 0 }));
 }
@@ -175,6 +186,7 @@ fn plant_silence_at_period(period_us: u32, silent_from: u32, ticks: u32) -> Opti
         ..SupervisionConfig::default()
     };
     let mut s = Supervision::new(Node::Rcc, cfg, DriveConfig::default(), task(), true);
+    let mut latch = SensorLatch::new(Node::Rcc);
     for k in 0..ticks {
         let mut rx = Vec::new();
         if k < silent_from {
@@ -185,11 +197,7 @@ fn plant_silence_at_period(period_us: u32, silent_from: u32, ticks: u32) -> Opti
             2 => rx.push(cmd(Command::Start)),
             _ => {}
         }
-        let input = TickInput {
-            now_us: u64::from(k) * u64::from(period_us),
-            counts: [0; 3],
-            rx: &rx,
-        };
+        let input = input(&mut latch, u64::from(k) * u64::from(period_us), &rx);
         let inbox = Inbox::parse(Node::Rcc, &rx);
         s.begin(&input, &inbox, Some(Header { tick: k, alive: 0 }));
         if s.state() == AgentState::Fault {

@@ -2,7 +2,8 @@
 //! warm-started forward kinematics, set-point, control law, Jacobian force map, 4 frames
 //! encoded). The input frames are built outside the timed routine.
 
-use agent_core::{Agent, TickInput};
+use agent_core::hil_sensor::SensorLatch;
+use agent_core::{Agent, CanState, SampleStamp, TickInput};
 use agent_harness::Bus;
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use firmware_cpu::{CpuAgent, CpuAgentConfig};
@@ -16,6 +17,38 @@ struct Setup {
     peer: fn(Header) -> Message,
 }
 
+/// The input of tick `k` as a HIL board gives it: the frames, and the sample stamps and
+/// drive-fault level its sensor frame makes.
+struct Input {
+    k: u32,
+    rx: Vec<Frame>,
+    samples: Vec<SampleStamp>,
+    drive_fault: bool,
+}
+
+impl Input {
+    fn new(latch: &mut SensorLatch, k: u32, rx: Vec<Frame>) -> Self {
+        latch.take(&rx);
+        Self {
+            k,
+            samples: latch.samples().to_vec(),
+            drive_fault: latch.drive_fault(),
+            rx,
+        }
+    }
+
+    fn tick(&self, agent: &mut impl Agent, counts: [i32; 3]) -> agent_core::TickOutput {
+        agent.tick(&TickInput {
+            now_us: u64::from(self.k) * 1000,
+            counts,
+            samples: &self.samples,
+            drive_fault: self.drive_fault,
+            can: CanState::ErrorActive,
+            rx: &self.rx,
+        })
+    }
+}
+
 fn frames(bus: &mut Bus, s: &Setup, k: u32, cmd: Option<Command>) -> Vec<Frame> {
     let mut v = vec![bus.sensor(k, s.counts, false), bus.peer(k, s.peer)];
     if let Some(c) = cmd {
@@ -27,14 +60,11 @@ fn frames(bus: &mut Bus, s: &Setup, k: u32, cmd: Option<Command>) -> Vec<Frame> 
 /// Arms and starts `agent`, then times its ticks in gross motion.
 fn bench_gross_motion(c: &mut Criterion, name: &str, mut agent: impl Agent, s: &Setup) {
     let mut bus = Bus::new(s.node);
+    let mut latch = SensorLatch::new(s.node);
     let mut k = 0u32;
     for cmd in [None, Some(Command::Arm), None, Some(Command::Start), None] {
         let rx = frames(&mut bus, s, k, cmd);
-        agent.tick(&TickInput {
-            now_us: u64::from(k) * 1000,
-            counts: s.counts,
-            rx: &rx,
-        });
+        Input::new(&mut latch, k, rx).tick(&mut agent, s.counts);
         k += 1;
     }
     assert_eq!(
@@ -47,15 +77,10 @@ fn bench_gross_motion(c: &mut Criterion, name: &str, mut agent: impl Agent, s: &
         b.iter_batched(
             || {
                 k += 1;
-                (k, frames(&mut bus, s, k, None))
+                let rx = frames(&mut bus, s, k, None);
+                Input::new(&mut latch, k, rx)
             },
-            |(k, rx)| {
-                agent.tick(&TickInput {
-                    now_us: u64::from(k) * 1000,
-                    counts: s.counts,
-                    rx: &rx,
-                })
-            },
+            |input| input.tick(&mut agent, s.counts),
             BatchSize::SmallInput,
         )
     });

@@ -6,9 +6,13 @@
 //! firmware (f64, their own kinematics), so that the agents are checked against something they
 //! do not share code with.
 //!
+//! The harness is a HIL board: the sensor frames it hands over are its encoder sampling and
+//! drive-fault line ([`SensorLatch`]), as on hal-sim's board.
+//!
 //! Used by `firmware-rcc`'s and `firmware-cpu`'s agent tests and by this crate's tick bench.
 
-use agent_core::{Agent, TickInput, TickOutput};
+use agent_core::hil_sensor::SensorLatch;
+use agent_core::{Agent, CanState, TickInput, TickOutput};
 use protocol::{
     AgentState, Command, Frame, Header, Message, Node, SensorReadings, SupervisorCommand,
 };
@@ -129,6 +133,9 @@ pub struct Cell<A, P, S> {
     pub states: Vec<AgentState>,
     /// The last cooperation frame the agent sent.
     pub coop: Option<Message>,
+    /// The CAN controller's state the board reports.
+    pub can: CanState,
+    sensors: SensorLatch,
 }
 
 impl<A: Agent, P: ToyPlant, S: ScriptedPeer> Cell<A, P, S> {
@@ -146,6 +153,8 @@ impl<A: Agent, P: ToyPlant, S: ScriptedPeer> Cell<A, P, S> {
             last: TickOutput::disabled(),
             states: Vec::new(),
             coop: None,
+            can: CanState::ErrorActive,
+            sensors: SensorLatch::new(node),
         }
     }
 
@@ -173,9 +182,13 @@ impl<A: Agent, P: ToyPlant, S: ScriptedPeer> Cell<A, P, S> {
     /// Runs the agent on `rx` at tick k with the plant's counts; checks the duties and records
     /// the output; advances k. The plant is not stepped.
     pub fn tick_on(&mut self, rx: &[Frame]) -> TickOutput {
+        self.sensors.take(rx);
         let out = self.agent.tick(&TickInput {
             now_us: u64::from(self.k) * PERIOD_US,
             counts: self.plant.counts(),
+            samples: self.sensors.samples(),
+            drive_fault: self.sensors.drive_fault(),
+            can: self.can,
             rx,
         });
         for d in out.duty {

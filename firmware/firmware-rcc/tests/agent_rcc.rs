@@ -431,6 +431,39 @@ fn drive_fault_flag_trips() {
     assert_eq!(c.agent.fault(), FaultReason::DriveFault);
 }
 
+/// Issue 11: a bus-off controller stopped the agent only through the plant watchdog
+/// (`PlantSilent`, 20 ms later, drives off); with the controller state from the board it stops at
+/// once with `BusOff` and holds (its encoders and drives are its own, not on the bus), and stays
+/// in fault once the controller has recovered.
+#[test]
+fn bus_off_trips_bus_off_at_once_and_holds() {
+    let mut c = armed(RccAgentConfig::default(), HOME);
+    c.command(Command::Start);
+    c.run(20);
+    assert_eq!(c.agent.state(), AgentState::GrossMotion);
+    c.can = agent_core::CanState::BusOff;
+    c.tick();
+    assert_eq!(
+        (c.agent.state(), c.agent.fault()),
+        (AgentState::Fault, FaultReason::BusOff)
+    );
+    assert!(c.last.enable, "holds where it stopped");
+    c.can = agent_core::CanState::ErrorActive;
+    c.run(5);
+    assert_eq!(c.agent.fault(), FaultReason::BusOff);
+    assert!(c.last.enable);
+}
+
+/// Error passive still sends and receives: no stop.
+#[test]
+fn error_passive_is_no_fault() {
+    let mut c = armed(RccAgentConfig::default(), HOME);
+    c.command(Command::Start);
+    c.can = agent_core::CanState::ErrorPassive;
+    c.run(20);
+    assert_eq!(c.agent.state(), AgentState::GrossMotion);
+}
+
 #[test]
 fn reset_clears_a_fault_once_its_cause_is_gone() {
     let mut c = armed(RccAgentConfig::default(), HOME);
