@@ -1,0 +1,26 @@
+//! The 3-CPU wrist's agent on a NUCLEO-G474RE: `cargo run --release --bin cpu` flashes it.
+#![no_std]
+#![no_main]
+
+#[cfg(feature = "defmt")]
+use defmt_rtt as _;
+#[cfg(feature = "panic-never")]
+use panic_never as _;
+
+use embassy_executor::Spawner;
+use firmware_cpu::{CpuAgent, CpuAgentConfig};
+
+#[embassy_executor::main]
+async fn main(_spawner: Spawner) {
+    let p = embassy_stm32::init(nucleo_g474::clocks::config());
+    let Some(mut io) = nucleo_g474::pins::board(p) else {
+        // unreachable: `board` is called once; the drives are off
+        loop {
+            cortex_m::asm::wfi();
+        }
+    };
+    let mut agent = CpuAgent::new(CpuAgentConfig::default());
+    #[cfg(feature = "defmt")]
+    defmt::info!("3-CPU agent: 1 kHz, FDCAN1 1/5 Mbit/s");
+    nucleo_g474::control::run(&mut io, &mut agent).await
+}

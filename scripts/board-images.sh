@@ -1,0 +1,97 @@
+#!/usr/bin/env bash
+# The NUCLEO-G474RE board images (boards/nucleo-g474: one per machine, embassy-stm32): builds
+# both in release (fat LTO), then for each
+#   - fails if it contains f64 soft-float routines (`__aeabi_d*`: the M4F FPU is single precision);
+#   - fails if it uses a heap allocator;
+#   - prints flash (.vector_table + .text + .rodata + .data) and RAM (.data + .bss + .uninit) and
+#     fails above 64 KiB of flash;
+# and then tries the panic-never link (`--features panic-never`). That link fails with
+# embassy-stm32 0.6.0 — its driver, executor and time code keep panic paths (RefCell borrows,
+# slice indexing in the FDCAN message RAM, unwraps in the pin and clock set-up) — so its outcome
+# is printed with the panic call sites the image keeps, not failed on; the agents' own code is
+# proved panic-free by scripts/panic-audit.sh (the same code linked with panic-never). If the
+# link ever succeeds, that is printed too. Setting BOARD_IMAGES_REQUIRE_PANIC_NEVER=1 fails
+# the run when it does not.
+#
+#   bash scripts/board-images.sh
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+cd "$root/boards/nucleo-g474"
+
+target=thumbv7em-none-eabihf
+if command -v rustup >/dev/null && ! rustup target list --installed | grep -qx "$target"; then
+    echo "board-images: adding the rustup target $target" >&2
+    rustup target add "$target" >&2
+fi
+export CARGO_TARGET_DIR="${BOARD_IMAGES_TARGET_DIR:-$root/target/nucleo-g474}"
+
+bin="$(ls -d "$(rustc --print sysroot)"/lib/rustlib/*/bin 2>/dev/null | head -n1)"
+nm="$bin/llvm-nm"
+size="$bin/llvm-size"
+objdump="$bin/llvm-objdump"
+for t in "$nm" "$size" "$objdump"; do
+    [[ -x "$t" ]] || { echo "board-images: $t missing (rustup component add llvm-tools)" >&2; exit 1; }
+done
+
+echo "board-images: building rcc and cpu (release, lto=fat)"
+cargo build --release --target "$target" --bins
+
+flash_max=$((64 * 1024))
+fail=0
+for image in rcc cpu; do
+    elf="$CARGO_TARGET_DIR/$target/release/$image"
+    soft_f64="$("$nm" "$elf" | awk '{print $NF}' | grep -E '^__aeabi_(d|f2d|i2d|ui2d|l2d|ul2d)' || true)"
+    if [[ -n "$soft_f64" ]]; then
+        echo "board-images: FAILED: $image has f64 soft-float routines:" >&2
+        echo "$soft_f64" | sed 's/^/    /' >&2
+        fail=1
+    else
+        echo "board-images: $image: no f64 soft-float (__aeabi_d*)"
+    fi
+    if "$nm" "$elf" | awk '{print $NF}' | grep -qE '^__rust_(alloc|alloc_zeroed|realloc|dealloc)$'; then
+        echo "board-images: FAILED: $image uses a heap allocator" >&2
+        fail=1
+    fi
+    declare -A sec=()
+    while read -r name bytes _; do
+        [[ "$name" == .* && "$bytes" =~ ^[0-9]+$ ]] && sec[$name]=$bytes
+    done < <("$size" -A "$elf")
+    s() { echo "${sec[$1]:-0}"; }
+    flash=$(($(s .vector_table) + $(s .text) + $(s .rodata) + $(s .data)))
+    ram=$(($(s .data) + $(s .bss) + $(s .uninit)))
+    printf 'board-images: %s: flash %d B (%.1f KiB of 64 KiB allowed): .vector_table %d + .text %d + .rodata %d + .data %d; RAM (static) %d B: .data %d + .bss %d + .uninit %d\n' \
+        "$image" "$flash" "$(awk -v b="$flash" 'BEGIN{print b/1024}')" \
+        "$(s .vector_table)" "$(s .text)" "$(s .rodata)" "$(s .data)" \
+        "$ram" "$(s .data)" "$(s .bss)" "$(s .uninit)"
+    if ((flash > flash_max)); then
+        echo "board-images: FAILED: $image is over 64 KiB of flash" >&2
+        fail=1
+    fi
+    unset sec
+
+    # Panic calls the image keeps, by the source line the compiler attributes each to (the
+    # innermost inlined frame; in LTO-merged code only an indication of where they come from).
+    sites="$("$objdump" -d -l -C --no-show-raw-insn "$elf" |
+        awk '/^[0-9a-f]+ <.*>:$/ { fn = substr($0, index($0, "<")); src = "?"; next }
+             /^; \// { if ($2 !~ /^\/rustc\//) src = $2; next }
+             fn !~ /^<core::panicking/ &&
+             /\tb(l|lx|\.w)?\t.*<(core::panicking|core::option::(unwrap|expect)_failed|core::result::unwrap_failed|core::slice::index::|core::cell::panic_)/ {
+                 sub(/:[0-9]+(:[0-9]+)?$/, "", src); print src }' |
+        sed "s|$root/||g; s|.*/registry/src/[^/]*/||; s|^target/.*/out/|embassy-stm32 (generated) |" |
+        sort | uniq -c | sort -rn)"
+    echo "board-images: $image: panic call sites kept, by attributed source file:"
+    echo "${sites:-      (none)}" | sed 's/^/    /'
+done
+((fail == 0)) || exit 1
+
+echo "board-images: the panic-never link (--features panic-never)"
+if log="$(cargo build --release --target "$target" --bins --features panic-never 2>&1)"; then
+    echo "board-images: panic-never: link OK: no panic path survives in either image"
+else
+    echo "board-images: panic-never: the link FAILS (expected with embassy-stm32 0.6.0, see the README):"
+    echo "$log" | grep -E "panic-never|undefined symbol|error:" | sort -u | head -n 6 | sed 's/^/    /'
+    if [[ "${BOARD_IMAGES_REQUIRE_PANIC_NEVER:-0}" == 1 ]]; then
+        exit 1
+    fi
+fi
+echo "board-images: OK"
