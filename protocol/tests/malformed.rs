@@ -217,9 +217,9 @@ fn malformed_table() {
             E::Malformed { id: 0x210 },
         ),
         (
-            "fault reason = 18",
+            "fault reason = 19",
             e(I::StatusCpu),
-            forged(I::StatusCpu, |r| r[9] = 18),
+            forged(I::StatusCpu, |r| r[9] = 19),
             E::Malformed { id: 0x301 },
         ),
         (

@@ -437,7 +437,7 @@ fn drive_with_mock(duty: u16, enable: bool) -> Drive<Pwm, Pin, Pin> {
 /// The drive-fault level the agent gets is the drives' fault inputs.
 #[test]
 fn a_drive_fault_input_reaches_the_agent() {
-    let (mut io, mocks) = io(
+    let (io, mocks) = io(
         [
             drive(0, true, false),
             drive(0, true, false),
