@@ -19,6 +19,8 @@ pub struct InProcessAgents<R = RccAgent, C = CpuAgent> {
     pub bus: InProcessBus,
     pub rcc: AgentHost<R, InProcessPort>,
     pub cpu: AgentHost<C, InProcessPort>,
+    /// One tick \[µs\].
+    period_us: u32,
 }
 
 impl InProcessAgents {
@@ -45,7 +47,15 @@ impl<R: Agent, C: Agent> InProcessAgents<R, C> {
         let plant_port = bus.attach(node_name(Node::Plant));
         let rcc = AgentHost::new(Node::Rcc, rcc, bus.attach(node_name(Node::Rcc)), period_us);
         let cpu = AgentHost::new(Node::Cpu, cpu, bus.attach(node_name(Node::Cpu)), period_us);
-        (Self { bus, rcc, cpu }, plant_port)
+        (
+            Self {
+                bus,
+                rcc,
+                cpu,
+                period_us,
+            },
+            plant_port,
+        )
     }
 }
 
@@ -63,8 +73,10 @@ impl<R: Agent, C: Agent> AgentSide for InProcessAgents<R, C> {
         self.bus.set_silenced(node_name(node), true)
     }
 
-    fn bus_off(&mut self, node: Node) -> bool {
-        self.bus.set_bus_off(node_name(node))
+    fn bus_off(&mut self, node: Node, recovery_us: Option<u32>) -> bool {
+        // two delivery rounds per tick (`run_agents`), the recovery rounded up to whole ticks
+        let rounds = recovery_us.map(|us| 2 * us.div_ceil(self.period_us.max(1)));
+        self.bus.set_bus_off(node_name(node), rounds)
     }
 
     fn exited(&mut self) -> Option<(Node, String)> {

@@ -1,23 +1,16 @@
 //! One tick's received frames, decoded and sorted by what the agent does with them. Bounded:
 //! at most [`MAX_RX_PER_TICK`] frames are looked at; the rest are counted as rejected.
 
-use protocol::{
-    Command, EmergencyStop, HolePose, Message, MessageId, Node, PegState, ScenarioParams,
-    SensorReadings,
-};
+use protocol::{Command, EmergencyStop, HolePose, Message, MessageId, Node, PegState, ScenarioParams};
 
 /// Most frames processed per tick.
 pub const MAX_RX_PER_TICK: usize = 32;
 /// Most supervisor commands kept per tick (in arrival order).
 pub const MAX_COMMANDS: usize = 4;
-/// Most sensor frames kept per tick.
-pub const MAX_SENSORS: usize = 4;
 
 /// What one tick received.
 #[derive(Debug, Clone, Default)]
 pub struct Inbox {
-    /// Sensor frames for this node, in arrival order (normally exactly one per tick).
-    pub sensors: heapless::Vec<SensorReadings, MAX_SENSORS>,
     pub hole: Option<HolePose>,
     pub peg: Option<PegState>,
     pub commands: heapless::Vec<Command, MAX_COMMANDS>,
@@ -30,7 +23,8 @@ pub struct Inbox {
 impl Inbox {
     /// Decodes `rx` for `node`. Frames `node` does not act on (the layout table's receivers:
     /// the other machine's control-loop frames, everyone's telemetry) are ignored without
-    /// counting; undecodable frames are counted as rejected.
+    /// counting, and so are the plant's sensor frames (in the HIL the board reads them,
+    /// [`crate::hil_sensor`]); undecodable frames are counted as rejected.
     pub fn parse(node: Node, rx: &[protocol::Frame]) -> Self {
         let mut inbox = Inbox::default();
         inbox.fill(node, rx);
@@ -59,11 +53,8 @@ impl Inbox {
     /// Keeps a message this node acts on.
     fn take(&mut self, m: Message) {
         match m {
-            Message::Sensor(_, s) => {
-                if self.sensors.push(s).is_err() {
-                    self.reject();
-                }
-            }
+            // The board's: its encoder sample and drive-fault level (`hil_sensor`).
+            Message::Sensor(..) => {}
             // The newest by tick (a delay can put an older frame behind a newer one).
             Message::HolePose(h) => {
                 if self.hole.is_none_or(|o| h.header.tick >= o.header.tick) {
