@@ -1,7 +1,9 @@
 //! One tick's received frames, decoded and sorted by what the agent does with them. Bounded:
 //! at most [`MAX_RX_PER_TICK`] frames are looked at; the rest are counted as rejected.
 
-use protocol::{Command, EmergencyStop, HolePose, Message, MessageId, Node, PegState, ScenarioParams};
+use protocol::{
+    Command, EmergencyStop, HolePose, Message, MessageId, Node, PegState, ScenarioParams,
+};
 
 /// Most frames processed per tick.
 pub const MAX_RX_PER_TICK: usize = 32;
