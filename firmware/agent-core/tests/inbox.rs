@@ -65,10 +65,8 @@ fn tick_frames() -> Vec<Frame> {
 }
 
 #[test]
-fn the_translator_keeps_its_sensor_frame_the_hole_pose_and_the_command() {
+fn the_translator_keeps_the_hole_pose_and_the_command_and_leaves_the_sensor_frames_to_the_board() {
     let inbox = Inbox::parse(Node::Rcc, &tick_frames());
-    assert_eq!(inbox.sensors.len(), 1);
-    assert_eq!(inbox.sensors[0].counts[0], 11);
     assert_eq!(inbox.hole.map(|h| h.header.tick), Some(3));
     assert!(inbox.peg.is_none());
     assert_eq!(inbox.commands.as_slice(), &[protocol::Command::Arm]);
@@ -76,10 +74,8 @@ fn the_translator_keeps_its_sensor_frame_the_hole_pose_and_the_command() {
 }
 
 #[test]
-fn the_wrist_keeps_its_sensor_frame_the_peg_state_and_the_command() {
+fn the_wrist_keeps_the_peg_state_and_the_command_and_leaves_the_sensor_frames_to_the_board() {
     let inbox = Inbox::parse(Node::Cpu, &tick_frames());
-    assert_eq!(inbox.sensors.len(), 1);
-    assert_eq!(inbox.sensors[0].counts[0], 22);
     assert_eq!(inbox.peg.map(|p| p.header.tick), Some(3));
     assert!(inbox.hole.is_none());
     assert_eq!(inbox.commands.as_slice(), &[protocol::Command::Arm]);

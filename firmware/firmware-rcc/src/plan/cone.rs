@@ -69,7 +69,9 @@ impl RccMachine {
             ctx.trip(FaultReason::HoleNotFound);
             return;
         };
-        let dir = cone.e1 * libm::cosf(cone.swept) + cone.e2 * libm::sinf(cone.swept);
+        // agent-core's f32 trig: libm's sinf/cosf compute in f64 (soft-float on the M4F).
+        let (sin, cos) = agent_core::trig::sin_cos(cone.swept);
+        let dir = cone.e1 * cos + cone.e2 * sin;
         let want = dir * half_angle;
         let mut d = want - cone.asked;
         let n = agent_core::norm(&d);
