@@ -50,7 +50,14 @@ impl RccMachine {
         }
         let force = ctx.task().insertion_force_n;
         let depth = ctx.task().insertion_depth_m;
-        self.fine.push = (self.fine.push + force * dt / c.contact.force_ramp_s).min(force);
+        // In a stall the push comes back slowly after each relief (stepped, it rings).
+        let stalled = self.fine.since_progress >= ticks(c.bore.relief_after_s, dt);
+        let ramp_s = if stalled {
+            c.bore.relief_s
+        } else {
+            c.contact.force_ramp_s
+        };
+        self.fine.push = (self.fine.push + force * dt / ramp_s).min(force);
         let left = (depth + self.distance).max(0.0);
         let v = c
             .bore
@@ -61,8 +68,11 @@ impl RccMachine {
                     .speed_m_s
                     .max(c.bore.entry_rate_per_s * -self.distance),
             );
-        let push = if self.wedged(dt) { 0.0 } else { self.fine.push };
-        self.push_along_axis(ctx, push, v);
+        if self.wedged(dt) {
+            // Off, and ramped back afterwards: a push stepped back on would hit like an impact.
+            self.fine.push = 0.0;
+        }
+        self.push_along_axis(ctx, self.fine.push, v);
         let centre = self.fine.centre;
         self.move_lateral_toward(ctx, &centre, f32::INFINITY);
         self.estimate_tilt(ctx);
@@ -86,7 +96,12 @@ impl RccMachine {
         let b = &self.config.bore;
         let after = ticks(b.relief_after_s, dt);
         let cycle = after + ticks(b.relief_s, dt);
-        self.fine.since_progress >= after && self.fine.since_progress % cycle >= after
+        self.fine.since_progress >= after
+            && self
+                .fine
+                .since_progress
+                .checked_rem(cycle)
+                .is_some_and(|r| r >= after)
     }
 
     /// The probe across the mouth: the x-y set-point moves along the slide direction until the
