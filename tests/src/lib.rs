@@ -48,9 +48,9 @@ pub fn vcan_or_skip(test: &str) -> Option<String> {
     }
 }
 
-/// Tick budget of the HIL tests' reference runs: the scenario's, capped so a run over vcan in
+/// Tick budget of the HIL tests' runs (the hole-not-found search ends at ≈ 19 s): the scenario's, capped so a run over vcan in
 /// a VM (≈ real time under TCG) stays bounded.
-pub const TEST_MAX_TICKS: u32 = 12_000;
+pub const TEST_MAX_TICKS: u32 = 20_000;
 
 /// The reference scenario with the test tick budget.
 pub fn reference() -> Scenario {
