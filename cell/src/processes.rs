@@ -25,8 +25,10 @@ pub const STARTUP_TIMEOUT: Duration = Duration::from_secs(30);
 /// Per-tick deadline for the agents' commands over a real bus (generous: a VM under TCG takes
 /// ~0.3 ms per round trip, and a debug build is slower still).
 pub const TICK_DEADLINE: Duration = Duration::from_millis(500);
-/// An agent waits this long for its sensor frame before it ticks on its own clock.
-pub const AGENT_SENSOR_WAIT: Duration = Duration::from_millis(500);
+/// An agent waits this long for its sensor frame before it ticks on its own clock: longer than
+/// the plant's deadline, so a plant that waited out a late peer still publishes first (with the
+/// two equal, the waiting agent ran ahead of the plant and missed its next tick).
+pub const AGENT_SENSOR_WAIT: Duration = Duration::from_millis(2 * 500);
 /// How long an agent process waits for its peer's frames of the previous tick before it runs a
 /// tick without them (a peer that stays away is then not waited for again).
 pub const PEER_WAIT: Duration = Duration::from_millis(100);

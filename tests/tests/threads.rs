@@ -68,6 +68,16 @@ fn run_on_threads(ticks: u32, bus: ThreadBus, peer_wait: Option<Duration>) -> Ru
         &mut |_| {},
     )
     .expect("threaded run");
+    eprintln!(
+        "threaded: {} ticks, verdict {}, ending {:?}, missed {:?}, late {:?}, silent {:?}, exited {:?}",
+        result.ticks_run,
+        result.verdict,
+        result.ending,
+        result.missed,
+        result.late,
+        result.silent,
+        result.exited
+    );
     // The agents exit once the plant has been quiet for a while.
     for t in [rcc, cpu] {
         t.join().expect("agent thread").expect("agent ends cleanly");

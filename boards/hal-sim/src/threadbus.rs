@@ -110,10 +110,8 @@ pub struct ThreadPort {
 }
 
 impl ThreadPort {
-    /// The earliest-released frame due now, or the instant the next one is due.
-    fn take(&self, now: Instant) -> Result<Frame, Option<Instant>> {
-        let mut nodes = lock(&self.shared);
-        let me = &mut nodes[self.index];
+    /// The earliest-released frame due now in `me`'s queues, or the instant the next one is due.
+    fn take(me: &mut Node, now: Instant) -> Result<Frame, Option<Instant>> {
         let mut best: Option<(usize, Instant)> = None;
         for (i, p) in me.paths.iter().enumerate() {
             if let Some(&(at, _)) = p.queue.front()
@@ -173,7 +171,8 @@ impl CanTransport for ThreadPort {
     }
 
     fn receive(&mut self) -> Result<Option<Frame>, TransportError> {
-        Ok(self.take(Instant::now()).ok())
+        let mut nodes = lock(&self.shared);
+        Ok(Self::take(&mut nodes[self.index], Instant::now()).ok())
     }
 }
 
@@ -187,9 +186,12 @@ impl CanController for ThreadPort {
 impl BusPort for ThreadPort {
     fn receive_timeout(&mut self, timeout: Duration) -> Result<Option<Frame>, TransportError> {
         let deadline = Instant::now() + timeout;
+        // Look and sleep under one lock: a frame sent between looking and sleeping would
+        // otherwise notify nobody, and the receiver would sleep to its deadline.
+        let mut nodes = lock(&self.shared);
         loop {
             let now = Instant::now();
-            let next = match self.take(now) {
+            let next = match Self::take(&mut nodes[self.index], now) {
                 Ok(f) => return Ok(Some(f)),
                 Err(next) => next,
             };
@@ -198,12 +200,12 @@ impl BusPort for ThreadPort {
             }
             // sleep until a frame is sent or the next held one is due
             let until = next.map_or(deadline, |n| n.min(deadline));
-            let nodes = lock(&self.shared);
-            let _ = self
+            nodes = self
                 .shared
                 .arrived
                 .wait_timeout(nodes, until.saturating_duration_since(now))
-                .unwrap_or_else(|e| e.into_inner());
+                .unwrap_or_else(|e| e.into_inner())
+                .0;
         }
     }
 }
@@ -283,5 +285,34 @@ mod tests {
             .map(|_| rx.receive_timeout(Duration::from_secs(5)).unwrap().unwrap())
             .collect();
         assert_eq!(got, vec![f(0x110, 2), f(0x300, 1)]);
+    }
+
+    #[test]
+    fn threadbus_lost_wakeup_a_frame_sent_while_the_receiver_looks_wakes_it() {
+        // Ping-pong between two threads, each receive with a long timeout. Before the fix a
+        // frame sent between the receiver's look and its sleep woke nobody, and that round trip
+        // lasted the whole timeout; now no receive may run to it.
+        const TIMEOUT: Duration = Duration::from_secs(10);
+        const ROUNDS: u32 = 50_000;
+        let bus = ThreadBus::default();
+        let mut a = bus.attach("a");
+        let mut b = bus.attach("b");
+        let t0 = Instant::now();
+        let echo = std::thread::spawn(move || {
+            for _ in 0..ROUNDS {
+                let f = b.receive_timeout(TIMEOUT).unwrap().expect("ping");
+                b.transmit(&f).unwrap();
+            }
+        });
+        for i in 0..ROUNDS {
+            a.transmit(&f(0x123, i as u8)).unwrap();
+            assert_eq!(a.receive_timeout(TIMEOUT).unwrap(), Some(f(0x123, i as u8)));
+        }
+        echo.join().unwrap();
+        assert!(
+            t0.elapsed() < TIMEOUT,
+            "a receive waited out its timeout with a frame sent ({:?})",
+            t0.elapsed()
+        );
     }
 }
