@@ -25,13 +25,9 @@ if command -v rustup >/dev/null && ! rustup target list --installed | grep -qx "
 fi
 export CARGO_TARGET_DIR="${BOARD_IMAGES_TARGET_DIR:-$root/target/nucleo-g474}"
 
-bin="$(ls -d "$(rustc --print sysroot)"/lib/rustlib/*/bin 2>/dev/null | head -n1)"
-nm="$bin/llvm-nm"
-size="$bin/llvm-size"
-objdump="$bin/llvm-objdump"
-for t in "$nm" "$size" "$objdump"; do
-    [[ -x "$t" ]] || { echo "board-images: $t missing (rustup component add llvm-tools)" >&2; exit 1; }
-done
+# shellcheck source=lib/elf-checks.sh
+source "$root/scripts/lib/elf-checks.sh"
+elf_tools board-images
 
 echo "board-images: building rcc and cpu (release, lto=fat)"
 cargo build --release --target "$target" --bins
@@ -40,7 +36,7 @@ flash_max=$((64 * 1024))
 fail=0
 for image in rcc cpu; do
     elf="$CARGO_TARGET_DIR/$target/release/$image"
-    soft_f64="$("$nm" "$elf" | awk '{print $NF}' | grep -E '^__aeabi_(d|f2d|i2d|ui2d|l2d|ul2d)' || true)"
+    soft_f64="$(elf_f64_routines "$elf")"
     if [[ -n "$soft_f64" ]]; then
         echo "board-images: FAILED: $image has f64 soft-float routines:" >&2
         echo "$soft_f64" | sed 's/^/    /' >&2
@@ -48,36 +44,26 @@ for image in rcc cpu; do
     else
         echo "board-images: $image: no f64 soft-float (__aeabi_d*)"
     fi
-    if "$nm" "$elf" | awk '{print $NF}' | grep -qE '^__rust_(alloc|alloc_zeroed|realloc|dealloc)$'; then
+    if elf_uses_heap "$elf"; then
         echo "board-images: FAILED: $image uses a heap allocator" >&2
         fail=1
     fi
-    declare -A sec=()
-    while read -r name bytes _; do
-        [[ "$name" == .* && "$bytes" =~ ^[0-9]+$ ]] && sec[$name]=$bytes
-    done < <("$size" -A "$elf")
-    s() { echo "${sec[$1]:-0}"; }
-    flash=$(($(s .vector_table) + $(s .text) + $(s .rodata) + $(s .data)))
-    ram=$(($(s .data) + $(s .bss) + $(s .uninit)))
-    printf 'board-images: %s: flash %d B (%.1f KiB of 64 KiB allowed): .vector_table %d + .text %d + .rodata %d + .data %d; RAM (static) %d B: .data %d + .bss %d + .uninit %d\n' \
-        "$image" "$flash" "$(awk -v b="$flash" 'BEGIN{print b/1024}')" \
+    elf_sections "$elf"
+    flash=$(elf_flash)
+    ram=$(elf_ram_static)
+    printf 'board-images: %s: flash %d B (%s KiB of 64 KiB allowed): .vector_table %d + .text %d + .rodata %d + .data %d; RAM (static) %d B: .data %d + .bss %d + .uninit %d\n' \
+        "$image" "$flash" "$(kib "$flash")" \
         "$(s .vector_table)" "$(s .text)" "$(s .rodata)" "$(s .data)" \
         "$ram" "$(s .data)" "$(s .bss)" "$(s .uninit)"
     if ((flash > flash_max)); then
         echo "board-images: FAILED: $image is over 64 KiB of flash" >&2
         fail=1
     fi
-    unset sec
 
     # Panic calls the image keeps, by the source line the compiler attributes each to (the
     # innermost inlined frame; in LTO-merged code only an indication of where they come from).
-    sites="$("$objdump" -d -l -C --no-show-raw-insn "$elf" |
-        awk '/^[0-9a-f]+ <.*>:$/ { fn = substr($0, index($0, "<")); src = "?"; next }
-             /^; \// { if ($2 !~ /^\/rustc\//) src = $2; next }
-             fn !~ /^<core::panicking/ &&
-             /\tb(l|lx|\.w)?\t.*<(core::panicking|core::option::(unwrap|expect)_failed|core::result::unwrap_failed|core::slice::index::|core::cell::panic_)/ {
-                 sub(/:[0-9]+(:[0-9]+)?$/, "", src); print src }' |
-        sed "s|$root/||g; s|.*/registry/src/[^/]*/||; s|^target/.*/out/|embassy-stm32 (generated) |" |
+    sites="$(elf_panic_calls "$elf" "$root" | cut -f2 | sed -E 's/:[0-9]+(:[0-9]+)?$//' |
+        sed "s|.*/registry/src/[^/]*/||; s|^target/.*/out/|embassy-stm32 (generated) |" |
         sort | uniq -c | sort -rn)"
     echo "board-images: $image: panic call sites kept, by attributed source file:"
     echo "${sites:-      (none)}" | sed 's/^/    /'

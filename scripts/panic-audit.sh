@@ -23,27 +23,18 @@ fi
 export CARGO_TARGET_DIR="${PANIC_AUDIT_TARGET_DIR:-$root/target/firmware-image}"
 elf="$CARGO_TARGET_DIR/$target/release/firmware-image"
 
-bin="$(ls -d "$(rustc --print sysroot)"/lib/rustlib/*/bin 2>/dev/null | head -n1)"
-nm="$bin/llvm-nm"
-size="$bin/llvm-size"
-objdump="$bin/llvm-objdump"
-for t in "$nm" "$size" "$objdump"; do
-    [[ -x "$t" ]] || { echo "panic-audit: $t missing (rustup component add llvm-tools)" >&2; exit 1; }
-done
+# shellcheck source=lib/elf-checks.sh
+source "$root/scripts/lib/elf-checks.sh"
+elf_tools panic-audit
 
 # Lists the panic calls left in a diagnosis build (plain panic handler), with the source line
 # the compiler attributes each to (after inlining, the innermost inlined frame).
 list_panics() {
     echo "panic-audit: diagnosis build (find-panics) to locate the panicking branches" >&2
     cargo build --release --target "$target" --no-default-features --features find-panics >&2 || return 0
-    "$objdump" -d -l -C --no-show-raw-insn "$elf" |
-        awk '/^[0-9a-f]+ <.*>:$/ { fn = substr($0, index($0, "<")); src = "?"; next }
-             /^; \// { if ($2 !~ /^\/rustc\//) src = $2; next }
-             fn !~ /^<core::panicking/ &&
-             /\tb(l|lx|\.w)?\t.*<(core::panicking|core::option::(unwrap|expect)_failed|core::result::unwrap_failed|core::slice::index::|core::cell::panic_|__rustc::rust_begin_unwind)/ {
-                 t = substr($0, index($0, "<")); sub(/ @.*/, "", t)
-                 print "    in " fn "\n        after " src "\n        calls " t }' |
-        sed "s|$root/||g" | awk '!seen[$0]++' | head -n 120 >&2
+    elf_panic_calls "$elf" "$root" |
+        awk -F '\t' '{ print "    in " $1 "\n        after " $2 "\n        calls " $3 }' |
+        awk '!seen[$0]++' | head -n 120 >&2
 }
 
 echo "panic-audit: building firmware-image (release, lto=fat, panic-never)"
@@ -61,7 +52,7 @@ fi
 
 echo "panic-audit: link OK: no panic path survives"
 
-soft_f64="$("$nm" "$elf" | awk '{print $NF}' | grep -E '^__aeabi_(d|f2d|i2d|ui2d|l2d|ul2d)' || true)"
+soft_f64="$(elf_f64_routines "$elf")"
 if [[ -n "$soft_f64" ]]; then
     echo "panic-audit: FAILED: f64 soft-float routines in the image:" >&2
     echo "$soft_f64" | sed 's/^/    /' >&2
@@ -86,22 +77,16 @@ if [[ -n "$soft_f64" ]]; then
 fi
 echo "panic-audit: no f64 soft-float (__aeabi_d*) in the image"
 
-if "$nm" "$elf" | awk '{print $NF}' | grep -qE '^__rust_(alloc|alloc_zeroed|realloc|dealloc)$'; then
+if elf_uses_heap "$elf"; then
     echo "panic-audit: FAILED: the image uses a heap allocator (alloc in the firmware graph)" >&2
     exit 1
 fi
 echo "panic-audit: no heap allocator in the image"
 
-# Section sizes (bytes).
-declare -A sec=()
-while read -r name bytes _; do
-    [[ "$name" == .* && "$bytes" =~ ^[0-9]+$ ]] && sec[$name]=$bytes
-done < <("$size" -A "$elf")
-s() { echo "${sec[$1]:-0}"; }
-kib() { awk -v b="$1" 'BEGIN { printf "%.1f", b / 1024 }'; }
+elf_sections "$elf"
 stack_reserve=$((16 * 1024)) # keep in step with _stack_reserve in firmware-image/memory.x
-flash=$(($(s .vector_table) + $(s .text) + $(s .rodata) + $(s .data)))
-ram_static=$(($(s .data) + $(s .bss) + $(s .uninit)))
+flash=$(elf_flash)
+ram_static=$(elf_ram_static)
 ram=$((ram_static + stack_reserve))
 flash_max=$((512 * 1024))
 ram_max=$((128 * 1024))
