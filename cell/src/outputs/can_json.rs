@@ -165,30 +165,20 @@ fn field_schema(f: &Field) -> Value {
     v
 }
 
-/// The identifiers whose messages have the same signal table as `id`'s.
+/// The identifiers of `id`'s message kind (the layout table's kind column: one wire type, one
+/// signal table).
 fn sharing(id: MessageId) -> Vec<MessageLayout> {
-    let signals = id.layout().signals;
+    let kind = id.layout().kind;
     MessageId::ALL
         .iter()
         .map(|i| i.layout())
-        .filter(|l| l.signals == signals)
+        .filter(|l| l.kind == kind)
         .collect()
 }
 
-/// The schema name of `id`'s decoded messages: what the names of the identifiers with the same
-/// signal table have in common.
+/// The schema name of `id`'s decoded messages: its message kind's.
 pub fn schema_name(id: MessageId) -> String {
-    let names: Vec<&str> = sharing(id).iter().map(|l| l.name).collect();
-    let first = names.first().copied().unwrap_or("");
-    let common = names.iter().fold(first.len(), |n, other| {
-        first
-            .bytes()
-            .zip(other.bytes())
-            .take(n)
-            .take_while(|(a, b)| a == b)
-            .count()
-    });
-    format!("cell.{}", &first[..common])
+    format!("cell.{:?}", id.layout().kind)
 }
 
 /// The JSON schema of `id`'s decoded messages.
@@ -409,7 +399,7 @@ mod tests {
     }
 
     #[test]
-    fn the_machines_variants_share_a_schema_named_after_what_they_share() {
+    fn the_machines_variants_share_the_schema_of_their_message_kind() {
         assert_eq!(schema_name(MessageId::TelemetryRcc), "cell.Telemetry");
         assert_eq!(schema_name(MessageId::TelemetryCpu), "cell.Telemetry");
         assert_eq!(schema_name(MessageId::HeartbeatPlant), "cell.Heartbeat");
