@@ -194,3 +194,37 @@ fn the_reference_inserts_at_a_200_us_period_as_at_1_ms() {
     );
     assert!((a - b).abs() < 0.1, "{a} s at 1 ms, {b} s at 200 µs");
 }
+
+/// Mechanism 5 of issue 12: the part higher than the agents believe (a vertical calibration error
+/// of the wrist's base), met at gross-motion or approach speed. The impact itself is v·√(k·m) at
+/// that speed — no controller shapes a 3 ms peak — but the translator must stop there: before,
+/// the chamfer threw the peg on into the bore at speed (jammed 8.6 mm deep, or 19 mm deep with
+/// 11 kN, the agents believing it 9–20 mm above the mouth).
+#[test]
+fn hole_higher_than_calibrated_stops_the_translator_at_the_impact() {
+    use protocol::{FaultReason, Node};
+    for dz in [0.009, 0.02] {
+        let mut sc = bundled("reference");
+        sc.placement.cpu_base_offset_m = [0.0, 0.0, dz];
+        let r = run(&sc);
+        eprintln!("hole {dz} m higher: {}", summary(&r));
+        assert!(
+            matches!(
+                r.verdict,
+                Verdict::Fault {
+                    node: Node::Rcc,
+                    reason: FaultReason::Collision
+                }
+            ),
+            "{}",
+            summary(&r)
+        );
+        // Stopped at the mouth: the chamfer (0.5 mm) and the stopping distance, not the bore.
+        assert!(r.truth.depth_m < 1.0e-3, "{}", summary(&r));
+        let end = r.final_sample().unwrap();
+        assert!(
+            end.depth_m < 1.0e-3 && end.contact_force_n() < 20.0,
+            "{end:?}"
+        );
+    }
+}

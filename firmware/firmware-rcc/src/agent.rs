@@ -47,6 +47,8 @@ pub struct RccMachine {
     /// The gross-motion path's ends (platform positions) last found inside the safe set: the
     /// check is a pure function of them, so it runs again only when the hole frame moves them.
     pub(crate) safe_goals: Option<[Vector3<f32>; 2]>,
+    /// The fast moves' impact detector.
+    pub(crate) impact: crate::plan::ImpactWatch,
 }
 
 impl RccMachine {
@@ -137,6 +139,7 @@ impl Machine for RccMachine {
             distance: 0.0,
             fine: FineState::default(),
             safe_goals: None,
+            impact: crate::plan::ImpactWatch::default(),
         }
     }
 

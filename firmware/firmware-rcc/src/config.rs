@@ -52,6 +52,14 @@ pub struct GuardConfig {
     /// A fast move (gross motion, the approach above the band) whose tip lags by more than this has
     /// hit something: `Collision` \[m\] (at 5e4 N/m, 1 mm is 50 N beyond the tracking lag).
     pub collision_lag_m: f32,
+    /// A fast move stopped by an impact: the set-point descends faster than `stop_speed_m_s`
+    /// while the tip, which kept up with it before, descends at less than half of that with the
+    /// set-point gaining more than `stop_lag_m` on it, for `stop_s` — `Collision` before the spring has taken up the collision's margin (an
+    /// impact lasts ≈ 3 ms; a chamfer may then throw the peg on into the bore without any lag)
+    /// \[m/s, m, s\].
+    pub stop_speed_m_s: f32,
+    pub stop_lag_m: f32,
+    pub stop_s: f32,
     /// The tip has slid on a chamfer once it is this far sideways from where it entered the band
     /// \[m\] (well above the lateral loop's relaxation as it turns soft).
     pub slid_m: f32,
@@ -317,6 +325,9 @@ impl Default for RccAgentConfig {
                 slow_s: 0.005,
                 sideways_m_s: 3.0e-4,
                 collision_lag_m: 1.0e-3,
+                stop_speed_m_s: 3.0e-3,
+                stop_lag_m: 1.0e-4,
+                stop_s: 0.003,
                 slid_m: 1.2e-5,
             },
             contact: ContactConfig {
@@ -425,6 +436,9 @@ impl RccAgentConfig {
                 g.slow_s,
                 g.sideways_m_s,
                 g.collision_lag_m,
+                g.stop_speed_m_s,
+                g.stop_lag_m,
+                g.stop_s,
             ]
             .into_iter()
             .all(pos)

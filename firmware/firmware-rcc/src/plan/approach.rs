@@ -8,8 +8,9 @@
 //!   stopped: the impact lasts ≈ 3 ms);
 //! - it moves sideways although the lateral axes are soft (a chamfer pushes it).
 //!
-//! A tip that lags by a collision's margin above the band hit the part where it cannot be if the
-//! calibration is within its stated uncertainty: `Collision`, a safe stop.
+//! A tip that lags by a collision's margin above the band, or is stopped short by an impact there,
+//! hit the part where it cannot be if the calibration is within its stated uncertainty:
+//! `Collision`, a safe stop.
 
 use super::{RccStage, ticks};
 use crate::agent::RccMachine;
@@ -49,7 +50,7 @@ impl RccMachine {
         }
         let lag = (ctx.pose().tip - ctx.tracker().pos).dot(&axis);
         if self.stage == RccStage::Approach {
-            if lag > g.collision_lag_m {
+            if lag > g.collision_lag_m || self.stopped_by_impact(ctx) {
                 ctx.trip(FaultReason::Collision);
             }
             return;

@@ -31,6 +31,7 @@ use agent_core::machine::{Plan, PlanContext, Planner};
 use nalgebra::Vector3;
 use protocol::{AgentState, FaultReason, HolePose, Phase};
 
+pub(crate) use gross::ImpactWatch;
 pub use search::SearchStep;
 
 /// Where in the approach/insertion the translator is (within gross and fine motion).
