@@ -187,8 +187,13 @@ fn an_agent_process_that_dies_is_named_and_the_other_goes_to_safe_stop() {
     assert_eq!(r.silent.map(|s| s.0), Some(Node::Rcc));
     assert_eq!(r.recorder.cpu.state, AgentState::Fault);
     assert_eq!(r.recorder.cpu.fault, FaultReason::PeerSilent);
-    // A silent peer is a fault the wrist still controls: it holds its pose (`SafeStop::holds_on`),
-    // asserted tick by tick in process (tests/tests/cell.rs). Over vcan in the VM a tick whose
-    // sensor frame came late is unmeasured and commands the drives off for that tick, so the last
-    // tick's enable line is timing, not behaviour: not asserted here.
+    // A silent peer is a fault the wrist still controls: it holds its pose with its drives
+    // energised (`SafeStop::holds_on`), as in process (tests/tests/cell.rs). The wrist waits for
+    // its sensor frame longer than the plant waits for the dead translator's command, so no tick
+    // of it runs unmeasured (which would command its drives off for that tick).
+    let last = r.recorder.ticks.last().unwrap();
+    assert!(
+        last.cmd.cpu_enable,
+        "the wrist holds its pose in the safe stop (drives energised)"
+    );
 }
