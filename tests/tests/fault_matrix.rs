@@ -134,9 +134,9 @@ const MATRIX: &[Row] = &[
         verdict: "disagree",
     },
     Row {
-        fault: "hole 5 mm higher than the agents believe",
+        fault: "hole 5 mm higher than the agents believe: the impact stops the translator, Collision",
         inject: Inject::HoleOffsetZ(0.005),
-        verdict: "disagree",
+        verdict: "fault",
     },
     Row {
         fault: "hole not where the agents look (hole-not-found scenario)",
