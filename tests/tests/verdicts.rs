@@ -55,15 +55,21 @@ fn a_hole_lower_than_believed_is_not_reported_inserted() {
 }
 
 /// Issue 11: with the hole 5 mm higher than the agents think, the run ended "hole not found"
-/// with the peg 5.6 mm inside the bore.
+/// with the peg 5.6 mm inside the bore. (With the reference's lateral and tilt errors the
+/// chamfer's impact now stops the translator — `Collision`, tests/tests/contact.rs — so the peg
+/// is aligned here: it goes in without a contact, 5 mm deeper than the agents think.)
 #[test]
 fn a_hole_higher_than_believed_with_the_peg_in_the_bore_is_not_hole_not_found() {
-    let r = run(&hole_offset_z(0.005));
+    let mut sc = hole_offset_z(0.005);
+    sc.placement.rcc_base_offset_m = [0.0; 3];
+    sc.placement.cpu_base_tilt_deg = [0.0; 3];
+    let r = run(&sc);
     assert!(
         !matches!(r.verdict, Verdict::HoleNotFound { .. }),
         "{}",
         r.verdict
     );
+    assert!(!r.verdict.is_inserted(), "{}", r.verdict);
     assert_ne!(r.verdict.exit_code(), 2);
     assert!(r.truth.depth_m > 0.004, "true depth {}", r.truth.depth_m);
     assert!(
