@@ -26,7 +26,9 @@ impl Inbox {
     /// Decodes `rx` for `node`. Frames `node` does not act on (the layout table's receivers:
     /// the other machine's control-loop frames, everyone's telemetry) are ignored without
     /// counting, and so are the plant's sensor frames (in the HIL the board reads them,
-    /// [`crate::hil_sensor`]); undecodable frames are counted as rejected.
+    /// [`crate::hil_sensor`]; a real board has none), which are not even decoded: the board
+    /// already checked them, and their E2E CRC is a third of the tick's receive cost. Other
+    /// undecodable frames are counted as rejected.
     pub fn parse(node: Node, rx: &[protocol::Frame]) -> Self {
         let mut inbox = Inbox::default();
         inbox.fill(node, rx);
@@ -41,7 +43,8 @@ impl Inbox {
         let take = rx.get(..MAX_RX_PER_TICK).unwrap_or(rx);
         let beyond = rx.len().saturating_sub(MAX_RX_PER_TICK);
         inbox.rejected = beyond.min(usize::from(u16::MAX)) as u16;
-        for f in take {
+        let sensor = node.sensor_id().map(MessageId::raw);
+        for f in take.iter().filter(|f| Some(f.id()) != sensor) {
             match Message::decode(f) {
                 Ok(m) if MessageId::from_raw(f.id()).is_some_and(|id| id.accepts(node)) => {
                     inbox.take(m)
@@ -55,7 +58,8 @@ impl Inbox {
     /// Keeps a message this node acts on.
     fn take(&mut self, m: Message) {
         match m {
-            // The board's: its encoder sample and drive-fault level (`hil_sensor`).
+            // The board's: its encoder sample and drive-fault level (`hil_sensor`); another
+            // node's is not accepted.
             Message::Sensor(..) => {}
             // The newest by tick (a delay can put an older frame behind a newer one).
             Message::HolePose(h) => {

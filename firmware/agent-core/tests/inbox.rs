@@ -90,3 +90,22 @@ fn the_newest_cooperation_frame_wins_and_undecodable_frames_are_counted() {
     assert_eq!(inbox.hole.map(|h| h.header.tick), Some(7));
     assert_eq!(inbox.rejected, 2);
 }
+
+#[test]
+fn the_nodes_own_sensor_frames_are_left_to_the_board_undecoded() {
+    // The board's latch (`hil_sensor`) decodes and checks them; the inbox does not spend a
+    // second E2E check on them. A corrupt one is therefore not the inbox's to count, while a
+    // corrupt frame under any other identifier still is.
+    let mut corrupt_own = sensor(Node::Rcc, 11);
+    let mut corrupt_other = hole(3);
+    for f in [&mut corrupt_own, &mut corrupt_other] {
+        let mut bytes = f.data().to_vec();
+        bytes[5] ^= 0x10;
+        *f = Frame::new(f.id(), &bytes).unwrap();
+    }
+    let inbox = Inbox::parse(Node::Rcc, &[corrupt_own, corrupt_other]);
+    assert!(inbox.hole.is_none());
+    assert_eq!(inbox.rejected, 1, "only the hole pose is counted");
+    let inbox = Inbox::parse(Node::Cpu, &[sensor(Node::Rcc, 1)]);
+    assert_eq!(inbox.rejected, 0, "another node's sensor frame is ignored");
+}
