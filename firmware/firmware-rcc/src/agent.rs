@@ -28,6 +28,8 @@ pub struct RccPose {
     pub platform: Vector3<f32>,
     /// Peg tip (W) \[m\].
     pub tip: Vector3<f32>,
+    /// J_t at `platform`, from the forward kinematics' last Newton step (the force map's).
+    pub jacobian: Matrix3<f32>,
 }
 
 /// What the 3-RCC adds to the agent loop.
@@ -104,10 +106,11 @@ impl RccMachine {
         )
     }
 
-    fn pose_of(&self, platform: Vector3<f32>) -> RccPose {
+    fn pose_of(&self, s: kinematics::DirectSolution) -> RccPose {
         RccPose {
-            platform,
-            tip: self.tip_of(&platform),
+            platform: s.p,
+            tip: self.tip_of(&s.p),
+            jacobian: s.jacobian,
         }
     }
 
@@ -149,12 +152,12 @@ impl Machine for RccMachine {
     }
 
     fn forward(&self, d: &[f32; 3]) -> Result<RccPose, KinError> {
-        kinematics::forward(&self.config.geometry, d).map(|p| self.pose_of(p))
+        kinematics::forward_solution(&self.config.geometry, &self.legs, d).map(|s| self.pose_of(s))
     }
 
     fn forward_warm(&self, d: &[f32; 3], guess: &RccPose) -> Result<RccPose, KinError> {
-        kinematics::forward_warm_with(&self.config.geometry, &self.legs, d, &guess.platform)
-            .map(|p| self.pose_of(p))
+        kinematics::forward_warm_solution(&self.config.geometry, &self.legs, d, &guess.platform)
+            .map(|s| self.pose_of(s))
     }
 
     fn raw_rate(&self, pose: &RccPose, prev: &RccPose, dt: f32) -> Vector3<f32> {
@@ -207,9 +210,11 @@ impl Machine for RccMachine {
         (rt * (pose.tip - sp.pos), rt * (v - sp.vel))
     }
 
+    /// `pose` is a measured pose: the forward kinematics checked it is in the safe set and
+    /// computed J_t there.
     fn force_map(&self, pose: &RccPose, axes: Axes) -> Result<ForceMap, FaultReason> {
         let c = &self.config;
-        let jt = kinematics::jacobian_with(&c.geometry, &self.legs, &pose.platform)?;
+        let jt = pose.jacobian;
         let jt_inv_t = jt
             .transpose()
             .try_inverse()

@@ -34,7 +34,10 @@ mod workspace;
 
 // The conditioning measure is plain 3×3 linear algebra, shared by both machines (agent-core).
 pub use agent_core::conditioning::{inverse_condition, singular_values_3x3};
-pub use direct::{NEWTON_MAX_ITER, forward, forward_any, forward_warm, forward_warm_with};
+pub use direct::{
+    DirectSolution, NEWTON_MAX_ITER, forward, forward_any, forward_solution, forward_warm,
+    forward_warm_solution, forward_warm_with,
+};
 pub use error::KinError;
 pub use geometry::{LegFrame, RccGeometry};
 pub use inverse::{

@@ -1,10 +1,12 @@
 //! Direct kinematics of the 3-RCC platform: a bracketed root of the monotone f(t) for
 //! initialisation/recovery, and a warm-started Newton iteration for the control loop.
 use super::{
-    KinError, LegFrame, RccGeometry, inverse::lengths_and_jacobian, workspace::check_workspace_with,
+    KinError, LegFrame, RccGeometry,
+    inverse::{lengths_and_jacobian, lengths_positive},
+    workspace::check_solved,
 };
 use fpu_sqrt::sqrtf;
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 /// Upper bound of Newton iterations per call (each: one IK, one J_t, one 3×3 inverse).
 pub const NEWTON_MAX_ITER: usize = 6;
@@ -27,6 +29,35 @@ fn check_lengths(g: &RccGeometry, d: &[f32; 3]) -> Result<(), KinError> {
     Ok(())
 }
 
+/// A pose the direct kinematics found, with what its last Newton step computed at it: the limb
+/// lengths d(p) and J_t(p), the same bits as [`super::jacobian_with`] gives there (the safe-set
+/// check and the force map use them instead of computing them again).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DirectSolution {
+    /// Platform centre (base frame) \[m\].
+    pub p: Vector3<f32>,
+    /// J_t at `p`.
+    pub jacobian: Matrix3<f32>,
+}
+
+/// Newton's result: the pose, its limb lengths and J_t.
+struct Solved {
+    p: Vector3<f32>,
+    d: Vector3<f32>,
+    jacobian: Matrix3<f32>,
+}
+
+impl Solved {
+    /// The solution, once the safe-set check has passed it.
+    fn checked(self, g: &RccGeometry, legs: &[LegFrame; 3]) -> Result<DirectSolution, KinError> {
+        check_solved(g, legs, &self.p, &self.d, &self.jacobian)?;
+        Ok(DirectSolution {
+            p: self.p,
+            jacobian: self.jacobian,
+        })
+    }
+}
+
 /// f(t) = Σ sqrt(d_i² − t) − 3e, strictly decreasing on [0, min d²].
 fn f(d2: &[f32; 3], e3: f32, t: f32) -> f32 {
     d2.iter().map(|v| sqrtf((v - t).max(0.0))).sum::<f32>() - e3
@@ -34,16 +65,27 @@ fn f(d2: &[f32; 3], e3: f32, t: f32) -> f32 {
 
 /// Robust direct kinematics (init and recovery): stroke check, [`forward_any`], safe-set check.
 pub fn forward(g: &RccGeometry, d: &[f32; 3]) -> Result<Vector3<f32>, KinError> {
+    forward_solution(g, &g.legs(), d).map(|s| s.p)
+}
+
+/// [`forward`] with the legs' unit vectors at hand, and J_t at the pose.
+pub fn forward_solution(
+    g: &RccGeometry,
+    legs: &[LegFrame; 3],
+    d: &[f32; 3],
+) -> Result<DirectSolution, KinError> {
     check_lengths(g, d)?;
-    let p = forward_any(g, d)?;
-    check_workspace_with(g, &g.legs(), &p)?;
-    Ok(p)
+    solve_any(g, legs, d)?.checked(g, legs)
 }
 
 /// The working-mode pose of any positive limb lengths, without the stroke and safe-set limits
 /// (designers' queries): the unique root of f(t) by bisection, then Newton polishing.
 /// `NoSolution` if the lengths admit no working-mode pose (Σd ≤ 3e or 3e < Σ sqrt(d_i² − min d²)).
 pub fn forward_any(g: &RccGeometry, d: &[f32; 3]) -> Result<Vector3<f32>, KinError> {
+    solve_any(g, &g.legs(), d).map(|s| s.p)
+}
+
+fn solve_any(g: &RccGeometry, legs: &[LegFrame; 3], d: &[f32; 3]) -> Result<Solved, KinError> {
     if !d.iter().all(|v| v.is_finite()) || !g.e().is_finite() {
         return Err(KinError::NonFinite);
     }
@@ -69,20 +111,20 @@ pub fn forward_any(g: &RccGeometry, d: &[f32; 3]) -> Result<Vector3<f32>, KinErr
     let t = 0.5 * (lo + hi);
     let pz = sqrtf(t);
     // s_i = e − sqrt(d_i² − t); p_xy = (2/3) Σ s_i r_i because Σ r_i r_iᵀ = (3/2) I_xy.
-    let legs = g.legs();
     let mut p = Vector3::new(0.0, 0.0, pz);
     for (l, v) in legs.iter().zip(d2.iter()) {
         let s = e - sqrtf((v - t).max(0.0));
         p.x += (2.0 / 3.0) * s * l.r.x;
         p.y += (2.0 / 3.0) * s * l.r.y;
     }
-    let p = newton(g, &legs, d, p)?;
+    let s = newton(g, legs, d, p)?;
     // Newton started next to the working-mode root; make sure it stayed in that mode.
-    let (w, _) = super::inverse::levers(g, &legs, &p);
+    let p = s.p;
+    let (w, _) = super::inverse::levers(g, legs, &p);
     if !(p.z > 0.0) || !w.iter().all(|wi| *wi > 0.0) {
         return Err(KinError::NoSolution);
     }
-    Ok(p)
+    Ok(s)
 }
 
 /// Warm-started Newton p ← p + J_t⁻¹ (d − d(p)) from `guess` (e.g. the last tick's pose), at
@@ -97,6 +139,23 @@ pub fn forward_warm(
 }
 
 /// [`forward_warm`] with the legs' unit vectors already at hand (`g.legs()`, which costs three
+/// sin/cos: the control loop computes them once), and J_t at the pose.
+pub fn forward_warm_solution(
+    g: &RccGeometry,
+    legs: &[LegFrame; 3],
+    d: &[f32; 3],
+    guess: &Vector3<f32>,
+) -> Result<DirectSolution, KinError> {
+    check_lengths(g, d)?;
+    if !guess.iter().all(|v| v.is_finite()) {
+        return Err(KinError::NonFinite);
+    }
+    // Newton may also converge to the other limb branch (limbs leaning outward): the guard
+    // (ρ < e implies the working mode) refuses it.
+    newton(g, legs, d, *guess)?.checked(g, legs)
+}
+
+/// [`forward_warm`] with the legs' unit vectors already at hand (`g.legs()`, which costs three
 /// sin/cos: the control loop computes them once).
 pub fn forward_warm_with(
     g: &RccGeometry,
@@ -104,33 +163,31 @@ pub fn forward_warm_with(
     d: &[f32; 3],
     guess: &Vector3<f32>,
 ) -> Result<Vector3<f32>, KinError> {
-    check_lengths(g, d)?;
-    if !guess.iter().all(|v| v.is_finite()) {
-        return Err(KinError::NonFinite);
-    }
-    let p = newton(g, legs, d, *guess)?;
-    // Newton may also converge to the other limb branch (limbs leaning outward): the guard
-    // (ρ < e implies the working mode) refuses it.
-    check_workspace_with(g, legs, &p)?;
-    Ok(p)
+    forward_warm_solution(g, legs, d, guess).map(|s| s.p)
 }
 
-/// Bounded Newton iteration on the limb lengths; no limits checked.
+/// Bounded Newton iteration on the limb lengths; no limits checked. Returns the pose with the
+/// limb lengths and J_t its last step computed there.
 fn newton(
     g: &RccGeometry,
     legs: &[LegFrame; 3],
     d: &[f32; 3],
     guess: Vector3<f32>,
-) -> Result<Vector3<f32>, KinError> {
+) -> Result<Solved, KinError> {
     let target = Vector3::new(d[0], d[1], d[2]);
     let mut p = guess;
-    let mut converged = false;
     for _ in 0..NEWTON_MAX_ITER {
-        let (dp, jt) = lengths_and_jacobian(g, legs, &p).ok_or(KinError::NotConverged)?;
+        let (dp, jt) = lengths_and_jacobian(g, legs, &p);
+        if !lengths_positive(&dp) {
+            return Err(KinError::NotConverged);
+        }
         let r = target - dp;
         if r.amax() <= RESIDUAL_FLOOR {
-            converged = true;
-            break;
+            return Ok(Solved {
+                p,
+                d: dp,
+                jacobian: jt,
+            });
         }
         let inv = jt.try_inverse().ok_or(KinError::Singular)?;
         p += inv * r;
@@ -138,11 +195,16 @@ fn newton(
             return Err(KinError::NotConverged);
         }
     }
-    if !converged {
-        let (dp, _) = lengths_and_jacobian(g, legs, &p).ok_or(KinError::NotConverged)?;
-        if !((target - dp).amax() <= RESIDUAL_TOL) {
-            return Err(KinError::NotConverged);
-        }
+    let (dp, jt) = lengths_and_jacobian(g, legs, &p);
+    if !lengths_positive(&dp) {
+        return Err(KinError::NotConverged);
     }
-    Ok(p)
+    if !((target - dp).amax() <= RESIDUAL_TOL) {
+        return Err(KinError::NotConverged);
+    }
+    Ok(Solved {
+        p,
+        d: dp,
+        jacobian: jt,
+    })
 }

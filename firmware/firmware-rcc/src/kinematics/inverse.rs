@@ -35,13 +35,15 @@ pub(super) fn levers(
     (w, q)
 }
 
-/// Limb lengths d(p) and J_t(p) for any p with non-zero limb lengths (both limb branches; no
-/// working-mode or limit checks): the inner step of Newton, whose iterates may stray.
+/// Limb lengths d(p) and J_t(p) for any p (both limb branches; no working-mode or limit checks):
+/// the inner step of Newton, whose iterates may stray. J_t's rows divide by d_i: they mean
+/// something only where every d_i > 0, which the caller checks ([`lengths_positive`]). Returned
+/// bare, not as an `Option`: its copies were a byte-wise `memcpy` each.
 pub(super) fn lengths_and_jacobian(
     g: &RccGeometry,
     legs: &[LegFrame; 3],
     p: &Vector3<f32>,
-) -> Option<(Vector3<f32>, Matrix3<f32>)> {
+) -> (Vector3<f32>, Matrix3<f32>) {
     let (w, _) = levers(g, legs, p);
     let mut d = Vector3::zeros();
     let mut rows = [nalgebra::RowVector3::zeros(); 3];
@@ -51,13 +53,15 @@ pub(super) fn lengths_and_jacobian(
         .zip(w.iter().zip(legs.iter()))
     {
         *di = sqrtf(wi * wi + p.z * p.z);
-        if !(*di > 0.0) {
-            return None;
-        }
         // u_i = (p + b r_i − a r_i + slide)/d_i = [−w_i r_i + p_z z]/d_i
         *row = nalgebra::RowVector3::new(-wi * l.r.x / *di, -wi * l.r.y / *di, p.z / *di);
     }
-    Some((d, Matrix3::from_rows(&rows)))
+    (d, Matrix3::from_rows(&rows))
+}
+
+/// Every limb length positive (false for NaN): J_t from [`lengths_and_jacobian`] is defined.
+pub(super) fn lengths_positive(d: &Vector3<f32>) -> bool {
+    d.iter().all(|di| *di > 0.0)
 }
 
 /// Closed-form IK wherever the working-mode formulas are defined (p finite, p_z > 0, every limb
@@ -112,9 +116,12 @@ pub fn jacobian_with(
     if !(p.z > 0.0) || !w.iter().all(|wi| *wi > 0.0) {
         return Err(KinError::OutsideWorkspace);
     }
-    lengths_and_jacobian(g, legs, p)
-        .map(|(_, j)| j)
-        .ok_or(KinError::Singular)
+    let (d, j) = lengths_and_jacobian(g, legs, p);
+    if lengths_positive(&d) {
+        Ok(j)
+    } else {
+        Err(KinError::Singular)
+    }
 }
 
 /// det J_t at p (sign depends on the leg order; positive for the reference order).
