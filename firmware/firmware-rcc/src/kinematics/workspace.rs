@@ -22,14 +22,14 @@ pub fn check_workspace_with(
     legs: &[LegFrame; 3],
     p: &Vector3<f32>,
 ) -> Result<(), KinError> {
-    let (w, q) = screen(g, legs, p)?;
-    // p_z > 0 now: the limb lengths are positive, `None` cannot happen (`jacobian_with`'s
-    // `Singular` if it did).
+    screen(g, p)?;
+    // p_z > 0 now: the limb lengths are positive, the `Singular` cannot happen (it is
+    // `jacobian_with`'s if it did).
     let (d, jt) = lengths_and_jacobian(g, legs, p);
     if !lengths_positive(&d) {
         return Err(KinError::Singular);
     }
-    limits(g, p, &w, &q, &d, &jt)
+    limits(g, legs, p, &d, &jt)
 }
 
 /// [`check_workspace_with`] of a pose whose limb lengths `d` and J_t the caller computed at it
@@ -41,18 +41,13 @@ pub(super) fn check_solved(
     d: &Vector3<f32>,
     jt: &Matrix3<f32>,
 ) -> Result<(), KinError> {
-    let (w, q) = screen(g, legs, p)?;
-    limits(g, p, &w, &q, d, jt)
+    screen(g, p)?;
+    limits(g, legs, p, d, jt)
 }
 
 /// The safe set's first checks, in order: finite p (`NonFinite`), p_z > 0 and ρ < ρ_max·e
-/// (`OutsideWorkspace`), then the levers w_i > 0 (the working-mode IK is defined); returns the
-/// levers and slides.
-fn screen(
-    g: &RccGeometry,
-    legs: &[LegFrame; 3],
-    p: &Vector3<f32>,
-) -> Result<([f32; 3], [f32; 3]), KinError> {
+/// (`OutsideWorkspace`), a finite e (`NonFinite`).
+fn screen(g: &RccGeometry, p: &Vector3<f32>) -> Result<(), KinError> {
     if !p.iter().all(|v| v.is_finite()) {
         return Err(KinError::NonFinite);
     }
@@ -63,23 +58,24 @@ fn screen(
     if !g.e().is_finite() {
         return Err(KinError::NonFinite);
     }
+    Ok(())
+}
+
+/// The limits at a screened pose with its limb lengths and J_t: every lever w_i > 0 (the
+/// working-mode IK is defined; `OutsideWorkspace`), strokes (`StrokeLimit`), φ and q
+/// (`JointLimit`), then 1/cond(J_t) (`Singular`). The levers are computed here, not returned
+/// by [`screen`]: a `Result` of them was copied byte by byte.
+fn limits(
+    g: &RccGeometry,
+    legs: &[LegFrame; 3],
+    p: &Vector3<f32>,
+    d: &Vector3<f32>,
+    jt: &Matrix3<f32>,
+) -> Result<(), KinError> {
     let (w, q) = levers(g, legs, p);
     if w.iter().any(|wi| *wi <= 0.0) {
         return Err(KinError::OutsideWorkspace);
     }
-    Ok((w, q))
-}
-
-/// The limits at a screened pose: strokes (`StrokeLimit`), φ and q (`JointLimit`), then
-/// 1/cond(J_t) (`Singular`).
-fn limits(
-    g: &RccGeometry,
-    p: &Vector3<f32>,
-    w: &[f32; 3],
-    q: &[f32; 3],
-    d: &Vector3<f32>,
-    jt: &Matrix3<f32>,
-) -> Result<(), KinError> {
     for (leg, di) in (0u8..).zip(d.iter()) {
         if !super::in_stroke(g, *di) {
             return Err(KinError::StrokeLimit { leg });
