@@ -362,9 +362,12 @@ impl<M: Planner> Agent for AgentLoop<M> {
         inbox.fill(M::NODE, input.rx);
         let arrived = M::Peer::take(&inbox);
         if let Some(a) = arrived
-            && self.peer.is_none_or(|p| a.header().tick > p.header().tick)
+            && self
+                .peer
+                .as_ref()
+                .is_none_or(|p| a.header().tick > p.header().tick)
         {
-            self.peer = arrived;
+            self.peer = Some(*a);
         }
         let prev = self
             .supervision

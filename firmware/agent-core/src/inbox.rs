@@ -47,7 +47,7 @@ impl Inbox {
         for f in take.iter().filter(|f| Some(f.id()) != sensor) {
             match Message::decode(f) {
                 Ok(m) if MessageId::from_raw(f.id()).is_some_and(|id| id.accepts(node)) => {
-                    inbox.take(m)
+                    inbox.take(&m)
                 }
                 Ok(_) => {}
                 Err(_) => inbox.reject(),
@@ -55,21 +55,22 @@ impl Inbox {
         }
     }
 
-    /// Keeps a message this node acts on.
-    fn take(&mut self, m: Message) {
-        match m {
+    /// Keeps a message this node acts on (copied from where it was decoded: moved out of the
+    /// `Message`, its fields were copied byte by byte).
+    fn take(&mut self, m: &Message) {
+        match *m {
             // The board's: its encoder sample and drive-fault level (`hil_sensor`); another
             // node's is not accepted.
             Message::Sensor(..) => {}
             // The newest by tick (a delay can put an older frame behind a newer one).
-            Message::HolePose(h) => {
+            Message::HolePose(ref h) => {
                 if self.hole.is_none_or(|o| h.header.tick >= o.header.tick) {
-                    self.hole = Some(h);
+                    keep(&mut self.hole, h);
                 }
             }
-            Message::PegState(p) => {
+            Message::PegState(ref p) => {
                 if self.peg.is_none_or(|o| p.header.tick >= o.header.tick) {
-                    self.peg = Some(p);
+                    keep(&mut self.peg, p);
                 }
             }
             Message::SupervisorCommand(c) => {
@@ -77,8 +78,8 @@ impl Inbox {
                     self.reject();
                 }
             }
-            Message::ScenarioParams(p) => self.params = Some(p),
-            Message::EmergencyStop(e) => self.estop = Some(e),
+            Message::ScenarioParams(ref p) => self.params = Some(*p),
+            Message::EmergencyStop(ref e) => self.estop = Some(*e),
             // the peer's status and heartbeat are the cell supervisor's business: an agent
             // watches its peer by the cooperation frames
             Message::Actuator(..)
@@ -91,4 +92,12 @@ impl Inbox {
     fn reject(&mut self) {
         self.rejected = self.rejected.saturating_add(1);
     }
+}
+
+/// `*slot = Some(*v)` as one aligned copy of the whole value. Inlined, the compiler stores the
+/// fields it already holds in registers one by one and copies the rest, from an odd offset, with
+/// a byte-wise `memcpy` (≈ 100 instructions a frame on the M4F).
+#[inline(never)]
+fn keep<T: Copy>(slot: &mut Option<T>, v: &T) {
+    *slot = Some(*v);
 }

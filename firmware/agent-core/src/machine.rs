@@ -29,8 +29,9 @@ pub trait KinematicsError: Copy + Into<FaultReason> {
 
 /// The peer's cooperation frame a machine acts on.
 pub trait PeerFrame: Copy {
-    /// This tick's frame of this kind, if one arrived.
-    fn take(inbox: &Inbox) -> Option<Self>;
+    /// This tick's frame of this kind, if one arrived (borrowed: the loop copies it only if it
+    /// keeps it, straight from the inbox).
+    fn take(inbox: &Inbox) -> Option<&Self>;
     /// Its header (for the peer's stream supervision).
     fn header(&self) -> Header;
     /// The peer's mode when it sent it.
@@ -38,8 +39,8 @@ pub trait PeerFrame: Copy {
 }
 
 impl PeerFrame for HolePose {
-    fn take(inbox: &Inbox) -> Option<Self> {
-        inbox.hole
+    fn take(inbox: &Inbox) -> Option<&Self> {
+        inbox.hole.as_ref()
     }
     fn header(&self) -> Header {
         self.header
@@ -50,8 +51,8 @@ impl PeerFrame for HolePose {
 }
 
 impl PeerFrame for PegState {
-    fn take(inbox: &Inbox) -> Option<Self> {
-        inbox.peg
+    fn take(inbox: &Inbox) -> Option<&Self> {
+        inbox.peg.as_ref()
     }
     fn header(&self) -> Header {
         self.header
