@@ -50,7 +50,14 @@ pub fn sin_cos(x: f32) -> (f32, f32) {
     if !x.is_finite() {
         return (f32::NAN, f32::NAN);
     }
-    let k = round_half_away(x * TWO_OVER_PI);
+    let t = x * TWO_OVER_PI;
+    if libm::fabsf(t) < 0.5 {
+        // Quadrant 0, the control angles' usual case: k = ±0, and the reduction below is
+        // x + 0 (−0 becomes +0, every other x itself): the same bits without the rounding.
+        let r = x + 0.0;
+        return (sin_kernel(r), cos_kernel(r));
+    }
+    let k = round_half_away(t);
     let r = (x - k * FRAC_PI_2_HI) - k * FRAC_PI_2_LO;
     let (s, c) = (sin_kernel(r), cos_kernel(r));
     // Quadrant k mod 4 (k is an integer-valued f32; `as` saturates, and & 3 keeps it in range).
@@ -76,7 +83,37 @@ pub fn cos(x: f32) -> f32 {
 
 #[cfg(test)]
 mod tests {
-    use super::round_half_away;
+    use super::*;
+
+    /// The general reduction, for the quadrant-0 shortcut to be checked against.
+    fn sin_cos_reduced(x: f32) -> (f32, f32) {
+        let k = round_half_away(x * TWO_OVER_PI);
+        let r = (x - k * FRAC_PI_2_HI) - k * FRAC_PI_2_LO;
+        let (s, c) = (sin_kernel(r), cos_kernel(r));
+        match (k as i32) & 3 {
+            0 => (s, c),
+            1 => (c, -s),
+            2 => (-s, -c),
+            _ => (-c, s),
+        }
+    }
+
+    #[test]
+    fn the_quadrant_zero_shortcut_is_the_general_reduction_bit_for_bit() {
+        // Every 1009th bit pattern below π/4 + a margin and every one next to π/4 (where the
+        // shortcut ends), both signs (zeros and subnormals among them).
+        let quarter = core::f32::consts::FRAC_PI_4.to_bits();
+        let near = (quarter - 256..quarter + 256).map(f32::from_bits);
+        let sweep = (0..quarter + 1_000_000).step_by(1009).map(f32::from_bits);
+        for x in near.chain(sweep).flat_map(|x| [x, -x]) {
+            let (a, b) = (sin_cos(x), sin_cos_reduced(x));
+            assert_eq!(
+                (a.0.to_bits(), a.1.to_bits()),
+                (b.0.to_bits(), b.1.to_bits()),
+                "{x:e}"
+            );
+        }
+    }
 
     #[test]
     fn round_half_away_is_libms_roundf() {
