@@ -175,6 +175,9 @@ pub struct SearchConfig {
     pub press_n: f32,
     /// The slide gives up this far past the offset: the hole is not within reach \[m\].
     pub reach_m: f32,
+    /// Giving up, the wrist is asked level and given this long to settle onto it before the
+    /// safe stop holds the pose \[s\].
+    pub level_settle_s: f32,
 }
 
 /// When the insertion is complete.
@@ -361,7 +364,7 @@ impl Default for RccAgentConfig {
                 right_rate_rad_s: 0.05,
                 offset_face_m: 1.2e-3,
                 offset_ridge_m: 3.0e-4,
-                move_limits: limits(2.0e-3, 0.05),
+                move_limits: limits(5.0e-3, 0.1),
                 touch_m: 4.0e-5,
                 push_n: 8.0,
                 slide_speed_m_s: 1.5e-3,
@@ -371,6 +374,7 @@ impl Default for RccAgentConfig {
                 slide_block_s: 0.02,
                 press_n: 2.0,
                 reach_m: 1.2e-3,
+                level_settle_s: 0.2,
             },
             end: EndDetection {
                 depth_tolerance_m: 5.0e-4,
@@ -476,6 +480,7 @@ impl RccAgentConfig {
                 s.slide_block_m,
                 s.slide_block_s,
                 s.reach_m,
+                s.level_settle_s,
             ]
             .into_iter()
             .all(pos)

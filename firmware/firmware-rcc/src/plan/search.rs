@@ -10,27 +10,50 @@
 //! within the clearance. Then the wrist rights the hole while the peg is pushed down and toward
 //! the far wall, and the insertion goes on in the bore from the mouth's centre.
 //!
-//! Steps: lift along the axis (the rim rises r·β as the hole tilts); tilt; offset; descend
-//! (guarded); slide; right. The search gives up — hole not found — when the slide has gone its
-//! reach without catching a wall.
+//! Steps: lift along the axis (the rim rises r·β as the hole tilts); offset while the wrist
+//! tilts; descend (guarded); slide; right. The search gives up — hole not found — when every
+//! lead's slide has gone its reach without catching a wall, or when its time budget
+//! ([`budget_s`]) is spent; it first lifts the peg and has the wrist right the hole, so the safe
+//! stop leaves the hole part level.
 
 use super::{FineState, RccStage, ticks};
 use crate::agent::RccMachine;
+use crate::config::{RccAgentConfig, SearchConfig};
 use agent_core::machine::PlanContext;
 use nalgebra::Vector3;
 use protocol::FaultReason;
 
-/// The lead directions tried in turn (task frame x, y): one, its opposite, the two square to it.
-const LEADS: [[f32; 2]; 4] = [[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]];
+/// The lead directions tried in turn (task frame x, y): one, the one square to it (each covers
+/// the holes that are not nearly square to it), then their opposites.
+const LEADS: [[f32; 2]; 4] = [[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]];
+
+/// The longest the search may take before the slide of its last lead ends \[s\]: per lead, the
+/// lift, the largest move to the next offset or tilt change (whichever is longer), a descent
+/// through twice the lift at the guarded speed and the whole slide, with a margin; a search still
+/// going then gives up.
+pub(crate) fn budget_s(c: &RccAgentConfig) -> f32 {
+    let s: &SearchConfig = &c.search;
+    let v = s.move_limits.v_max;
+    let ramp = 2.0 * v / s.move_limits.a_max;
+    let lift = s.lift_m / v + ramp;
+    let offset = s.offset_face_m.max(s.offset_ridge_m);
+    let shift = (offset + s.reach_m) / v + ramp;
+    let turn = 2.0 * s.tilt_rad / s.tilt_rate_rad_s;
+    let descend = 2.0 * s.lift_m / c.guard.speed_m_s;
+    let slide = (offset + s.reach_m) / s.slide_speed_m_s;
+    let per_lead = lift + shift.max(turn) + descend + slide;
+    BUDGET_MARGIN * per_lead * LEADS.len() as f32
+}
+
+/// The budget's margin over the sum of the steps' nominal times.
+const BUDGET_MARGIN: f32 = 1.25;
 
 /// The steps of the search.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SearchStep {
     /// Back off along the axis.
     Lift,
-    /// The wrist tilts the hole by β.
-    Tilt,
-    /// The peg moves δ away from the leading corner's side.
+    /// The peg moves δ away from the leading corner's side while the wrist tilts the hole by β.
     Offset,
     /// Down (guarded) until the peg touches the face.
     Descend,
@@ -38,6 +61,8 @@ pub enum SearchStep {
     Slide,
     /// The wrist rights the hole.
     Right,
+    /// Not found: lift off, the wrist rights the hole, then the safe stop.
+    GiveUp,
 }
 
 /// The search's memory.
@@ -56,6 +81,8 @@ pub struct Search {
     pub(crate) origin: Vector3<f32>,
     /// Which of the lead directions is being tried.
     pub(crate) attempt: usize,
+    /// Ticks since the search started.
+    pub(crate) elapsed: u32,
     /// Ticks in the step, and ticks the far-wall criterion has held.
     pub(crate) ticks: u32,
     pub(crate) blocked_ticks: u32,
@@ -71,6 +98,7 @@ impl Default for Search {
             start: Vector3::zeros(),
             origin: Vector3::zeros(),
             attempt: 0,
+            elapsed: 0,
             ticks: 0,
             blocked_ticks: 0,
         }
@@ -104,12 +132,12 @@ impl RccMachine {
     fn next_attempt(&mut self, ctx: &mut PlanContext<'_, Self>) {
         let search = &mut self.fine.search;
         search.attempt += 1;
+        search.start = self.frame.to_task(&ctx.pose().tip);
         let Some(lead) = LEADS.get(search.attempt) else {
-            ctx.trip(FaultReason::HoleNotFound);
+            self.goto_step(SearchStep::GiveUp);
             return;
         };
         search.lead = Vector3::new(lead[0], lead[1], 0.0);
-        search.start = search.origin;
         self.goto_step(SearchStep::Lift);
     }
 
@@ -122,14 +150,29 @@ impl RccMachine {
     /// One tick of the search.
     pub(crate) fn search(&mut self, ctx: &mut PlanContext<'_, Self>, step: SearchStep) {
         self.fine.search.ticks += 1;
+        self.fine.search.elapsed += 1;
+        let searching = !matches!(step, SearchStep::Right | SearchStep::GiveUp);
+        if searching && self.fine.search.elapsed > ticks(budget_s(&self.config), ctx.dt()) {
+            self.fine.search.start = self.frame.to_task(&ctx.pose().tip);
+            self.goto_step(SearchStep::GiveUp);
+            return;
+        }
         match step {
             SearchStep::Lift => self.search_lift(ctx),
-            SearchStep::Tilt => self.search_tilt(ctx),
             SearchStep::Offset => self.search_offset(ctx),
             SearchStep::Descend => self.search_descend(ctx),
             SearchStep::Slide => self.search_slide(ctx),
             SearchStep::Right => self.search_right(ctx),
+            SearchStep::GiveUp => self.search_give_up(ctx),
         }
+    }
+
+    /// Where the peg backs off to from the step's start: `lift` along the axis, above the stuck
+    /// point too (a slide may end lower on the tilted face).
+    fn lifted(&self) -> Vector3<f32> {
+        let s = &self.fine.search;
+        let z = s.start.z.max(s.origin.z) + self.config.search.lift_m;
+        Vector3::new(s.start.x, s.start.y, z)
     }
 
     /// Asks the wrist for a step toward the wanted tilt, at most `rate`; true once there.
@@ -155,29 +198,25 @@ impl RccMachine {
     }
 
     fn search_lift(&mut self, ctx: &mut PlanContext<'_, Self>) {
-        let up = self.fine.search.start + Vector3::new(0.0, 0.0, self.config.search.lift_m);
+        let up = self.lifted();
         if self.move_to(ctx, &up) {
             let s = &self.config.search;
             let lead = self.frame.dir_to_world(&self.fine.search.lead);
             // The hole's face highest on the lead side: its axis leans away from the corner.
             self.fine.search.want = lead.cross(&self.frame.axis()) * s.tilt_rad;
-            self.goto_step(SearchStep::Tilt);
-        }
-    }
-
-    fn search_tilt(&mut self, ctx: &mut PlanContext<'_, Self>) {
-        let up = self.fine.search.start + Vector3::new(0.0, 0.0, self.config.search.lift_m);
-        self.move_to(ctx, &up);
-        if self.ask_tilt(ctx.dt(), self.config.search.tilt_rate_rad_s) {
             self.goto_step(SearchStep::Offset);
         }
     }
 
+    /// Lifted clear of the face (the lift exceeds the rim's rise under the peg), the move and
+    /// the tilt go together.
     fn search_offset(&mut self, ctx: &mut PlanContext<'_, Self>) {
         let s = self.fine.search;
-        let up = s.start + Vector3::new(0.0, 0.0, self.config.search.lift_m);
-        let goal = up - s.lead * s.offset;
-        if self.move_to(ctx, &goal) {
+        let up = self.lifted();
+        let goal = Vector3::new(s.origin.x, s.origin.y, up.z) - s.lead * s.offset;
+        let there = self.move_to(ctx, &goal);
+        let tilted = self.ask_tilt(ctx.dt(), self.config.search.tilt_rate_rad_s);
+        if there && tilted {
             self.goto_step(SearchStep::Descend);
         }
     }
@@ -245,6 +284,28 @@ impl RccMachine {
             self.enter_bore(ctx, false);
             self.fine.centre = Vector3::new(t.x, t.y, 0.0);
             self.fine.probe = Some((-lead, 0.0));
+        }
+    }
+}
+
+impl RccMachine {
+    /// Not found: lift off the face, have the wrist right the hole, then the safe stop.
+    fn search_give_up(&mut self, ctx: &mut PlanContext<'_, Self>) {
+        let up = self.lifted();
+        let lifted = self.move_to(ctx, &up);
+        let s = &mut self.fine.search;
+        if !lifted {
+            s.blocked_ticks = 0;
+            return;
+        }
+        s.want = Vector3::zeros();
+        if self.ask_tilt(ctx.dt(), self.config.search.tilt_rate_rad_s) {
+            // Asked level: the wrist's loop settles onto it before the stop holds the pose.
+            let search = &mut self.fine.search;
+            search.blocked_ticks += 1;
+            if search.blocked_ticks >= ticks(self.config.search.level_settle_s, ctx.dt()) {
+                ctx.trip(FaultReason::HoleNotFound);
+            }
         }
     }
 }
