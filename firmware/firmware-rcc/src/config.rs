@@ -162,8 +162,13 @@ pub struct SearchConfig {
     pub touch_m: f32,
     /// The push while sliding and righting \[N\].
     pub push_n: f32,
-    /// The slide's speed \[m/s\].
+    /// The slide's speed \[m/s\], and the most the lateral set-point may push ahead of the tip
+    /// \[N\] (above the contact's and the drives' friction, far below a throw at the wall).
     pub slide_speed_m_s: f32,
+    pub slide_force_n: f32,
+    /// While sliding, the axial set-point stays above this below the touch point \[m\] (more
+    /// than `drop_m`: the drop is seen; less than the leaning bore's wall below the rim).
+    pub slide_floor_m: f32,
     /// The corner has dropped into the mouth when the tip is this far below where it touched \[m\].
     pub drop_m: f32,
     /// The far wall: the tip falls behind the slide by this beyond the servo's lag \[m\] while its
@@ -368,6 +373,8 @@ impl Default for RccAgentConfig {
                 touch_m: 4.0e-5,
                 push_n: 8.0,
                 slide_speed_m_s: 1.5e-3,
+                slide_force_n: 10.0,
+                slide_floor_m: 1.3e-4,
                 drop_m: 1.0e-4,
                 slide_block_m: 1.5e-5,
                 slide_block_frac: 0.3,
@@ -481,6 +488,8 @@ impl RccAgentConfig {
                 s.slide_block_s,
                 s.reach_m,
                 s.level_settle_s,
+                s.slide_force_n,
+                s.slide_floor_m,
             ]
             .into_iter()
             .all(pos)

@@ -114,7 +114,7 @@ impl Default for FineState {
 
 /// The push falls from full at the governed speed to zero this fraction above it, and turns
 /// into a brake of up to the same force beyond.
-const GOVERNOR_SPAN: f32 = 0.25;
+pub(crate) const GOVERNOR_SPAN: f32 = 0.25;
 
 /// Ticks in `seconds` at the control period `dt` (at least one).
 pub(crate) fn ticks(seconds: f32, dt: f32) -> u32 {

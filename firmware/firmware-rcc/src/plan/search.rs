@@ -16,7 +16,7 @@
 //! ([`budget_s`]) is spent; it first lifts the peg and has the wrist right the hole, so the safe
 //! stop leaves the hole part level.
 
-use super::{FineState, RccStage, ticks};
+use super::{FineState, GOVERNOR_SPAN, RccStage, ticks};
 use crate::agent::RccMachine;
 use crate::config::{RccAgentConfig, SearchConfig};
 use agent_core::machine::PlanContext;
@@ -249,9 +249,10 @@ impl RccMachine {
         let dt = ctx.dt();
         self.push_along_axis(ctx, self.fine.push, c.contact.speed_m_s);
         let search = self.fine.search;
+        self.hold_above(ctx, search.start.z - s.slide_floor_m);
         let gone = s.slide_speed_m_s * dt * search.ticks as f32;
         let target = search.start + search.lead * gone;
-        self.move_lateral_toward(ctx, &target, f32::INFINITY);
+        self.slide_lateral(ctx, &target);
         let t = self.frame.to_task(&ctx.pose().tip);
         let behind = (target - t).dot(&search.lead);
         let (kp, _, kd) = c.control.gains.at(ctx.activation());
@@ -307,5 +308,62 @@ impl RccMachine {
                 ctx.trip(FaultReason::HoleNotFound);
             }
         }
+    }
+}
+
+impl RccMachine {
+    /// The slide's lateral set-point: toward `target` (where the slide would be), but no more
+    /// than `slide_force_n` / K_xy ahead of the tip, and moving at the slide's velocity. Held
+    /// back (a corner caught on the rim), a stiff set-point that ran on would throw the peg at
+    /// the far wall once it slips; capped, it pushes with at most that force. Moving, the drives'
+    /// friction feed-forward acts and the damping does not drag.
+    fn slide_lateral(&self, ctx: &mut PlanContext<'_, Self>, target: &Vector3<f32>) {
+        let s = &self.config.search;
+        let (kp, _, _) = self.config.control.gains.at(ctx.activation());
+        let (t, sp) = self.task_tip_and_setpoint(ctx);
+        let lead = self.fine.search.lead;
+        let mut d = Vector3::new(target.x - t.x, target.y - t.y, 0.0);
+        let cap = s.slide_force_n / kp[0].max(1.0);
+        let n = agent_core::norm(&d);
+        if n > cap {
+            d *= cap / n;
+        }
+        // A speed governor as along the axis: faster than the slide, the push along the lead
+        // falls off and turns into a brake (a corner slipping off the rim is caught, not thrown).
+        let v_along = self.frame.dir_to_task(ctx.rate()).dot(&lead);
+        let governor = agent_core::clampf(
+            ((1.0 + GOVERNOR_SPAN) - v_along / s.slide_speed_m_s) / GOVERNOR_SPAN,
+            -1.0,
+            1.0,
+        );
+        if governor < 1.0 {
+            d = d * governor.max(0.0) + lead * (cap * governor.min(0.0));
+        }
+        let v_axis = self.frame.dir_to_task(&ctx.tracker().vel).z;
+        let v = lead * (s.slide_speed_m_s * governor.max(0.0));
+        let pos = self
+            .frame
+            .to_world(&Vector3::new(t.x + d.x, t.y + d.y, sp.z));
+        let vel = self.frame.dir_to_world(&Vector3::new(v.x, v.y, v_axis));
+        let tracker = ctx.tracker_mut();
+        tracker.pos = pos;
+        tracker.vel = vel;
+    }
+
+    /// Keeps the axial set-point at or above `floor` (task z): while the hole is tilted, a
+    /// corner that slips off the rim must not be pushed down into the leaning bore.
+    fn hold_above(&self, ctx: &mut PlanContext<'_, Self>, floor: f32) {
+        let (_, sp) = self.task_tip_and_setpoint(ctx);
+        if sp.z >= floor {
+            return;
+        }
+        let vel = self.frame.dir_to_task(&ctx.tracker().vel);
+        let pos = self.frame.to_world(&Vector3::new(sp.x, sp.y, floor));
+        let vel = self
+            .frame
+            .dir_to_world(&Vector3::new(vel.x, vel.y, vel.z.max(0.0)));
+        let tracker = ctx.tracker_mut();
+        tracker.pos = pos;
+        tracker.vel = vel;
     }
 }
