@@ -312,8 +312,9 @@ impl RccMachine {
 }
 
 impl RccMachine {
-    /// The slide's lateral set-point: toward `target` (where the slide would be), but no more
-    /// than `slide_force_n` / K_xy ahead of the tip, and moving at the slide's velocity. Held
+    /// The slide's lateral set-point: toward `target` (where the slide would be) along the lead,
+    /// but no more than `slide_force_n` / K_xy ahead of the tip, and moving at the slide's
+    /// velocity. Held
     /// back (a corner caught on the rim), a stiff set-point that ran on would throw the peg at
     /// the far wall once it slips; capped, it pushes with at most that force. Moving, the drives'
     /// friction feed-forward acts and the damping does not drag.
@@ -322,12 +323,11 @@ impl RccMachine {
         let (kp, _, _) = self.config.control.gains.at(ctx.activation());
         let (t, sp) = self.task_tip_and_setpoint(ctx);
         let lead = self.fine.search.lead;
-        let mut d = Vector3::new(target.x - t.x, target.y - t.y, 0.0);
         let cap = s.slide_force_n / kp[0].max(1.0);
-        let n = agent_core::norm(&d);
-        if n > cap {
-            d *= cap / n;
-        }
+        // Along the lead only: square to it the set-point follows the tip, so the far wall's
+        // curvature can centre a peg that meets it off the lead.
+        let ahead = (target - t).dot(&lead);
+        let mut d = lead * agent_core::clampf(ahead, -cap, cap);
         // A speed governor as along the axis: faster than the slide, the push along the lead
         // falls off and turns into a brake (a corner slipping off the rim is caught, not thrown).
         let v_along = self.frame.dir_to_task(ctx.rate()).dot(&lead);
