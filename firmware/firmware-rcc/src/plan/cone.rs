@@ -66,7 +66,15 @@ impl RccMachine {
         let dt = ctx.dt();
         let cone = &mut self.fine.cone;
         let Some(&half_angle) = k.half_angles_rad.get(cone.ring) else {
-            ctx.trip(FaultReason::HoleNotFound);
+            // Not a ridge the cones can free (no chamfer: the corner is on the rim's edge): the
+            // search, from the tilt the wrist is at.
+            if c.search.enabled {
+                let asked = cone.asked;
+                self.start_search(ctx, true);
+                self.fine.search.asked = asked;
+            } else {
+                ctx.trip(FaultReason::HoleNotFound);
+            }
             return;
         };
         // agent-core's f32 trig: libm's sinf/cosf compute in f64 (soft-float on the M4F).
