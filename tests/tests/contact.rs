@@ -17,9 +17,9 @@ fn run(sc: &Scenario) -> RunResult {
     run_in_process(sc, &RunOptions::default(), FaultInjection::NONE)
 }
 
-/// Seconds from the first contact the plant saw to the agents' "inserted".
-fn contact_to_inserted_s(r: &RunResult) -> Option<f64> {
-    let contact = [
+/// The first tick the plant saw a contact.
+fn first_contact_tick(r: &RunResult) -> Option<u32> {
+    [
         CellPhase::ChamferCrossing,
         CellPhase::OnePoint,
         CellPhase::TwoPoint,
@@ -27,9 +27,19 @@ fn contact_to_inserted_s(r: &RunResult) -> Option<f64> {
     ]
     .iter()
     .filter_map(|p| r.timeline.first_tick(*p))
-    .min()?;
-    let inserted = r.timeline.first_tick(CellPhase::Inserted)?;
-    Some(f64::from(inserted - contact) * f64::from(r.period_us) * 1e-6)
+    .min()
+}
+
+/// Seconds from the first contact the plant saw to the first tick of `phase`.
+fn contact_to_s(r: &RunResult, phase: CellPhase) -> Option<f64> {
+    let contact = first_contact_tick(r)?;
+    let then = r.timeline.first_tick(phase)?;
+    Some(f64::from(then - contact) * f64::from(r.period_us) * 1e-6)
+}
+
+/// Seconds from the first contact the plant saw to the agents' "inserted".
+fn contact_to_inserted_s(r: &RunResult) -> Option<f64> {
+    contact_to_s(r, CellPhase::Inserted)
 }
 
 fn summary(r: &RunResult) -> String {
@@ -87,6 +97,86 @@ fn a_peg_beyond_the_search_ends_hole_not_found_at_the_impact_force_and_is_lifted
         "resting on the part with {} N",
         end.contact_force_n()
     );
+}
+
+#[test]
+fn hole_not_found_gives_up_within_bounded_time_with_the_hole_level() {
+    // Issue 13: the search took ≈ 16 s after the first contact to give up and the safe stop held
+    // the wrist at its 1.5° search tilt. The peg now lifts off and the wrist rights the hole
+    // before the stop, and the moves between the slides overlap the wrist's tilt.
+    let sc = bundled("hole-not-found");
+    let r = run(&sc);
+    let gave_up = contact_to_s(&r, CellPhase::SafeStop);
+    eprintln!(
+        "hole-not-found: {}, gave up {gave_up:?} s after contact",
+        summary(&r)
+    );
+    assert!(
+        matches!(r.verdict, Verdict::HoleNotFound { .. }),
+        "{}",
+        summary(&r)
+    );
+    assert!(
+        gave_up.unwrap() <= 14.5,
+        "gave up {gave_up:?} s after contact"
+    );
+    // Level: no more than the 0.05° calibration tilt and the wrist's settling (the search tilts
+    // 1.5°).
+    let end = r.final_sample().unwrap();
+    assert!(
+        end.tilt_rad.to_degrees() <= 0.15,
+        "the hole is left at {:.3}°",
+        end.tilt_rad.to_degrees()
+    );
+}
+
+#[test]
+fn one_millimetre_diagonal_offsets_without_chamfer_are_found() {
+    // Issue 13 asks for lateral errors up to 1 mm. Diagonal to the leads (±x, ±y) the slide held
+    // the peg on its line, so the far wall met off the lead could not centre it, and 1 mm at 45°
+    // ended "hole not found"; the slide is now soft square to its lead.
+    for (x, y) in [(1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)] {
+        let mut sc = bundled("no-chamfer-offset");
+        let e = 1.0e-3 * std::f64::consts::FRAC_1_SQRT_2;
+        sc.placement.rcc_base_offset_m = [x * e, y * e, 0.0];
+        let r = run(&sc);
+        eprintln!("1 mm at ({x}, {y}): {}", summary(&r));
+        assert_inserted_to_depth(&sc, &r);
+        assert!(r.peak_force_n <= 150.0, "{}", summary(&r));
+    }
+}
+
+#[test]
+fn a_corner_slipping_off_the_rim_is_not_thrown_at_the_far_wall() {
+    // Issue 13: a leading corner caught on the rim held back a stiff slide whose set-point ran
+    // on; when it slipped, the wound-up spring and the push on the rim's edge threw the peg at
+    // the far wall (trial 193 of the chamfer-less mission sweep, seed 1: 435 N). The slide now pushes with at most 10 N
+    // and brakes beyond its speed.
+    let mut sc = bundled("no-chamfer-offset");
+    sc.placement.rcc_base_offset_m = [4.026e-6, -2.1692e-4, 0.0];
+    sc.placement.cpu_base_tilt_deg = [-0.03277, 0.0612, 0.0];
+    sc.parts.peg_diameter_m = sc.parts.hole_diameter_m - 7.06e-6;
+    sc.friction.mu = 0.2693;
+    let r = run(&sc);
+    eprintln!("rim slip: {}", summary(&r));
+    assert_inserted_to_depth(&sc, &r);
+    assert!(r.peak_force_n <= 250.0, "{}", summary(&r));
+}
+
+#[test]
+fn a_chamfer_less_peg_on_the_rim_edge_is_searched_once_the_cones_are_exhausted() {
+    // Issue 13: without a chamfer a tilted peg whose corner slid onto the rim's edge looked
+    // ridge-stuck; the cones cannot free it and it ended "hole not found" (trial 88 of the
+    // chamfer-less mission sweep, seed 1; 9 of its 200 trials). The search now follows the cones.
+    let mut sc = bundled("no-chamfer-offset");
+    sc.placement.rcc_base_offset_m = [7.833e-5, -1.9852e-4, 0.0];
+    sc.placement.cpu_base_tilt_deg = [0.28832, -0.00186, 0.0];
+    sc.parts.peg_diameter_m = sc.parts.hole_diameter_m - 1.4119e-5;
+    sc.friction.mu = 0.1785;
+    let r = run(&sc);
+    eprintln!("rim edge: {}", summary(&r));
+    assert_inserted_to_depth(&sc, &r);
+    assert!(r.peak_force_n <= 150.0, "{}", summary(&r));
 }
 
 #[test]

@@ -13,7 +13,7 @@
 //! Steps: lift along the axis (the rim rises r·β as the hole tilts); offset while the wrist
 //! tilts; descend (guarded); slide; right. The search gives up — hole not found — when every
 //! lead's slide has gone its reach without catching a wall, or when its time budget
-//! ([`budget_s`]) is spent; it first lifts the peg and has the wrist right the hole, so the safe
+//! (`budget_s`) is spent; it first lifts the peg and has the wrist right the hole, so the safe
 //! stop leaves the hole part level.
 
 use super::{FineState, GOVERNOR_SPAN, RccStage, ticks};
@@ -365,5 +365,28 @@ impl RccMachine {
         let tracker = ctx.tracker_mut();
         tracker.pos = pos;
         tracker.vel = vel;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_search_budget_covers_every_slide_and_ends_before_the_fine_motion_timeout() {
+        let c = RccAgentConfig::default();
+        let s = &c.search;
+        let slides = LEADS.len() as f32 * (s.offset_face_m + s.reach_m) / s.slide_speed_m_s;
+        let budget = budget_s(&c);
+        assert!(
+            budget > slides,
+            "budget {budget} s, slides alone {slides} s"
+        );
+        // The search starts after the approach and the stuck time; the budget must act first.
+        assert!(
+            budget < 0.8 * c.fine_timeout_s,
+            "budget {budget} s, fine-motion timeout {} s",
+            c.fine_timeout_s
+        );
     }
 }
