@@ -296,11 +296,13 @@ fn peg_on_the_face_ends_with_hole_not_found() {
     // Safe stop (default: retract and hold): drives on, backed off the face by the retract.
     c.run(1000);
     assert!(c.last.enable);
+    // Giving up, the search lifts the peg (up to its lift) before the stop retracts.
     let retract = f64::from(RccAgentConfig::default().end.retract_m);
+    let lift = f64::from(RccAgentConfig::default().search.lift_m);
+    let z = c.plant.tip_w().z;
     assert!(
-        (c.plant.tip_w().z - retract).abs() < 2e-4,
-        "tip at {} m, retract {retract} m",
-        c.plant.tip_w().z
+        z > retract - 2e-4 && z < retract + lift + 2e-4,
+        "tip at {z} m, retract {retract} m, lift {lift} m"
     );
 }
 
