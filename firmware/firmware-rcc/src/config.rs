@@ -170,8 +170,13 @@ pub struct SearchConfig {
     pub touch_m: f32,
     /// The push while sliding and righting \[N\].
     pub push_n: f32,
-    /// The slide's speed \[m/s\].
+    /// The slide's speed \[m/s\], and the most the lateral set-point may push ahead of the tip
+    /// \[N\] (above the contact's and the drives' friction, far below a throw at the wall).
     pub slide_speed_m_s: f32,
+    pub slide_force_n: f32,
+    /// While sliding, the axial set-point stays above this below the touch point \[m\] (more
+    /// than `drop_m`: the drop is seen; less than the leaning bore's wall below the rim).
+    pub slide_floor_m: f32,
     /// The corner has dropped into the mouth when the tip is this far below where it touched \[m\].
     pub drop_m: f32,
     /// The far wall: the tip falls behind the slide by this beyond the servo's lag \[m\] while its
@@ -183,6 +188,9 @@ pub struct SearchConfig {
     pub press_n: f32,
     /// The slide gives up this far past the offset: the hole is not within reach \[m\].
     pub reach_m: f32,
+    /// Giving up, the wrist is asked level and given this long to settle onto it before the
+    /// safe stop holds the pose \[s\].
+    pub level_settle_s: f32,
 }
 
 /// When the insertion is complete.
@@ -372,16 +380,19 @@ impl Default for RccAgentConfig {
                 right_rate_rad_s: 0.05,
                 offset_face_m: 1.2e-3,
                 offset_ridge_m: 3.0e-4,
-                move_limits: limits(2.0e-3, 0.05),
+                move_limits: limits(5.0e-3, 0.1),
                 touch_m: 4.0e-5,
                 push_n: 8.0,
                 slide_speed_m_s: 1.5e-3,
+                slide_force_n: 10.0,
+                slide_floor_m: 1.3e-4,
                 drop_m: 1.0e-4,
                 slide_block_m: 1.5e-5,
                 slide_block_frac: 0.3,
                 slide_block_s: 0.02,
                 press_n: 2.0,
                 reach_m: 1.2e-3,
+                level_settle_s: 0.2,
             },
             end: EndDetection {
                 depth_tolerance_m: 5.0e-4,
@@ -490,6 +501,9 @@ impl RccAgentConfig {
                 s.slide_block_m,
                 s.slide_block_s,
                 s.reach_m,
+                s.level_settle_s,
+                s.slide_force_n,
+                s.slide_floor_m,
             ]
             .into_iter()
             .all(pos)
