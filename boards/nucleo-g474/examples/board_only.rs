@@ -17,8 +17,8 @@ use protocol::{AgentState, FaultReason, Phase};
 struct Idle;
 
 impl Agent for Idle {
-    fn tick(&mut self, _input: &TickInput<'_>) -> TickOutput {
-        TickOutput::disabled()
+    fn tick(&mut self, _input: &TickInput<'_>, out: &mut TickOutput) {
+        out.clear();
     }
     fn state(&self) -> AgentState {
         AgentState::Idle
@@ -33,11 +33,5 @@ impl Agent for Idle {
 
 #[embassy_executor::main]
 async fn main(_spawner: Spawner) {
-    let p = embassy_stm32::init(nucleo_g474::clocks::config());
-    let Some(mut io) = nucleo_g474::pins::board(p) else {
-        loop {
-            cortex_m::asm::wfi();
-        }
-    };
-    nucleo_g474::control::run(&mut io, &mut Idle).await
+    nucleo_g474::control::serve(&mut Idle).await
 }

@@ -6,6 +6,18 @@ use agent_core::board::{BoardError, run_tick};
 use agent_core::io::Agent;
 use embassy_time::{Duration, Ticker};
 
+/// An image's main: the clock tree, the board's peripherals, then `agent` for ever.
+pub async fn serve<A: Agent>(agent: &mut A) -> ! {
+    let p = embassy_stm32::init(crate::clocks::config());
+    let Some(mut io) = crate::pins::board(p) else {
+        // unreachable: `board` is called once; the drives are off
+        loop {
+            cortex_m::asm::wfi();
+        }
+    };
+    run(&mut io, agent).await
+}
+
 /// Runs `agent` on the board for ever. A tick the board could not complete (an encoder or a
 /// drive refused) has disabled the drives; the next tick tries again (the agent's supervision
 /// decides what the machine does).
