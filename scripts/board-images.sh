@@ -18,16 +18,12 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root/boards/nucleo-g474"
 
-target=thumbv7em-none-eabihf
-if command -v rustup >/dev/null && ! rustup target list --installed | grep -qx "$target"; then
-    echo "board-images: adding the rustup target $target" >&2
-    rustup target add "$target" >&2
-fi
-export CARGO_TARGET_DIR="${BOARD_IMAGES_TARGET_DIR:-$root/target/nucleo-g474}"
-
 # shellcheck source=lib/elf-checks.sh
 source "$root/scripts/lib/elf-checks.sh"
+thumb_target board-images
 elf_tools board-images
+
+export CARGO_TARGET_DIR="${BOARD_IMAGES_TARGET_DIR:-$root/target/nucleo-g474}"
 
 echo "board-images: building rcc and cpu (release, lto=fat)"
 cargo build --release --target "$target" --bins

@@ -13,19 +13,13 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root/boards/firmware-image"
 
-target=thumbv7em-none-eabihf
-# rustup installs rust-toolchain.toml's targets only with the toolchain: a toolchain that was
-# already installed without them needs the target added.
-if command -v rustup >/dev/null && ! rustup target list --installed | grep -qx "$target"; then
-    echo "panic-audit: adding the rustup target $target" >&2
-    rustup target add "$target" >&2
-fi
-export CARGO_TARGET_DIR="${PANIC_AUDIT_TARGET_DIR:-$root/target/firmware-image}"
-elf="$CARGO_TARGET_DIR/$target/release/firmware-image"
-
 # shellcheck source=lib/elf-checks.sh
 source "$root/scripts/lib/elf-checks.sh"
+thumb_target panic-audit
 elf_tools panic-audit
+
+export CARGO_TARGET_DIR="${PANIC_AUDIT_TARGET_DIR:-$root/target/firmware-image}"
+elf="$CARGO_TARGET_DIR/$target/release/firmware-image"
 
 # Lists the panic calls left in a diagnosis build (plain panic handler), with the source line
 # the compiler attributes each to (after inlining, the innermost inlined frame).

@@ -1,6 +1,17 @@
 # Checks of a thumbv7em ELF image shared by scripts/panic-audit.sh and scripts/board-images.sh
 # (sourced, not run). Call elf_tools first: it finds the rustup llvm-tools and sets $nm, $size and
-# $objdump.
+# $objdump; thumb_target sets $target.
+
+# The M4F target, added to the toolchain if missing (rustup installs rust-toolchain.toml's
+# targets only with the toolchain: one installed before without them needs it added); $1 prefixes
+# the message. Sets $target.
+thumb_target() {
+    target=thumbv7em-none-eabihf
+    if command -v rustup >/dev/null && ! rustup target list --installed | grep -qx "$target"; then
+        echo "$1: adding the rustup target $target" >&2
+        rustup target add "$target" >&2
+    fi
+}
 
 # Finds llvm-nm, llvm-size and llvm-objdump of the active toolchain; $1 prefixes the message.
 elf_tools() {
