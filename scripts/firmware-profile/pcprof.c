@@ -8,8 +8,9 @@
  * counting runs from the entry of tick function 0 or 1 (bank 0 / 1) until an instruction of the
  * caller's range [callerlo, callerhi) runs again, i.e. over the tick's whole call tree and
  * nothing else. callee=ADDR (up to 16): calls of the function at ADDR are counted per call site
- * (the last instruction of the block before it), in banks 4 / 5. At exit FILE gets a line
- * "calls N0 N1" and "bank pc count" lines; FILE.ticks gets "bank call instructions" per call.
+ * (the last instruction of the block before it), in banks 4 / 5. first=N,last=M: the per-PC
+ * banks count only the ticks (calls) N..=M of each function, to profile single ticks. At exit
+ * FILE gets a line "calls N0 N1" (the ticks the banks count) and "bank pc count" lines; FILE.ticks gets "bank call instructions" per call.
  * Counts assume a translation block runs to its end (no interrupts in the replay image). */
 #include <stdbool.h>
 #include <stdint.h>
@@ -46,6 +47,7 @@ static uint32_t *per_call[2];
 static uint64_t callee[16];
 static int ncallee;
 static uint32_t last_pc;
+static uint64_t first_call = 0, last_call = UINT64_MAX;
 static const char *out = "pcprof.txt";
 
 struct tbinfo {
@@ -69,7 +71,8 @@ static void exec_cb(unsigned int vcpu, void *ud) {
             }
         if (pc >= caller_lo && pc < caller_hi) cur = -1;
         if (cur >= 0) {
-            if (pc < SPAN) bank[cur][pc >> 1]++;
+            uint64_t c = calls[cur] - 1;
+            if (pc < SPAN && c >= first_call && c <= last_call) bank[cur][pc >> 1]++;
             if (calls[cur] - 1 < MAXCALLS) per_call[cur][calls[cur] - 1]++;
         }
     }
@@ -92,7 +95,12 @@ static void at_exit(qemu_plugin_id_t id, void *ud) {
     (void)ud;
     FILE *f = fopen(out, "w");
     if (!f) return;
-    fprintf(f, "calls %llu %llu\n", (unsigned long long)calls[0], (unsigned long long)calls[1]);
+    uint64_t counted[2];
+    for (int k = 0; k < 2; k++) {
+        uint64_t hi = calls[k] <= last_call ? calls[k] : last_call + 1;
+        counted[k] = hi > first_call ? hi - first_call : 0;
+    }
+    fprintf(f, "calls %llu %llu\n", (unsigned long long)counted[0], (unsigned long long)counted[1]);
     for (int b = 0; b < NBANKS; b++)
         for (uint32_t i = 0; i < SPAN / 2; i++)
             if (bank[b][i])
@@ -119,6 +127,8 @@ __attribute__((visibility("default"))) int qemu_plugin_install(qemu_plugin_id_t 
         else if (!strncmp(a, "tick1=", 6)) tick_pc[1] = strtoull(a + 6, NULL, 0) & ~1ull;
         else if (!strncmp(a, "callerlo=", 9)) caller_lo = strtoull(a + 9, NULL, 0);
         else if (!strncmp(a, "callerhi=", 9)) caller_hi = strtoull(a + 9, NULL, 0);
+        else if (!strncmp(a, "first=", 6)) first_call = strtoull(a + 6, NULL, 0);
+        else if (!strncmp(a, "last=", 5)) last_call = strtoull(a + 5, NULL, 0);
         else if (!strncmp(a, "callee=", 7) && ncallee < 16)
             callee[ncallee++] = strtoull(a + 7, NULL, 0) & ~1ull;
     }

@@ -68,7 +68,7 @@ for pc in pcs:
         stack[name] += n
 
 agent = "3-CPU" if any("firmware_cpu" in s for s in own) else "3-RCC"
-print(f"{agent}: {ticks} ticks, instructions per tick mean {sum(per_tick) / max(ticks, 1):.0f}, "
+print(f"{agent}: {ticks} ticks, instructions per tick mean {sum(per_tick) / max(len(per_tick), 1):.0f}, "
       f"max {max(per_tick, default=0)} (tick {per_tick.index(max(per_tick)) if per_tick else '-'})")
 
 
