@@ -5,6 +5,7 @@ use super::{
     inverse::{lengths_and_jacobian, lengths_positive},
     workspace::check_solved,
 };
+use agent_core::{maxf, minf};
 use fpu_sqrt::sqrtf;
 use nalgebra::{Matrix3, Vector3};
 
@@ -58,9 +59,10 @@ impl Solved {
     }
 }
 
-/// f(t) = Σ sqrt(d_i² − t) − 3e, strictly decreasing on [0, min d²].
+/// f(t) = Σ sqrt(d_i² − t) − 3e, strictly decreasing on [0, min d²]. (`maxf`: `f32::max` is a
+/// library call on the M4F, 40 of them in the 40-step bisection.)
 fn f(d2: &[f32; 3], e3: f32, t: f32) -> f32 {
-    d2.iter().map(|v| sqrtf((v - t).max(0.0))).sum::<f32>() - e3
+    d2.iter().map(|v| sqrtf(maxf(v - t, 0.0))).sum::<f32>() - e3
 }
 
 /// Robust direct kinematics (init and recovery): stroke check, [`forward_any`], safe-set check.
@@ -94,7 +96,7 @@ fn solve_any(g: &RccGeometry, legs: &[LegFrame; 3], d: &[f32; 3]) -> Result<Solv
     }
     let e = g.e();
     let d2 = [d[0] * d[0], d[1] * d[1], d[2] * d[2]];
-    let tmax = d2.iter().fold(f32::INFINITY, |m, v| m.min(*v));
+    let tmax = d2.iter().fold(f32::INFINITY, |m, v| minf(m, *v));
     let e3 = 3.0 * e;
     if !(f(&d2, e3, 0.0) > 0.0) || !(f(&d2, e3, tmax) <= 0.0) {
         return Err(KinError::NoSolution);
@@ -102,6 +104,12 @@ fn solve_any(g: &RccGeometry, legs: &[LegFrame; 3], d: &[f32; 3]) -> Result<Solv
     let (mut lo, mut hi) = (0.0f32, tmax);
     for _ in 0..BISECTION_STEPS {
         let mid = 0.5 * (lo + hi);
+        // f(lo) > 0 and !(f(hi) > 0) throughout, so a midpoint that rounds to lo or hi changes
+        // nothing, in this step or any later one: stopping gives the bits all the steps give
+        // (the bracket is down to adjacent floats after ~25 of the 40).
+        if mid == lo || mid == hi {
+            break;
+        }
         if f(&d2, e3, mid) > 0.0 {
             lo = mid;
         } else {
@@ -113,7 +121,7 @@ fn solve_any(g: &RccGeometry, legs: &[LegFrame; 3], d: &[f32; 3]) -> Result<Solv
     // s_i = e − sqrt(d_i² − t); p_xy = (2/3) Σ s_i r_i because Σ r_i r_iᵀ = (3/2) I_xy.
     let mut p = Vector3::new(0.0, 0.0, pz);
     for (l, v) in legs.iter().zip(d2.iter()) {
-        let s = e - sqrtf((v - t).max(0.0));
+        let s = e - sqrtf(maxf(v - t, 0.0));
         p.x += (2.0 / 3.0) * s * l.r.x;
         p.y += (2.0 / 3.0) * s * l.r.y;
     }
