@@ -44,10 +44,19 @@ pub fn forward_candidates(
     a: &[f32; 3],
 ) -> Result<[Option<Vector3<f32>>; 8], KinError> {
     check_slides(g, a)?;
-    candidates(g, a)
+    let mut out = [None; 8];
+    candidates(g, a, &mut out)?;
+    Ok(out)
 }
 
-fn candidates(g: &CpuGeometry, a: &[f32; 3]) -> Result<[Option<Vector3<f32>>; 8], KinError> {
+/// [`forward_candidates`] without the checks of the strokes, into `out` (all `None` on entry):
+/// returned in a `Result`, the 132 bytes were copied three times on the way to the caller
+/// (≈ 1 200 instructions of `memcpy` on the M4F, a sixth of the first tick).
+fn candidates(
+    g: &CpuGeometry,
+    a: &[f32; 3],
+    out: &mut [Option<Vector3<f32>>; 8],
+) -> Result<(), KinError> {
     if !a.iter().all(|v| v.is_finite()) || !g.c.is_finite() || !g.d.is_finite() {
         return Err(KinError::NonFinite);
     }
@@ -60,9 +69,8 @@ fn candidates(g: &CpuGeometry, a: &[f32; 3]) -> Result<[Option<Vector3<f32>>; 8]
     let p = 1.0 + aa + bb - k3 * k3;
     let q = aa + bb + aa * bb - 2.0 * k1 * k2 * k3;
     let disc = p * p - 4.0 * q;
-    let mut out = [None; 8];
     if disc < -SLACK {
-        return Ok(out);
+        return Ok(());
     }
     let big = 0.5 * (p + sqrtf(disc.max(0.0)));
     // Vieta for the small root: no cancellation.
@@ -94,7 +102,7 @@ fn candidates(g: &CpuGeometry, a: &[f32; 3]) -> Result<[Option<Vector3<f32>>; 8]
             }
         }
     }
-    Ok(out)
+    Ok(())
 }
 
 /// Robust direct kinematics (init and recovery): stroke check, [`forward_any`], safe-set check.
@@ -108,7 +116,8 @@ pub fn forward(g: &CpuGeometry, a: &[f32; 3]) -> Result<Matrix3<f32>, KinError> 
 /// The working-mode orientation (det J_s > 0, |α|, |β|, |γ| < 90°) of any slides, without the
 /// stroke and safe-set limits (designers' queries): the closed form, polished by Newton.
 pub fn forward_any(g: &CpuGeometry, a: &[f32; 3]) -> Result<Matrix3<f32>, KinError> {
-    let cands = candidates(g, a)?;
+    let mut cands = [None; 8];
+    candidates(g, a, &mut cands)?;
     let half_pi = core::f32::consts::FRAC_PI_2;
     let mut best: Option<(f32, Matrix3<f32>)> = None;
     for e in cands.iter().flatten() {
