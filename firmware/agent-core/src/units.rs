@@ -68,7 +68,7 @@ impl CountScale {
         // `to_num::<f32>()`'s value — the Q48.16 number rounded to nearest, ties to even — as
         // the raw integer's conversion (Rust's `as` rounds the same way) scaled by 2^-16, which
         // is exact: the same bits for a fraction of the generic routine's instructions.
-        let um = self.position_um(counts).to_bits() as f32 * (1.0 / 65536.0);
+        let um = i64_to_f32(self.position_um(counts).to_bits()) * (1.0 / 65536.0);
         um * 1.0e-6
     }
 
@@ -76,4 +76,27 @@ impl CountScale {
     pub fn resolution_m(&self) -> f32 {
         self.lead_um as f32 * 1.0e-6 / (1u32 << self.bits) as f32
     }
+}
+
+/// `x as f32` (round to nearest, ties to even), bit for bit, in a third of the instructions of
+/// the M4F's 64-bit software routine (`__aeabi_l2f`, ≈ 37 a call, three calls a tick): the
+/// magnitude's top 32 significant bits, with the bits below them ORed into bit 0 (a sticky bit
+/// under the rounding position: 24 + 2 of the 32 bits decide it), converted by the FPU's correctly
+/// rounded u32 → f32, and scaled back by an exact power of two. In 32-bit words: shifts of a
+/// u64 by a variable count are a dozen instructions each on the M4.
+#[inline(always)]
+pub fn i64_to_f32(x: i64) -> f32 {
+    let m = x.unsigned_abs();
+    let (high, low) = ((m >> 32) as u32, m as u32);
+    let f = if high == 0 {
+        low as f32
+    } else {
+        // m = high·2^32 + low with s = clz(high) ∈ 0..=31: its top 32 bits are m >> (32 − s).
+        let s = high.leading_zeros();
+        let top = (high << s) | ((low >> 1) >> (31 - s));
+        let v = top | u32::from(low << s != 0);
+        // 2^(32 − s), exact.
+        v as f32 * f32::from_bits((127 + 32 - s) << 23)
+    };
+    if x < 0 { -f } else { f }
 }

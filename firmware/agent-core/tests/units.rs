@@ -59,3 +59,49 @@ fn coarse_and_fine_encoders() {
     let s = CountScale::new(5000, 0, 0.0).unwrap();
     assert!((s.position_m(3) - 0.015).abs() < 1e-9);
 }
+
+/// The count scale's i64 → f32 conversion is Rust's `as f32`, bit for bit: at the edges, at
+/// rounding ties and their neighbours at every exponent, and over a pseudo-random sweep.
+#[test]
+fn i64_to_f32_rounds_as_the_cast_does() {
+    use agent_core::units::i64_to_f32;
+    let mut xs = vec![
+        0i64,
+        1,
+        -1,
+        i64::MAX,
+        i64::MIN,
+        i64::MIN + 1,
+        u32::MAX as i64,
+    ];
+    for e in 24..63 {
+        let p = 1i64 << e;
+        for base in [p, p + (p >> 23), p | (p - 1)] {
+            let half = (p >> 24).max(1);
+            for d in [
+                -half - 1,
+                -half,
+                -half + 1,
+                -1,
+                0,
+                1,
+                half - 1,
+                half,
+                half + 1,
+            ] {
+                let x = base.wrapping_add(d);
+                xs.extend([x, x.wrapping_neg()]);
+            }
+        }
+    }
+    let mut s = 0x9E37_79B9_7F4A_7C15u64;
+    for _ in 0..200_000 {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        xs.push((s as i64) >> (s % 40));
+    }
+    for x in xs {
+        assert_eq!(i64_to_f32(x).to_bits(), (x as f32).to_bits(), "{x}");
+    }
+}
