@@ -27,7 +27,11 @@ pub const fn fd_padded_len(n: usize) -> Option<usize> {
 
 /// One CAN FD frame with an 11-bit identifier. Transport adapters (SocketCAN, the in-process bus,
 /// an MCU's FDCAN peripheral) convert to and from this.
+// Word-aligned (the size stays 68 bytes): clearing and copying the payload are then word stores
+// and loads; at the 2-byte alignment of its fields they went through the byte-wise head and tail
+// of `memset` (≈ 100 instructions per frame sent on the M4F).
 #[derive(Clone, Copy, PartialEq, Eq)]
+#[repr(align(4))]
 pub struct Frame {
     id: u16,
     len: u8,
