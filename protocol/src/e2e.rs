@@ -9,7 +9,7 @@
 //! Every frame starts with the E2E header — the CRC (u16, little-endian) in bytes 0..2 and the
 //! 8-bit counter in byte 2 (the message header's `alive`, which the sender increments per
 //! identifier) — followed by the message. The CRC is CRC-16/CCITT-FALSE (polynomial 0x1021, init
-//! 0xFFFF, not reflected, no final XOR; the `crc` crate's `CRC_16_IBM_3740`) over every payload
+//! 0xFFFF, not reflected, no final XOR; the catalogue's `CRC-16/IBM-3740`) over every payload
 //! byte after the CRC, padding included, and then the frame's data ID, low byte first.
 //!
 //! The data ID is not sent: the receiver derives it from the identifier the frame arrived with,
@@ -25,10 +25,40 @@
 //! The counter's sequence (repeated, skipped, stale frames) is judged by the receivers'
 //! watchdogs, which keep the per-identifier state; this check is stateless.
 
-use crc::{CRC_16_IBM_3740, Crc};
+/// CRC-16/CCITT-FALSE's polynomial and initial value.
+const POLY: u16 = 0x1021;
+const INIT: u16 = 0xFFFF;
 
-/// CRC-16/CCITT-FALSE with a 256-entry table built at compile time (512 bytes of flash).
-const CRC16: Crc<u16> = Crc::<u16>::new(&CRC_16_IBM_3740);
+/// The byte-wise table of the CRC, built at compile time (512 bytes of flash): entry i is the
+/// CRC register after shifting the byte i through it from zero.
+const TABLE: [u16; 256] = {
+    let mut t = [0u16; 256];
+    let mut i = 0;
+    while i < 256 {
+        let mut c = (i as u16) << 8;
+        let mut k = 0;
+        while k < 8 {
+            c = if c & 0x8000 != 0 { (c << 1) ^ POLY } else { c << 1 };
+            k += 1;
+        }
+        t[i] = c;
+        i += 1;
+    }
+    t
+};
+
+/// The CRC register after `bytes`, table-driven. The register is kept in a u32 whose bits above
+/// 16 are never cleared: they do not reach bits 0..16 (shifts go left), so no mask per byte, and
+/// the index needs only its low byte (the `crc` crate's loop masked both: ≈ 1.5 instructions a
+/// byte more, of the ~90 bytes each agent protects and checks per tick).
+#[inline(always)]
+fn update(mut c: u32, bytes: &[u8]) -> u32 {
+    for &b in bytes {
+        let i = ((c >> 8) ^ u32::from(b)) as u8;
+        c = (c << 8) ^ u32::from(TABLE[usize::from(i)]);
+    }
+    c
+}
 
 /// Bytes of the E2E CRC at the start of every frame.
 pub const CRC_LEN: usize = 2;
@@ -67,10 +97,8 @@ pub const fn data_id(id: u16) -> u16 {
 /// Profile 5's CRC: over the protected bytes (the payload without the CRC), then the data ID
 /// low byte first.
 pub fn p05_crc(data_id: u16, protected: &[u8]) -> u16 {
-    let mut d = CRC16.digest();
-    d.update(protected);
-    d.update(&data_id.to_le_bytes());
-    d.finalize()
+    let c = update(u32::from(INIT), protected);
+    update(c, &data_id.to_le_bytes()) as u16
 }
 
 /// The CRC of a frame with identifier `id` whose bytes after the CRC are `protected`.
