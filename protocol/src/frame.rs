@@ -30,12 +30,21 @@ pub const fn fd_padded_len(n: usize) -> Option<usize> {
 // Word-aligned (the size stays 68 bytes): clearing and copying the payload are then word stores
 // and loads; at the 2-byte alignment of its fields they went through the byte-wise head and tail
 // of `memset` (≈ 100 instructions per frame sent on the M4F).
-#[derive(Clone, Copy, PartialEq, Eq)]
+#[derive(Clone, Copy, Eq)]
 #[repr(align(4))]
 pub struct Frame {
     id: u16,
     len: u8,
+    /// The payload in `..len`; the bytes after it are no part of the frame (see `PartialEq`).
     data: [u8; MAX_FD_PAYLOAD],
+}
+
+impl PartialEq for Frame {
+    /// The same identifier and payload (the buffer after the payload is not compared: an
+    /// encoding into a queue slot does not clear it).
+    fn eq(&self, other: &Self) -> bool {
+        self.id == other.id && self.data() == other.data()
+    }
 }
 
 impl Default for Frame {
@@ -322,7 +331,9 @@ impl Message {
         if !in_range {
             return Err(EncodeError::OutOfRange);
         }
-        frame.data = [0u8; MAX_FD_PAYLOAD];
+        // Not cleared first: the message writes its bytes after the CRC, the padding up to the
+        // frame length is zeroed below, and the buffer beyond is no part of the frame (the queue
+        // slots come cleared; clearing them again was a `memclr` per frame sent).
         let body = frame
             .data
             .get_mut(CRC_LEN..)
@@ -340,6 +351,14 @@ impl Message {
             Message::Telemetry(_, m) => ser(m, body)?,
         }
         let len = id.frame_len();
+        let size = id.layout().size;
+        if size < len {
+            let padding = frame
+                .data
+                .get_mut(size..len)
+                .ok_or(EncodeError::Serialize)?;
+            padding.fill(0);
+        }
         let payload = frame.data.get_mut(..len).ok_or(EncodeError::Serialize)?;
         e2e::protect(id.raw(), payload).map_err(|_| EncodeError::Serialize)?;
         frame.id = id.raw();
