@@ -331,8 +331,8 @@ impl Message {
         if !in_range {
             return Err(EncodeError::OutOfRange);
         }
-        // Not cleared first: the message writes its bytes after the CRC, the padding up to the
-        // frame length is zeroed below, and the buffer beyond is no part of the frame (the queue
+        // Not cleared first: `ser` writes the message's bytes after the CRC and zeroes its
+        // padding, and the buffer beyond the frame length is no part of the frame (the queue
         // slots come cleared; clearing them again was a `memclr` per frame sent).
         let body = frame
             .data
@@ -351,14 +351,6 @@ impl Message {
             Message::Telemetry(_, m) => ser(m, body)?,
         }
         let len = id.frame_len();
-        let size = id.layout().size;
-        if size < len {
-            let padding = frame
-                .data
-                .get_mut(size..len)
-                .ok_or(EncodeError::Serialize)?;
-            padding.fill(0);
-        }
         let payload = frame.data.get_mut(..len).ok_or(EncodeError::Serialize)?;
         e2e::protect(id.raw(), payload).map_err(|_| EncodeError::Serialize)?;
         frame.id = id.raw();
@@ -400,14 +392,21 @@ impl Message {
     }
 }
 
-/// Serialises the message after the CRC bytes (`body` is the frame buffer from byte 2 on).
+/// Serialises the message after the CRC bytes (`body` is the frame buffer from byte 2 on) and
+/// zeroes the padding after it, up to the frame length (none for most messages: the length is
+/// a constant of the type).
 fn ser<T: Serialize + WireSize>(m: &T, body: &mut [u8]) -> Result<(), EncodeError> {
     // `MaxSize` proves (layout.rs) this cannot overflow the buffer; the length check keeps the
     // layout table honest at run time as well.
     match postcard::to_slice(m, body) {
-        Ok(s) if s.len() == T::BODY_SIZE => Ok(()),
-        _ => Err(EncodeError::Serialize),
+        Ok(s) if s.len() == T::BODY_SIZE => {}
+        _ => return Err(EncodeError::Serialize),
     }
+    let padding = body
+        .get_mut(T::BODY_SIZE..T::FRAME_LEN - CRC_LEN)
+        .ok_or(EncodeError::Serialize)?;
+    padding.fill(0);
+    Ok(())
 }
 
 /// Deserialises a payload that passed the E2E check: exact length, then the body after the CRC.
