@@ -16,6 +16,7 @@ use super::{RccStage, ticks};
 use crate::agent::RccMachine;
 use agent_core::config::MotionLimits;
 use agent_core::machine::PlanContext;
+use agent_core::{maxf, minf};
 use nalgebra::Vector3;
 use protocol::FaultReason;
 
@@ -28,10 +29,10 @@ impl RccMachine {
         // The set-point leads the tip by the servo's lag: slow it down by the nearer of the two,
         // so the tip, not only the set-point, arrives at the band at the guarded speed.
         let sp_distance = self.distance + (ctx.tracker().pos - ctx.pose().tip).dot(&axis);
-        let above = (self.distance.min(sp_distance) - g.band_m).max(0.0);
+        let above = maxf(minf(self.distance, sp_distance) - g.band_m, 0.0);
         let v_max = g.speed_m_s + fpu_sqrt::sqrtf(2.0 * g.decel_m_s2 * above);
         let lim = MotionLimits {
-            v_max: v_max.min(c.approach_limits.v_max),
+            v_max: minf(v_max, c.approach_limits.v_max),
             a_max: c.approach_limits.a_max,
         };
         self.stage = if above > 0.0 {

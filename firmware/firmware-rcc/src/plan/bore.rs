@@ -16,6 +16,7 @@
 use super::{RccStage, ticks};
 use crate::agent::RccMachine;
 use agent_core::machine::PlanContext;
+use agent_core::{maxf, minf};
 use nalgebra::Vector3;
 use protocol::FaultReason;
 
@@ -35,9 +36,10 @@ impl RccMachine {
         };
         f.best_distance = self.distance;
         f.since_progress = 0;
-        f.push = f
-            .push
-            .max(c.bore.probe_push_n.min(ctx.task().insertion_force_n));
+        f.push = maxf(
+            f.push,
+            minf(c.bore.probe_push_n, ctx.task().insertion_force_n),
+        );
         self.stage = RccStage::Bore;
     }
 
@@ -57,17 +59,15 @@ impl RccMachine {
         } else {
             c.contact.force_ramp_s
         };
-        self.fine.push = (self.fine.push + force * dt / ramp_s).min(force);
-        let left = (depth + self.distance).max(0.0);
-        let v = c
-            .bore
-            .speed_m_s
-            .min(c.guard.speed_m_s + fpu_sqrt::sqrtf(2.0 * c.bore.decel_m_s2 * left))
-            .min(
-                c.guard
-                    .speed_m_s
-                    .max(c.bore.entry_rate_per_s * -self.distance),
-            );
+        self.fine.push = minf(self.fine.push + force * dt / ramp_s, force);
+        let left = maxf(depth + self.distance, 0.0);
+        let v = minf(
+            minf(
+                c.bore.speed_m_s,
+                c.guard.speed_m_s + fpu_sqrt::sqrtf(2.0 * c.bore.decel_m_s2 * left),
+            ),
+            maxf(c.guard.speed_m_s, c.bore.entry_rate_per_s * -self.distance),
+        );
         if self.wedged(dt) {
             // Off, and ramped back afterwards: a push stepped back on would hit like an impact.
             self.fine.push = 0.0;

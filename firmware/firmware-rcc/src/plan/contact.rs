@@ -8,6 +8,7 @@
 use super::ticks;
 use crate::agent::RccMachine;
 use agent_core::machine::PlanContext;
+use agent_core::minf;
 use nalgebra::Vector3;
 use protocol::FaultReason;
 
@@ -17,7 +18,7 @@ impl RccMachine {
         let c = self.config;
         let dt = ctx.dt();
         let force = ctx.task().insertion_force_n;
-        self.fine.push = (self.fine.push + force * dt / c.contact.force_ramp_s).min(force);
+        self.fine.push = minf(self.fine.push + force * dt / c.contact.force_ramp_s, force);
         self.push_along_axis(ctx, self.fine.push, c.contact.speed_m_s);
         self.soften_lateral(ctx);
         if self.dropped_in(ctx) || self.distance < -self.bore_floor() {
