@@ -100,6 +100,9 @@ pub const fn data_id(id: u16) -> u16 {
 
 /// Profile 5's CRC: over the protected bytes (the payload without the CRC), then the data ID
 /// low byte first.
+// One copy for the sender's and the receiver's side: inlined into both (with the data ID's two
+// bytes through a second copy of the loop), the loops took ≈ 500 bytes of each NUCLEO image.
+#[inline(never)]
 pub fn p05_crc(data_id: u16, protected: &[u8]) -> u16 {
     let c = update(u32::from(INIT), protected);
     update(c, &data_id.to_le_bytes()) as u16

@@ -103,6 +103,9 @@ pub struct Supervision {
     status_id: Option<MessageId>,
     heartbeat_id: MessageId,
     telemetry_id: Option<MessageId>,
+    /// Period and phase (the tick count mod the period that sends) of the status, heartbeat and
+    /// telemetry streams, worked out once: see [`Supervision::finish`].
+    periodic: [(u32, u32); 3],
     /// Frames rejected (undecodable, out of range, refused parameters or commands), saturating.
     rejected: u16,
     /// Tick stamped on outgoing frames: this tick (the tick of the encoder sample answered, when
@@ -137,6 +140,21 @@ impl Supervision {
         if !ok {
             mode.trip(FaultReason::BadParameter);
         }
+        // Each periodic stream of each agent has its own phase in its period (in tenths of it),
+        // so they do not pile up on one tick: with the cell's periods (telemetry 20, status and
+        // heartbeat 50) the telemetry falls on ticks ≡ 0 / 10 (mod 20), status and heartbeats on
+        // ≡ 5, 15, 25, 35 (mod 50) — never two of them on one tick, so the busiest tick carries
+        // the six control-loop and cooperation frames plus one, not plus six.
+        let tenths = match node {
+            Node::Cpu => [3, 7, 5],
+            _ => [1, 5, 0],
+        };
+        let every = [cfg.status_every, cfg.heartbeat_every, cfg.telemetry_every];
+        let periodic = core::array::from_fn(|i| {
+            let n = u32::from(every.get(i).copied().unwrap_or(0));
+            let t = tenths.get(i).copied().unwrap_or(0);
+            (n, if n > 0 { (n * t / 10) % n } else { 0 })
+        });
         Self {
             node,
             mode,
@@ -149,6 +167,7 @@ impl Supervision {
             status_id,
             heartbeat_id: node.heartbeat_id(),
             telemetry_id,
+            periodic,
             rejected: 0,
             tick: 0,
             phase: Phase::None,
@@ -484,27 +503,18 @@ impl Supervision {
         activation: f32,
     ) {
         let changed = self.mode.take_changed();
-        // Each periodic stream of each agent has its own phase in its period (in tenths of it),
-        // so they do not pile up on one tick: with the cell's periods (telemetry 20, status and
-        // heartbeat 50) the telemetry falls on ticks ≡ 0 / 10 (mod 20), status and heartbeats on
-        // ≡ 5, 15, 25, 35 (mod 50) — never two of them on one tick, so the busiest tick carries
-        // the six control-loop and cooperation frames plus one, not plus six.
-        let (p_status, p_heartbeat, p_telemetry) = match self.node {
-            Node::Cpu => (3, 7, 5),
-            _ => (1, 5, 0),
-        };
-        let every = |n: u16, tenths: u32| {
-            let n = u32::from(n);
-            n > 0 && self.ticks % n == (n * tenths / 10) % n
-        };
+        // The streams' phases: see `Supervision::new`.
+        let ticks = self.ticks;
+        let due = |(n, phase): (u32, u32)| n > 0 && ticks % n == phase;
+        let [status, heartbeat, telemetry] = self.periodic;
         if let Some(id) = self.status_id
-            && (changed || every(self.cfg.status_every, p_status))
+            && (changed || due(status))
         {
             let h = self.tx.header(id, self.tick);
             let m = Message::Status(self.node, self.status(h));
             self.tx.push(tx, &m);
         }
-        if every(self.cfg.heartbeat_every, p_heartbeat) {
+        if due(heartbeat) {
             let h = self.tx.header(self.heartbeat_id, self.tick);
             let m = Message::Heartbeat(
                 self.node,
@@ -516,7 +526,7 @@ impl Supervision {
             self.tx.push(tx, &m);
         }
         if let Some(id) = self.telemetry_id
-            && every(self.cfg.telemetry_every, p_telemetry)
+            && due(telemetry)
         {
             let finite = |v: &Vector3<f32>| -> [f32; 3] {
                 let mut a = [0.0; 3];
