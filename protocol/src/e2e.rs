@@ -100,10 +100,15 @@ pub const fn data_id(id: u16) -> u16 {
 
 /// Profile 5's CRC: over the protected bytes (the payload without the CRC), then the data ID
 /// low byte first.
-// One copy for the sender's and the receiver's side: inlined into both (with the data ID's two
-// bytes through a second copy of the loop), the loops took ≈ 500 bytes of each NUCLEO image.
+// Out of line for the receiver (inlined into both sides, the loops took ≈ 500 bytes of each
+// NUCLEO image: the boards decode in several places); the sender inlines it (`p05_crc_inline`).
 #[inline(never)]
 pub fn p05_crc(data_id: u16, protected: &[u8]) -> u16 {
+    p05_crc_inline(data_id, protected)
+}
+
+#[inline(always)]
+fn p05_crc_inline(data_id: u16, protected: &[u8]) -> u16 {
     let c = update(u32::from(INIT), protected);
     update(c, &data_id.to_le_bytes()) as u16
 }
@@ -119,7 +124,7 @@ pub fn protect(id: u16, payload: &mut [u8]) -> Result<(), E2eError> {
     let (head, protected) = payload
         .split_first_chunk_mut::<CRC_LEN>()
         .ok_or(E2eError::TooShort)?;
-    *head = crc(id, protected).to_le_bytes();
+    *head = p05_crc_inline(data_id(id), protected).to_le_bytes();
     Ok(())
 }
 
