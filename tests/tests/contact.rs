@@ -251,6 +251,23 @@ fn wedged_peg_near_the_axis_is_relieved_and_inserted() {
 }
 
 #[test]
+fn a_tilt_at_a_small_clearance_is_estimated_before_the_peg_wedges_at_the_mouth() {
+    // Mission trial 282 (seed 1): 7.4 µm clearance, 0.48° tilt, μ 0.25. Two-point contact starts
+    // at (D − d)/θ ≈ 0.9 mm, but the tilt estimate only began at a 1.5 mm lever: the peg wedged
+    // at 1.4 mm with the wrist never asked to turn. Now the estimate starts at 0.5 mm (its noise,
+    // a 0.3 µm count over that lever, is 0.6 mrad, a tenth of the tilt it must see).
+    let mut sc = bundled("reference");
+    sc.placement.rcc_base_offset_m = [-1.51e-4, 6.2e-6, 0.0];
+    sc.placement.cpu_base_tilt_deg = [0.475, 0.023, 0.0];
+    sc.parts.peg_diameter_m = sc.parts.hole_diameter_m - 7.4e-6;
+    sc.friction.mu = 0.247;
+    let r = run(&sc);
+    eprintln!("small clearance, 0.48°: {}", summary(&r));
+    assert_inserted_to_depth(&sc, &r);
+    assert!(r.peak_force_n <= 100.0, "{}", summary(&r));
+}
+
+#[test]
 fn no_chamfer_offset_is_found_by_the_tilt_and_slide_search() {
     // Issue 13: no chamfer and a 0.5 mm lateral error (40× the radial clearance) ended "hole not
     // found" on the face. The wrist tilts the hole, the translator slides its leading corner into

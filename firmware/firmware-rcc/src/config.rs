@@ -119,7 +119,8 @@ pub struct BoreConfig {
     /// The wrist is asked to turn at gain × the estimated relative tilt \[1/s\] ...
     pub tilt_gain_per_s: f32,
     /// ... once the tip is at least this far below the wrist's centre (the estimate is the
-    /// lateral offset over the lever: a 0.3 µm count over 1 mm is 3e-4 rad of noise) \[m\].
+    /// lateral offset over the lever: a 0.3 µm count over 0.5 mm is 6e-4 rad of noise, a tenth
+    /// of the tilts that reach two-point contact by 1 mm at the smallest clearances, 7 µm) \[m\].
     pub tilt_min_lever_m: f32,
     /// Jammed: less than `progress_m` of depth in `jam_s` at the programmed force \[m, s\].
     pub progress_m: f32,
@@ -360,7 +361,7 @@ impl Default for RccAgentConfig {
                 probe_max_m: 8.0e-5,
                 probe_push_n: 5.0,
                 tilt_gain_per_s: 20.0,
-                tilt_min_lever_m: 1.5e-3,
+                tilt_min_lever_m: 0.5e-3,
                 progress_m: 1.0e-4,
                 jam_s: 1.2,
                 relief_after_s: 0.1,
