@@ -268,6 +268,26 @@ fn a_tilt_at_a_small_clearance_is_estimated_before_the_peg_wedges_at_the_mouth()
 }
 
 #[test]
+fn a_stiff_wrist_does_not_jam_the_peg_deep_in_the_bore() {
+    // Mission trial 221 (seed 1): 10.7 µm clearance, 0.44° tilt, μ 0.17. The wrist turned the
+    // hole to within 0.06° by 12 mm, where two-point contact held the hole off the wrist's
+    // set-point; the stiff wrist answered with ≈ 2 N·m (its integral at its limit), an applied
+    // moment outside Whitney's sliding parallelogram: jammed at 12–13 mm for 1.2 s. Now in the
+    // bore the wrist's goal leads its measured orientation by ≤ 1 mrad (≈ 0.5 N·m) with the
+    // integral frozen, and the peg slides.
+    let mut sc = bundled("reference");
+    sc.placement.rcc_base_offset_m = [-7.0e-6, -7.1e-6, 0.0];
+    sc.placement.cpu_base_tilt_deg = [-0.072, 0.438, 0.0];
+    sc.parts.peg_diameter_m = sc.parts.hole_diameter_m - 10.7e-6;
+    sc.friction.mu = 0.167;
+    let r = run(&sc);
+    eprintln!("deep two-point, stiff wrist: {}", summary(&r));
+    assert_inserted_to_depth(&sc, &r);
+    assert!(r.peak_force_n <= 100.0, "{}", summary(&r));
+    assert!(contact_to_inserted_s(&r).unwrap() <= 4.0, "{}", summary(&r));
+}
+
+#[test]
 fn no_chamfer_offset_is_found_by_the_tilt_and_slide_search() {
     // Issue 13: no chamfer and a 0.5 mm lateral error (40× the radial clearance) ended "hole not
     // found" on the face. The wrist tilts the hole, the translator slides its leading corner into

@@ -12,7 +12,10 @@
 //!   set-point by its drive friction over its stiffness (0.25 N·m at 30 N·m/rad is 0.5°, more
 //!   than the whole fit at depth), and the contact moments it should yield to are below that
 //!   friction: the accommodation is the translator's estimate turned into the wrist's
-//!   set-point (`PegState::turn`), which only a stiff wrist follows.
+//!   set-point (`PegState::turn`), which only a stiff wrist follows. In the bore that stiffness
+//!   is capped: the goal leads the measured orientation by ≤ 1 mrad (0.5 N·m, twice the drive
+//!   friction) with the integral frozen — a two-point contact holding the hole would otherwise
+//!   meet the full integral (2 N·m), a moment that jams the peg.
 
 use crate::kinematics::CpuGeometry;
 use agent_core::config::{ActuatorEncoders, LoopConfig, MotionLimits, TaskGains};
@@ -47,6 +50,9 @@ pub struct CpuAgentConfig {
     pub timeout_s: f32,
     /// The fastest turn the translator may ask for in fine motion \[rad/s\].
     pub max_turn_rad_s: f32,
+    /// In the bore the goal leads the measured orientation by at most this \[rad\] (see the
+    /// module's notes and `plan`).
+    pub bore_yield_rad: f32,
 }
 
 /// Gravity \[m/s²\].
@@ -85,6 +91,7 @@ impl Default for CpuAgentConfig {
             reflected_mass_kg,
             timeout_s: 60.0,
             max_turn_rad_s: 0.2,
+            bore_yield_rad: 1.0e-3,
         }
     }
 }
@@ -105,5 +112,6 @@ impl CpuAgentConfig {
             && self.payload_mass_kg >= 0.0
             && self.payload_com_m.iter().all(|x| x.is_finite())
             && pos(self.max_turn_rad_s)
+            && pos(self.bore_yield_rad)
     }
 }

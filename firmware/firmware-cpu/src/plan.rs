@@ -4,13 +4,16 @@
 //! translator is. In fine motion the wrist stays stiff (its drive friction, ≈ 0.25 N·m about P,
 //! would hold a compliant wrist at its calibration tilt: the contact moments it should yield to
 //! are smaller) and turns the hole as the translator asks (`PegState::turn`): the translator
-//! senses the contact, the wrist acts on it — a remote centre compliance across the bus.
+//! senses the contact, the wrist acts on it — a remote centre compliance across the bus. In the
+//! bore its stiffness is bounded: the goal never leads the measured orientation by more than
+//! `bore_yield_rad` and the integral is frozen, so a contact that holds the hole costs at most
+//! ≈ 0.5 N·m of wrist moment, not the 2 N·m that jams the peg.
 
 use crate::agent::{CpuMachine, exp_rotation};
 use crate::kinematics;
 use agent_core::config::ticks_in_s;
 use agent_core::machine::{Plan, PlanContext, Planner};
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 use protocol::{AgentState, FaultReason, PegState, Phase};
 
 impl Planner for CpuMachine {
@@ -73,11 +76,34 @@ impl CpuMachine {
                 self.goal = kinematics::orientation_error(&self.target, &self.start);
             }
         }
+        let in_bore = ctx.peer().is_some_and(|p| p.phase == Phase::LineContact);
+        if in_bore {
+            self.yield_to_contact(ctx.pose());
+        }
         if ctx.peer().is_some_and(|p| p.state == AgentState::Inserted) {
             // The loop holds the pose measured now.
             ctx.to_inserted();
         }
-        Plan::default()
+        Plan {
+            freeze_integral: in_bore,
+            ..Plan::default()
+        }
+    }
+
+    /// In the bore the goal leads the measured orientation by at most `bore_yield_rad` (and the
+    /// integral is frozen there): a two-point contact the hole cannot turn out of holds it off
+    /// its set-point, and a stiff wrist answering with its full moment (≈ 2 N·m, its integral's
+    /// limit) applies the moment that jams the peg (Whitney's parallelogram). The turn the
+    /// translator asks for still leads the hole by up to that much: above the drive friction.
+    fn yield_to_contact(&mut self, r: &Matrix3<f32>) {
+        let lead = kinematics::orientation_error(&self.target, r);
+        let n = agent_core::norm(&lead);
+        let max = self.config.bore_yield_rad;
+        if n.is_nan() || n <= max {
+            return;
+        }
+        self.target = exp_rotation(&(lead * (max / n))) * r;
+        self.goal = kinematics::orientation_error(&self.target, &self.start);
     }
 
     fn check_timeout(&self, ctx: &mut PlanContext<'_, Self>) {
