@@ -13,8 +13,8 @@ use std::collections::BTreeMap;
 use std::io::Cursor;
 use std::sync::OnceLock;
 
-/// Into the first contacts of the reference assembly (chamfer crossing at ≈ 4090 ticks).
-const TICKS: u32 = 4300;
+/// Into the first contacts of the reference assembly (chamfer crossing at ≈ 2740 ticks).
+const TICKS: u32 = 3000;
 
 fn short_run() -> RunResult {
     let opts = RunOptions {

@@ -17,9 +17,9 @@ use std::collections::BTreeMap;
 use std::io::Cursor;
 use std::sync::OnceLock;
 
-/// Past the first contacts of the reference assembly (chamfer crossing at ≈ 4090 ticks, line
-/// contact at ≈ 4160).
-const TICKS: u32 = 4600;
+/// Past the first contacts of the reference assembly (chamfer crossing at ≈ 2740 ticks, one-point
+/// contact in the bore at ≈ 3050, inserted at ≈ 4230).
+const TICKS: u32 = 4200;
 
 fn shared() -> &'static (RunResult, Vec<u8>) {
     static RUN: OnceLock<(RunResult, Vec<u8>)> = OnceLock::new();

@@ -310,6 +310,7 @@ impl<M: Planner> AgentLoop<M> {
             feedforward: plan.feedforward,
             freeze_integral: plan.freeze_integral,
             saturated: self.saturated,
+            cruising: plan.cruising,
         };
         let wrench = self.law.wrench(&self.gains, &input, self.dt);
         let map = match self.machine.force_map(pose, axes) {

@@ -26,6 +26,14 @@ pub struct LawGains {
     pub impedance: TaskGains,
     /// Largest magnitude of the integral term per axis \[N or N·m\].
     pub integral_limit: [f32; 3],
+    /// Per axis, 0 or the rate \[N/(m·s)\] at which that axis's integral learns only while the
+    /// set-point cruises (moves at a constant speed), in every mode, instead of at K_I(f) always.
+    /// At rest the integral learns the drives' static friction, whatever side the last motion
+    /// left it on (≈ 6 N along the translator's z), and keeps it as a bias in fine motion, where
+    /// the friction feed-forward supplies the friction again: the tip runs ahead of a guarded
+    /// set-point. Accelerating, it learns the inertia's lag. Cruising, the error is what the
+    /// model misses at speed: the gravity model's error (the limbs' weight), the friction's.
+    pub learn_rate: [f32; 3],
 }
 
 impl LawGains {
@@ -36,6 +44,7 @@ impl LawGains {
                 .integral_limit
                 .iter()
                 .all(|l| l.is_finite() && *l >= 0.0)
+            && self.learn_rate.iter().all(|r| r.is_finite() && *r >= 0.0)
     }
 
     /// The gains in effect at activation `f`: (K_P, K_I, K_D).
@@ -70,6 +79,8 @@ pub struct LawInput {
     /// Per axis: the actuators were saturated last tick in the direction the integral would
     /// push (+1 / −1), 0 if not saturated. Integration that would deepen it is skipped.
     pub saturated: [i8; 3],
+    /// The set-point cruises this tick (see [`LawGains::learn_rate`]).
+    pub cruising: bool,
 }
 
 /// The law's state: the integral term, stored as a force (N or N·m) rather than as ∫e, so
@@ -98,7 +109,12 @@ impl Law {
             let e = input.e[i];
             let ed = input.e_dot[i];
             let lim = g.integral_limit[i];
-            let step = ki[i] * e * dt;
+            let rate = match g.learn_rate[i] {
+                r if r > 0.0 && input.cruising => r,
+                r if r > 0.0 => 0.0,
+                _ => ki[i],
+            };
+            let step = rate * e * dt;
             if step.is_finite() && step != 0.0 && !input.freeze_integral {
                 // The integral term −∫K_I e pushes along −sign(step); skip a step that would
                 // push further into an actuator that is already saturated that way.

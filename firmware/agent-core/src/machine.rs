@@ -102,6 +102,9 @@ pub struct Plan {
     pub freeze_integral: bool,
     /// Feed-forward task wrench added to the law's output \[N or N·m\].
     pub feedforward: Vector3<f32>,
+    /// The set-point cruises (a constant velocity): the axes with a learn rate learn
+    /// ([`crate::law::LawGains::learn_rate`]).
+    pub cruising: bool,
 }
 
 impl Default for Plan {
@@ -109,6 +112,7 @@ impl Default for Plan {
         Self {
             freeze_integral: false,
             feedforward: Vector3::zeros(),
+            cruising: false,
         }
     }
 }

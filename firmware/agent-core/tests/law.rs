@@ -17,6 +17,7 @@ fn gains() -> LawGains {
             kd: [1.0, 2.0, 0.5],
         },
         integral_limit: [5.0, 5.0, 5.0],
+        learn_rate: [0.0; 3],
     }
 }
 
@@ -28,6 +29,7 @@ fn input(e: [f32; 3], ed: [f32; 3], f: f32) -> LawInput {
         feedforward: Vector3::zeros(),
         freeze_integral: false,
         saturated: [0; 3],
+        cruising: false,
     }
 }
 

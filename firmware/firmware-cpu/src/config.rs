@@ -69,6 +69,7 @@ impl Default for CpuAgentConfig {
                     pid,
                     impedance,
                     integral_limit: [2.0; 3],
+                    learn_rate: [0.0; 3],
                 },
                 1.0,
             ),

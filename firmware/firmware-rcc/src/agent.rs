@@ -51,6 +51,8 @@ pub struct RccMachine {
     pub(crate) safe_goals: Option<[Vector3<f32>; 2]>,
     /// The fast moves' impact detector.
     pub(crate) impact: crate::plan::ImpactWatch,
+    /// The set-point's velocity after the last plan (W) \[m/s\]: its acceleration is fed forward.
+    pub(crate) setpoint_vel: Vector3<f32>,
 }
 
 impl RccMachine {
@@ -143,6 +145,7 @@ impl Machine for RccMachine {
             fine: FineState::default(),
             safe_goals: None,
             impact: crate::plan::ImpactWatch::default(),
+            setpoint_vel: Vector3::zeros(),
         }
     }
 

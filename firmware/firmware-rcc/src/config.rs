@@ -37,6 +37,12 @@ pub struct GuardConfig {
     /// Set-point speed inside the band \[m/s\]: 0.65 mm/s meets a 45° chamfer at ≈ 40–57 N and a
     /// flat face at ≈ 95 N (the plant's physical peaks, the reference and hole-not-found).
     pub speed_m_s: f32,
+    /// ... below the face's height, on a chamfer (45°: 0.8 mm/s meets it at ≈ 0.57 mm/s
+    /// normal, ≈ 45 N) \[m/s\] ...
+    pub chamfer_speed_m_s: f32,
+    /// ... and below the lowest first contact, where only the bore's wall can be met (at the
+    /// tilt's angle: 0.5° turns 3 mm/s into 0.03 mm/s against it) \[m/s\].
+    pub below_speed_m_s: f32,
     /// Deceleration from the approach speed down to the band \[m/s²\].
     pub decel_m_s2: f32,
     /// Contact: the tip lags the descending set-point by more than this \[m\] ...
@@ -166,9 +172,12 @@ pub struct SearchConfig {
     pub offset_ridge_m: f32,
     /// Set-point limits of the moves between steps.
     pub move_limits: MotionLimits,
-    /// Touch: the tip lags the descending set-point by this \[m\].
+    /// Touch: the tip lags the descending set-point by this \[m\] (5 N: the descent starts from
+    /// rest, and the drives' breakaway lags by a few N's worth before the feed-forward carries
+    /// their friction).
     pub touch_m: f32,
-    /// The push while sliding and righting \[N\].
+    /// The push while sliding and righting \[N\] (what the slide pushed when the z bias carried
+    /// ≈ 6 N of drive friction on top of 8 N).
     pub push_n: f32,
     /// The slide's speed \[m/s\], and the most the lateral set-point may push ahead of the tip
     /// \[N\] (above the contact's and the drives' friction, far below a throw at the wall).
@@ -223,7 +232,7 @@ pub struct RccAgentConfig {
     /// Set-point limits of the controlled stop at the programmed depth.
     pub stop_limits: MotionLimits,
     /// Pre-mate point: this far above the hole mouth along its axis \[m\] (at least the switch
-    /// distance + 5 mm is used).
+    /// distance + 2 mm is used: the descent's accelerations are fed forward, it needs no run-up).
     pub approach_height_m: f32,
     /// Descend once the tip is within this of the pre-mate point \[m\] ...
     pub premate_tolerance_m: f32,
@@ -242,6 +251,16 @@ pub struct RccAgentConfig {
     pub moving_mass_kg: f32,
     /// Inertia each actuator reflects onto its limb axis \[kg\].
     pub reflected_mass_kg: f32,
+    /// The task-space mass at the working pose (x, y, z) \[kg\]: the set-point's acceleration
+    /// is fed forward with it where the set-point is a smooth move (gross motion, the approach),
+    /// so the tip does not lag by m·a/K (0.7 mm at 0.5 m/s² along z) and the integral, learning
+    /// only while cruising, need not make up for it.
+    pub task_mass_kg: [f32; 3],
+    /// The set-point cruises (see `LawGains::learn_rate`) above this speed \[m/s\] (where the
+    /// friction feed-forward carries the drives' Coulomb friction whole: a guarded descent is not
+    /// cruising, the part may be under it) and below this acceleration \[m/s²\].
+    pub cruise_min_speed_m_s: f32,
+    pub cruise_max_accel_m_s2: f32,
     pub guard: GuardConfig,
     pub contact: ContactConfig,
     pub bore: BoreConfig,
@@ -277,6 +296,11 @@ pub fn task_mass(g: &RccGeometry, p: &Vector3<f32>, m_act: f32, m_platform: f32)
     }
 }
 
+/// The rate the z integral learns the gravity model's error at, while cruising \[N/(m·s)\]: the
+/// gross-motion PID's K_I (a corner at K_I/K_P = 10 rad/s, learned within the pre-mate move's
+/// and the approach's cruises).
+pub const WEIGHT_LEARN_N_PER_M_S: f32 = 5.0e5;
+
 const fn limits(v_max: f32, a_max: f32) -> MotionLimits {
     MotionLimits { v_max, a_max }
 }
@@ -297,6 +321,7 @@ impl Default for RccAgentConfig {
                 pid,
                 impedance,
                 integral_limit: [20.0, 20.0, 50.0],
+                learn_rate: [0.0, 0.0, WEIGHT_LEARN_N_PER_M_S],
             },
             0.25,
         );
@@ -313,7 +338,7 @@ impl Default for RccAgentConfig {
             gross_limits: limits(0.1, 0.5),
             approach_limits: limits(0.02, 0.2),
             stop_limits: limits(0.005, 0.2),
-            approach_height_m: 0.015,
+            approach_height_m: 0.012,
             premate_tolerance_m: 5.0e-4,
             premate_speed_m_s: 5.0e-3,
             base_height_m: 0.38,
@@ -323,9 +348,14 @@ impl Default for RccAgentConfig {
             chamfer_depth_m: 5.0e-4,
             moving_mass_kg,
             reflected_mass_kg,
+            task_mass_kg: m_eq,
+            cruise_min_speed_m_s: 2.0e-3,
+            cruise_max_accel_m_s2: 0.02,
             guard: GuardConfig {
                 band_m: 5.0e-4,
                 speed_m_s: 6.5e-4,
+                chamfer_speed_m_s: 8.0e-4,
+                below_speed_m_s: 3.0e-3,
                 decel_m_s2: 0.1,
                 lag_m: 3.0e-4,
                 slow_lag_m: 5.0e-5,
@@ -342,7 +372,7 @@ impl Default for RccAgentConfig {
                 force_ramp_s: 0.03,
                 speed_m_s: 5.0e-4,
                 soft_xy_n_per_m: 2.0e3,
-                lateral_speed_m_s: 5.0e-4,
+                lateral_speed_m_s: 4.0e-4,
                 entry_drop_m: 5.0e-5,
                 settled_sideways_m_s: 3.0e-4,
                 dropped_s: 0.02,
@@ -381,12 +411,12 @@ impl Default for RccAgentConfig {
                 offset_face_m: 1.2e-3,
                 offset_ridge_m: 3.0e-4,
                 move_limits: limits(5.0e-3, 0.1),
-                touch_m: 4.0e-5,
-                push_n: 8.0,
+                touch_m: 1.0e-4,
+                push_n: 14.0,
                 slide_speed_m_s: 1.5e-3,
                 slide_force_n: 10.0,
-                slide_floor_m: 1.3e-4,
-                drop_m: 1.0e-4,
+                slide_floor_m: 2.5e-4,
+                drop_m: 6.0e-5,
                 slide_block_m: 1.5e-5,
                 slide_block_frac: 0.3,
                 slide_block_s: 0.02,
@@ -439,8 +469,13 @@ impl RccAgentConfig {
             && self.peg_length_m.is_finite()
             && nonneg(self.chamfer_depth_m)
             && nonneg(self.moving_mass_kg)
+            && self.task_mass_kg.into_iter().all(nonneg)
+            && pos(self.cruise_min_speed_m_s)
+            && pos(self.cruise_max_accel_m_s2)
             && [
                 g.speed_m_s,
+                g.chamfer_speed_m_s,
+                g.below_speed_m_s,
                 g.decel_m_s2,
                 g.lag_m,
                 g.slow_lag_m,

@@ -790,13 +790,22 @@ fn stuck_inside_the_bore_is_a_jam_at_the_programmed_force_never_more() {
         "declared after {n} ticks, not before {jam_ticks}"
     );
     let programmed = f64::from(c.agent.supervision().task().insertion_force_n);
-    let held = force[n - 50..n - 1].iter().sum::<f64>() / 49.0;
+    // In the stall the push is taken off for `relief_s` every `relief_after_s + relief_s` and
+    // ramps back over `relief_s`: each push phase reaches relief_after/relief of the programmed
+    // force. The strongest push of the last second (20-tick means) — not the last ticks, which
+    // fall in a relief (they read the z bias alone, which the integral no longer learns at rest
+    // or from the lag of the accelerations: the accelerations are fed forward).
+    let b = cfg.bore;
+    let reach = f64::from((b.relief_after_s / b.relief_s).min(1.0));
+    let held = force[n - 1000..]
+        .windows(20)
+        .map(|w| w.iter().sum::<f64>() / 20.0)
+        .fold(0.0, f64::max);
     // The push is open loop (no force sensor: the set-point held push/K_z beyond the tip), so
-    // the true force carries the agent's model errors (here the toy plant's gravity, which the
-    // integral frozen in contact does not follow): the programmed force, not a doubled one.
+    // the true force carries the agent's model errors: the programmed force, not a doubled one.
     assert!(
-        held > 0.8 * programmed && held < 2.0 * programmed,
-        "pushed {held} N at {programmed} N programmed"
+        held > 0.8 * reach * programmed && held < 2.0 * programmed,
+        "pushed {held} N at {programmed} N programmed ({reach} of it in a relieved stall)"
     );
     // After the impact (the speed it met the stop at decides that) has rung down in 0.25 s,
     // never above the bound: the rebound is damped, it does not bounce back onto the stop.

@@ -29,7 +29,7 @@ impl RccMachine {
         // so the tip, not only the set-point, arrives at the band at the guarded speed.
         let sp_distance = self.distance + (ctx.tracker().pos - ctx.pose().tip).dot(&axis);
         let above = (self.distance.min(sp_distance) - g.band_m).max(0.0);
-        let v_max = g.speed_m_s + fpu_sqrt::sqrtf(2.0 * g.decel_m_s2 * above);
+        let v_max = self.guarded_speed() + fpu_sqrt::sqrtf(2.0 * g.decel_m_s2 * above);
         let lim = MotionLimits {
             v_max: v_max.min(c.approach_limits.v_max),
             a_max: c.approach_limits.a_max,
@@ -63,6 +63,22 @@ impl RccMachine {
         } else if self.distance < -floor {
             // In the bore without a contact (a lateral error within the clearance).
             self.enter_bore(ctx, self.fine.sliding);
+        }
+    }
+
+    /// The set-point's speed in the band where the tip is: on the face's height the flat face may
+    /// be met; below it, with a chamfer, only the chamfer (its 45° lowers the normal speed); below
+    /// the lowest first contact (the chamfer's bottom, the hole a band lower than believed)
+    /// nothing but the bore's wall, met at the tilt's angle.
+    fn guarded_speed(&self) -> f32 {
+        let c = &self.config;
+        let g = &c.guard;
+        if self.distance < -(g.band_m + c.chamfer_depth_m) {
+            g.below_speed_m_s
+        } else if self.distance < 0.0 && c.chamfer_depth_m > 0.0 {
+            g.chamfer_speed_m_s
+        } else {
+            g.speed_m_s
         }
     }
 

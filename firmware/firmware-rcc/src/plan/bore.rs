@@ -59,15 +59,20 @@ impl RccMachine {
         };
         self.fine.push = (self.fine.push + force * dt / ramp_s).min(force);
         let left = (depth + self.distance).max(0.0);
-        let v = c
-            .bore
-            .speed_m_s
-            .min(c.guard.speed_m_s + fpu_sqrt::sqrtf(2.0 * c.bore.decel_m_s2 * left))
-            .min(
-                c.guard
-                    .speed_m_s
-                    .max(c.bore.entry_rate_per_s * -self.distance),
-            );
+        // A push that comes back after a relief may find the peg lifted off what stalls it: it
+        // meets it again at the guarded speed, not at the insertion's.
+        let v = if stalled {
+            c.guard.speed_m_s
+        } else {
+            c.bore
+                .speed_m_s
+                .min(c.guard.speed_m_s + fpu_sqrt::sqrtf(2.0 * c.bore.decel_m_s2 * left))
+                .min(
+                    c.guard
+                        .speed_m_s
+                        .max(c.bore.entry_rate_per_s * -self.distance),
+                )
+        };
         if self.wedged(dt) {
             // Off, and ramped back afterwards: a push stepped back on would hit like an impact.
             self.fine.push = 0.0;

@@ -17,7 +17,7 @@ impl RccMachine {
         let axis = self.frame.axis();
         let sw = ctx.task().activation.switch_distance_m;
         let depth = ctx.task().insertion_depth_m;
-        let h = c.approach_height_m.max(sw + 0.005);
+        let h = c.approach_height_m.max(sw + 0.002);
         let aligned = ctx.peer().is_some_and(|h| h.aligned);
         let premate = self.frame.mouth + axis * h;
         let bottom = self.frame.mouth - axis * depth;

@@ -128,6 +128,8 @@ impl Planner for RccMachine {
             self.stage = RccStage::PreMate;
         }
         self.fine.turn = Vector3::zeros();
+        // Entered with the set-point latched at rest.
+        self.setpoint_vel = Vector3::zeros();
     }
 
     fn gross(&mut self, ctx: &mut PlanContext<'_, Self>) -> Plan {
@@ -136,7 +138,7 @@ impl Planner for RccMachine {
             self.fine = FineState::default();
             self.stage = RccStage::Approach;
         }
-        Plan::default()
+        self.smooth_move(ctx, true)
     }
 
     /// Fine motion: the activation follows the mutual distance; in contact the integral is
@@ -176,7 +178,7 @@ impl Planner for RccMachine {
         }
         Plan {
             freeze_integral: in_contact || self.distance < 0.0,
-            ..Plan::default()
+            ..self.smooth_move(ctx, !in_contact)
         }
     }
 
@@ -201,6 +203,33 @@ impl Planner for RccMachine {
 }
 
 impl RccMachine {
+    /// The set-point's acceleration this tick fed forward with the task mass, and whether it
+    /// cruises — where it is a smooth move (`smooth`); in contact the planners place it, and its
+    /// velocity follows the measured tip, whose rate noise an acceleration would amplify.
+    fn smooth_move(&mut self, ctx: &PlanContext<'_, Self>, smooth: bool) -> Plan {
+        let c = &self.config;
+        let dt = ctx.dt();
+        let vel = ctx.tracker().vel;
+        let acc = if dt > 0.0 {
+            (vel - self.setpoint_vel) / dt
+        } else {
+            Vector3::zeros()
+        };
+        self.setpoint_vel = vel;
+        if !smooth || !acc.iter().all(|a| a.is_finite()) {
+            return Plan::default();
+        }
+        let a = self.frame.dir_to_task(&acc);
+        let m = c.task_mass_kg;
+        let cruising = agent_core::norm(&acc) <= c.cruise_max_accel_m_s2
+            && agent_core::norm(&vel) >= c.cruise_min_speed_m_s;
+        Plan {
+            feedforward: Vector3::new(m[0] * a.x, m[1] * a.y, m[2] * a.z),
+            cruising,
+            ..Plan::default()
+        }
+    }
+
     /// The tip and the set-point in task coordinates (z: along the axis, from the mouth).
     pub(crate) fn task_tip_and_setpoint(
         &self,
