@@ -61,13 +61,19 @@ impl RccMachine {
         };
         self.fine.push = minf(self.fine.push + force * dt / ramp_s, force);
         let left = maxf(depth + self.distance, 0.0);
-        let v = minf(
+        // A push that comes back after a relief may find the peg lifted off what stalls it: it
+        // meets it again at the guarded speed, not at the insertion's.
+        let v = if stalled {
+            c.guard.speed_m_s
+        } else {
             minf(
-                c.bore.speed_m_s,
-                c.guard.speed_m_s + fpu_sqrt::sqrtf(2.0 * c.bore.decel_m_s2 * left),
-            ),
-            maxf(c.guard.speed_m_s, c.bore.entry_rate_per_s * -self.distance),
-        );
+                minf(
+                    c.bore.speed_m_s,
+                    c.guard.speed_m_s + fpu_sqrt::sqrtf(2.0 * c.bore.decel_m_s2 * left),
+                ),
+                maxf(c.guard.speed_m_s, c.bore.entry_rate_per_s * -self.distance),
+            )
+        };
         if self.wedged(dt) {
             // Off, and ramped back afterwards: a push stepped back on would hit like an impact.
             self.fine.push = 0.0;
