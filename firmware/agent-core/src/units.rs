@@ -24,6 +24,9 @@ pub struct CountScale {
     bits: u32,
     /// Zero offset in µm (fixed point).
     zero_um: I48F16,
+    /// lead·2^(16 − bits), the Q48.16 µm of one count, where no i32 count can make
+    /// [`CountScale::position_um`] saturate (then it is one multiply-add); 0 where one can.
+    exact_step: i64,
 }
 
 impl CountScale {
@@ -34,10 +37,12 @@ impl CountScale {
             return Err(ScaleError::BadParameter);
         }
         let zero_um = I48F16::checked_from_num(q_zero_m * 1.0e6).ok_or(ScaleError::BadParameter)?;
+        let bits = u32::from(counts_per_rev_log2);
         Ok(Self {
             lead_um: i64::from(lead_um),
-            bits: u32::from(counts_per_rev_log2),
+            bits,
             zero_um,
+            exact_step: exact_step(lead_um, bits, zero_um),
         })
     }
 
@@ -63,12 +68,27 @@ impl CountScale {
         I48F16::from_bits(bits_q).saturating_add(self.zero_um)
     }
 
+    /// [`CountScale::position_um`]'s bits: one 64-bit multiply-add where no count saturates
+    /// (the reference actuator's case: |counts·lead·4| < 2^47), instead of the checked shift
+    /// and the saturating add (≈ 40 instructions a count on the M4F).
+    #[inline(always)]
+    fn position_bits(&self, counts: i32) -> i64 {
+        if self.exact_step != 0 {
+            // |counts·exact_step| + |zero| ≤ i64::MAX (`exact_step`): neither wraps.
+            i64::from(counts)
+                .wrapping_mul(self.exact_step)
+                .wrapping_add(self.zero_um.to_bits())
+        } else {
+            self.position_um(counts).to_bits()
+        }
+    }
+
     /// Position for `counts` \[m\], f32 for the control math.
     pub fn position_m(&self, counts: i32) -> f32 {
         // `to_num::<f32>()`'s value — the Q48.16 number rounded to nearest, ties to even — as
         // the raw integer's conversion (Rust's `as` rounds the same way) scaled by 2^-16, which
         // is exact: the same bits for a fraction of the generic routine's instructions.
-        let um = i64_to_f32(self.position_um(counts).to_bits()) * (1.0 / 65536.0);
+        let um = i64_to_f32(self.position_bits(counts)) * (1.0 / 65536.0);
         um * 1.0e-6
     }
 
@@ -76,6 +96,20 @@ impl CountScale {
     pub fn resolution_m(&self) -> f32 {
         self.lead_um as f32 * 1.0e-6 / (1u32 << self.bits) as f32
     }
+}
+
+/// lead·2^(16 − bits) if bits ≤ 16 and |i32::MIN·lead·2^(16 − bits)| + |zero| ≤ i64::MAX (no
+/// count saturates [`CountScale::position_um`], whose shift is then this product), else 0.
+fn exact_step(lead_um: u32, bits: u32, zero_um: I48F16) -> i64 {
+    let Some(shift) = 16u32.checked_sub(bits) else {
+        return 0;
+    };
+    let step = u64::from(lead_um) << shift; // < 2^48
+    let fits = step
+        .checked_mul(1 << 31)
+        .and_then(|m| m.checked_add(zero_um.to_bits().unsigned_abs()))
+        .is_some_and(|m| m <= i64::MAX as u64);
+    if fits { step as i64 } else { 0 }
 }
 
 /// `x as f32` (round to nearest, ties to even), bit for bit, in a third of the instructions of

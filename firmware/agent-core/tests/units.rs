@@ -105,3 +105,36 @@ fn i64_to_f32_rounds_as_the_cast_does() {
         assert_eq!(i64_to_f32(x).to_bits(), (x as f32).to_bits(), "{x}");
     }
 }
+
+/// `position_m`'s one multiply-add (taken where no count saturates) gives the bits of the
+/// checked, saturating fixed-point route, for scales on both sides of that bound (long leads,
+/// coarse and fine encoders, large offsets) at the count range's edges and over a sweep.
+#[test]
+fn position_m_without_saturation_checks_is_the_checked_route() {
+    use agent_core::units::i64_to_f32;
+    let mut counts = vec![0i32, 1, -1, i32::MAX, i32::MIN, i32::MIN + 1, 16_384];
+    let mut s = 0x2545_F491_4F6C_DD1Du64;
+    for _ in 0..2_000 {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        counts.push((s as i32) >> (s % 31));
+    }
+    for lead in [1u32, 5000, 65_535, 1 << 20, u32::MAX] {
+        for bits in [0u8, 8, 14, 15, 16, 17, 24] {
+            for zero in [0.0f32, 0.25, -0.25, 3.0e7, -3.0e7] {
+                let Ok(scale) = CountScale::new(lead, bits, zero) else {
+                    continue;
+                };
+                for &c in &counts {
+                    let checked = i64_to_f32(scale.position_um(c).to_bits()) * (1.0 / 65536.0);
+                    assert_eq!(
+                        scale.position_m(c).to_bits(),
+                        (checked * 1.0e-6).to_bits(),
+                        "lead {lead} bits {bits} zero {zero} counts {c}"
+                    );
+                }
+            }
+        }
+    }
+}
