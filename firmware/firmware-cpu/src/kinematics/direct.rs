@@ -3,7 +3,7 @@
 use super::{
     CpuGeometry, KinError, euler_from_rotation, inverse::jacobian_det_ratio,
     inverse::jacobian_euler_at, rotation::EulerTrig, rotation_from_euler,
-    workspace::check_workspace,
+    workspace::BUILT_ANGLE_MAX, workspace::check_built_rotation, workspace::check_workspace,
 };
 use fpu_sqrt::sqrtf;
 use libm::atan2f;
@@ -131,7 +131,7 @@ pub fn forward_any(g: &CpuGeometry, a: &[f32; 3]) -> Result<Matrix3<f32>, KinErr
         }
     }
     let (_, r0) = best.ok_or(KinError::NoSolution)?;
-    let r = newton(g, a, &r0)?;
+    let (r, _) = newton(g, a, &r0)?;
     // Newton started at the working-mode solution; make sure it stayed there.
     let e = euler_from_rotation(&r);
     if !(e.iter().all(|v| v.abs() < half_pi) && jacobian_det_ratio(&r) > 0.0) {
@@ -154,14 +154,23 @@ pub fn forward_warm(
     if !guess.iter().all(|v| v.is_finite()) {
         return Err(KinError::NonFinite);
     }
-    let r = newton(g, a, guess)?;
-    check_workspace(g, &r)?;
+    let (r, built) = newton(g, a, guess)?;
+    if built {
+        check_built_rotation(g, &r)?;
+    } else {
+        check_workspace(g, &r)?;
+    }
     Ok(r)
 }
 
-/// Bounded Newton iteration on the Euler angles; no limits checked.
+/// Bounded Newton iteration on the Euler angles; no limits checked. With the rotation, whether
+/// its angles are within `BUILT_ANGLE_MAX` (then [`check_built_rotation`] may check it).
 #[inline(always)]
-fn newton(g: &CpuGeometry, a: &[f32; 3], guess: &Matrix3<f32>) -> Result<Matrix3<f32>, KinError> {
+fn newton(
+    g: &CpuGeometry,
+    a: &[f32; 3],
+    guess: &Matrix3<f32>,
+) -> Result<(Matrix3<f32>, bool), KinError> {
     let target = Vector3::new(a[0], a[1], a[2]);
     let mut e = euler_from_rotation(guess);
     // The angles' sines and cosines once per iterate, for both R and the Jacobian.
@@ -190,5 +199,5 @@ fn newton(g: &CpuGeometry, a: &[f32; 3], guess: &Matrix3<f32>) -> Result<Matrix3
     if !converged && !((target - slides(g, &r)).amax() <= RESIDUAL_TOL) {
         return Err(KinError::NotConverged);
     }
-    Ok(r)
+    Ok((r, e.iter().all(|v| v.abs() <= BUILT_ANGLE_MAX)))
 }
