@@ -13,6 +13,7 @@ use agent_core::AgentLoop;
 use agent_core::config::LoopConfig;
 use agent_core::machine::{Axes, ForceMap, Machine, Outbox};
 use agent_core::trajectory::Tracker;
+use core::cell::Cell;
 use nalgebra::{Matrix3, Vector3};
 use protocol::{AgentState, FaultReason, HolePose, Message, MessageId, Node, PegState, Phase};
 
@@ -55,6 +56,10 @@ pub struct CpuMachine {
     pub(crate) goal: Vector3<f32>,
     /// Whether the last `HolePose` reported the hole aligned.
     pub(crate) aligned: bool,
+    /// The last set-point's orientation and the bits of the rotation vector it stands for
+    /// (relative to `start`, cleared when that moves): a set-point at rest (reached, held,
+    /// inserted) is not exponentiated again every tick.
+    setpoint_memo: Cell<Option<([u32; 3], Matrix3<f32>)>>,
 }
 
 impl CpuMachine {
@@ -70,7 +75,15 @@ impl CpuMachine {
 
     /// The orientation a set-point stands for.
     pub fn setpoint(&self, sp: &Tracker) -> Matrix3<f32> {
-        exp_rotation(&sp.pos) * self.start
+        let key = sp.pos.data.0[0].map(f32::to_bits);
+        if let Some((k, r_ref)) = self.setpoint_memo.get()
+            && k == key
+        {
+            return r_ref;
+        }
+        let r_ref = exp_rotation(&sp.pos) * self.start;
+        self.setpoint_memo.set(Some((key, r_ref)));
+        r_ref
     }
 
     /// Whether the last `HolePose` reported the hole aligned.
@@ -98,6 +111,7 @@ impl Machine for CpuMachine {
             target,
             goal: kinematics::orientation_error(&target, &start),
             aligned: false,
+            setpoint_memo: Cell::new(None),
         }
     }
 
@@ -123,6 +137,7 @@ impl Machine for CpuMachine {
 
     fn latch(&mut self, r: &Matrix3<f32>) -> Vector3<f32> {
         self.start = *r;
+        self.setpoint_memo.set(None);
         self.goal = kinematics::orientation_error(&self.target, &self.start);
         Vector3::zeros()
     }
@@ -209,5 +224,26 @@ impl Machine for CpuMachine {
                 aligned,
             })
         });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The kept set-point orientation is exp(φ) R_start bit for bit: for a repeated φ, a new one,
+    /// and after a latch has moved R_start under an unchanged φ.
+    #[test]
+    fn the_kept_setpoint_is_the_one_computed_again() {
+        let mut m = CpuMachine::new(CpuAgentConfig::default());
+        let fresh = |m: &CpuMachine, sp: &Tracker| exp_rotation(&sp.pos) * m.start;
+        let a = Tracker::at(Vector3::new(0.01, -0.02, 0.003));
+        let b = Tracker::at(Vector3::new(0.011, -0.02, 0.003));
+        for sp in [&a, &a, &b, &b, &a] {
+            assert_eq!(m.setpoint(sp), fresh(&m, sp));
+        }
+        m.latch(&exp_rotation(&Vector3::new(0.1, 0.0, -0.05)));
+        assert_eq!(m.setpoint(&a), fresh(&m, &a));
+        assert_ne!(m.setpoint(&a), exp_rotation(&a.pos));
     }
 }
