@@ -76,8 +76,9 @@ impl CpuMachine {
     /// The orientation a set-point stands for.
     pub fn setpoint(&self, sp: &Tracker) -> Matrix3<f32> {
         let key = sp.pos.data.0[0].map(f32::to_bits);
+        // Word by word: `==` on the arrays is a `memcmp` call (≈ 85 instructions on the M4F).
         if let Some((k, r_ref)) = self.setpoint_memo.get()
-            && k == key
+            && k.iter().zip(key.iter()).all(|(a, b)| a == b)
         {
             return r_ref;
         }
