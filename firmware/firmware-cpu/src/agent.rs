@@ -207,14 +207,16 @@ impl Machine for CpuMachine {
     ) {
         let axis = r.column(2).into_owned();
         let mouth = axis * self.config.hole_mouth_offset_m;
-        let err = agent_core::norm(&kinematics::orientation_error(r, &self.target));
         let moving = matches!(
             state,
             AgentState::GrossMotion | AgentState::FineMotion | AgentState::Inserted
         );
+        // The orientation error (an axis-angle, ≈ 110 instructions on the M4F) last: only
+        // when the rest holds.
         self.aligned = moving
-            && err <= self.config.align_tolerance_rad
-            && agent_core::norm(w) <= self.config.align_speed_rad_s;
+            && agent_core::norm(w) <= self.config.align_speed_rad_s
+            && agent_core::norm(&kinematics::orientation_error(r, &self.target))
+                <= self.config.align_tolerance_rad;
         let aligned = self.aligned;
         out.send(MessageId::HolePose, |header| {
             Message::HolePose(HolePose {
