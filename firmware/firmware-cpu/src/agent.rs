@@ -13,6 +13,7 @@ use agent_core::AgentLoop;
 use agent_core::config::LoopConfig;
 use agent_core::machine::{Axes, ForceMap, Machine, Outbox};
 use agent_core::trajectory::Tracker;
+use core::cell::Cell;
 use nalgebra::{Matrix3, Vector3};
 use protocol::{AgentState, FaultReason, HolePose, Message, MessageId, Node, PegState, Phase};
 
@@ -55,6 +56,10 @@ pub struct CpuMachine {
     pub(crate) goal: Vector3<f32>,
     /// Whether the last `HolePose` reported the hole aligned.
     pub(crate) aligned: bool,
+    /// The last set-point's orientation and the bits of the rotation vector it stands for
+    /// (relative to `start`, cleared when that moves): a set-point at rest (reached, held,
+    /// inserted) is not exponentiated again every tick.
+    setpoint_memo: Cell<Option<([u32; 3], Matrix3<f32>)>>,
 }
 
 impl CpuMachine {
@@ -70,7 +75,16 @@ impl CpuMachine {
 
     /// The orientation a set-point stands for.
     pub fn setpoint(&self, sp: &Tracker) -> Matrix3<f32> {
-        exp_rotation(&sp.pos) * self.start
+        let key = sp.pos.data.0[0].map(f32::to_bits);
+        // Word by word: `==` on the arrays is a `memcmp` call (≈ 85 instructions on the M4F).
+        if let Some((k, r_ref)) = self.setpoint_memo.get()
+            && k.iter().zip(key.iter()).all(|(a, b)| a == b)
+        {
+            return r_ref;
+        }
+        let r_ref = exp_rotation(&sp.pos) * self.start;
+        self.setpoint_memo.set(Some((key, r_ref)));
+        r_ref
     }
 
     /// Whether the last `HolePose` reported the hole aligned.
@@ -98,6 +112,7 @@ impl Machine for CpuMachine {
             target,
             goal: kinematics::orientation_error(&target, &start),
             aligned: false,
+            setpoint_memo: Cell::new(None),
         }
     }
 
@@ -123,6 +138,7 @@ impl Machine for CpuMachine {
 
     fn latch(&mut self, r: &Matrix3<f32>) -> Vector3<f32> {
         self.start = *r;
+        self.setpoint_memo.set(None);
         self.goal = kinematics::orientation_error(&self.target, &self.start);
         Vector3::zeros()
     }
@@ -191,14 +207,16 @@ impl Machine for CpuMachine {
     ) {
         let axis = r.column(2).into_owned();
         let mouth = axis * self.config.hole_mouth_offset_m;
-        let err = agent_core::norm(&kinematics::orientation_error(r, &self.target));
         let moving = matches!(
             state,
             AgentState::GrossMotion | AgentState::FineMotion | AgentState::Inserted
         );
+        // The orientation error (an axis-angle, ≈ 110 instructions on the M4F) last: only
+        // when the rest holds.
         self.aligned = moving
-            && err <= self.config.align_tolerance_rad
-            && agent_core::norm(w) <= self.config.align_speed_rad_s;
+            && agent_core::norm(w) <= self.config.align_speed_rad_s
+            && agent_core::norm(&kinematics::orientation_error(r, &self.target))
+                <= self.config.align_tolerance_rad;
         let aligned = self.aligned;
         out.send(MessageId::HolePose, |header| {
             Message::HolePose(HolePose {
@@ -209,5 +227,26 @@ impl Machine for CpuMachine {
                 aligned,
             })
         });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The kept set-point orientation is exp(φ) R_start bit for bit: for a repeated φ, a new one,
+    /// and after a latch has moved R_start under an unchanged φ.
+    #[test]
+    fn the_kept_setpoint_is_the_one_computed_again() {
+        let mut m = CpuMachine::new(CpuAgentConfig::default());
+        let fresh = |m: &CpuMachine, sp: &Tracker| exp_rotation(&sp.pos) * m.start;
+        let a = Tracker::at(Vector3::new(0.01, -0.02, 0.003));
+        let b = Tracker::at(Vector3::new(0.011, -0.02, 0.003));
+        for sp in [&a, &a, &b, &b, &a] {
+            assert_eq!(m.setpoint(sp), fresh(&m, sp));
+        }
+        m.latch(&exp_rotation(&Vector3::new(0.1, 0.0, -0.05)));
+        assert_eq!(m.setpoint(&a), fresh(&m, &a));
+        assert_ne!(m.setpoint(&a), exp_rotation(&a.pos));
     }
 }
