@@ -238,6 +238,7 @@ pub fn write_all(
         &dir,
         &r.recorder.ticks,
         r.period_us,
+        &r.timeline,
     )?);
     if opts.scene {
         written.append(

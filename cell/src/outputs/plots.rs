@@ -1,9 +1,12 @@
 //! Figures reproducing the paper's Figs. 11–14 (mutual position errors in the task frame, peg
-//! height, contact forces in the task frame, actuator efforts), as PNG and SVG.
+//! height, contact forces in the task frame, actuator efforts), as PNG and SVG, each panel shaded
+//! by the cell's phases (the timeline: agents' states and the plant's contact state).
 
-use crate::outputs::OutputError;
+use crate::outputs::{OutputError, palette};
 use crate::recorder::TickRecord;
+use crate::timeline::{CellPhase, Timeline};
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -18,6 +21,32 @@ pub struct Panel {
     pub title: String,
     pub y_label: String,
     pub series: Vec<Series>,
+}
+
+/// A stretch of time the cell spent in one phase \[s\].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PhaseSpan {
+    pub start_s: f64,
+    pub end_s: f64,
+    pub phase: CellPhase,
+}
+
+/// The phases as spans from each one's first entry to the next one's (the story the printed
+/// timeline tells; contact states chatter tick by tick, which the force curves show), up to the
+/// run's end `end_s`.
+pub fn phase_spans(timeline: &Timeline, period_us: u32, end_s: f64) -> Vec<PhaseSpan> {
+    let at = |tick: u32| f64::from(tick + 1) * f64::from(period_us) * 1e-6;
+    let firsts = timeline.first_entries();
+    firsts
+        .iter()
+        .enumerate()
+        .map(|(i, &(tick, phase))| PhaseSpan {
+            start_s: at(tick),
+            end_s: firsts.get(i + 1).map_or(end_s, |n| at(n.0)),
+            phase,
+        })
+        .filter(|s| s.end_s > s.start_s)
+        .collect()
 }
 
 const COLORS: [RGBColor; 6] = [
@@ -51,9 +80,48 @@ fn bounds(panel: &Panel) -> ((f64, f64), (f64, f64)) {
     ((x.0, x.1), (y.0 - pad, y.1 + pad))
 }
 
+fn rgb(c: palette::Rgb) -> RGBColor {
+    RGBColor(c.0, c.1, c.2)
+}
+
+/// Shades each phase span behind the curves; spans wide enough to read get the phase's name.
+fn draw_phases<DB: DrawingBackend>(
+    chart: &mut ChartContext<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    spans: &[PhaseSpan],
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> Result<(), String> {
+    let shade = spans.iter().map(|s| {
+        Rectangle::new(
+            [(s.start_s.max(x0), y0), (s.end_s.min(x1), y1)],
+            rgb(palette::phase(s.phase)).mix(0.12).filled(),
+        )
+    });
+    chart.draw_series(shade).map_err(|e| e.to_string())?;
+    // Names on two staggered rows, so that neighbours' names do not overlap.
+    let min_width = 0.04 * (x1 - x0);
+    let row = 0.06 * (y1 - y0);
+    let names = spans
+        .iter()
+        .filter(|s| s.end_s - s.start_s >= min_width)
+        .enumerate()
+        .map(|(i, s)| {
+            Text::new(
+                s.phase.label(),
+                (s.start_s.max(x0), y1 - row * (i % 2) as f64),
+                ("sans-serif", 13)
+                    .into_font()
+                    .color(&rgb(palette::phase(s.phase))),
+            )
+        });
+    chart.draw_series(names).map_err(|e| e.to_string())?;
+    Ok(())
+}
+
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     panel: &Panel,
+    spans: &[PhaseSpan],
 ) -> Result<(), String> {
     let ((x0, x1), (y0, y1)) = bounds(panel);
     let mut chart = ChartBuilder::on(area)
@@ -69,6 +137,7 @@ fn draw_panel<DB: DrawingBackend>(
         .y_desc(panel.y_label.as_str())
         .draw()
         .map_err(|e| e.to_string())?;
+    draw_phases(&mut chart, spans, (x0, x1), (y0, y1))?;
     for (i, s) in panel.series.iter().enumerate() {
         let color = COLORS[i % COLORS.len()];
         chart
@@ -98,17 +167,18 @@ fn draw_panel<DB: DrawingBackend>(
 fn draw_all<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     panels: &[Panel],
+    spans: &[PhaseSpan],
 ) -> Result<(), String> {
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let areas = root.split_evenly((panels.len().max(1), 1));
     for (area, panel) in areas.iter().zip(panels) {
-        draw_panel(area, panel)?;
+        draw_panel(area, panel, spans)?;
     }
     root.present().map_err(|e| e.to_string())
 }
 
-/// Writes `<base>.png` and `<base>.svg`; an error names the file.
-pub fn figure(base: &Path, panels: &[Panel]) -> Result<(), OutputError> {
+/// Writes `<base>.png` and `<base>.svg`, each panel shaded by `spans`; an error names the file.
+pub fn figure(base: &Path, panels: &[Panel], spans: &[PhaseSpan]) -> Result<(), OutputError> {
     crate::outputs::fonts::register();
     let h = 420 * panels.len().max(1) as u32;
     let png = base.with_extension("png");
@@ -120,9 +190,15 @@ pub fn figure(base: &Path, panels: &[Panel]) -> Result<(), OutputError> {
     draw_all(
         BitMapBackend::new(&png, (1000, h)).into_drawing_area(),
         panels,
+        spans,
     )
     .map_err(failed(&png))?;
-    draw_all(SVGBackend::new(&svg, (1000, h)).into_drawing_area(), panels).map_err(failed(&svg))?;
+    draw_all(
+        SVGBackend::new(&svg, (1000, h)).into_drawing_area(),
+        panels,
+        spans,
+    )
+    .map_err(failed(&svg))?;
     Ok(())
 }
 
@@ -160,12 +236,15 @@ fn series(
     }
 }
 
-/// Writes fig11..fig14 into `dir`; `window` selects the ticks (e.g. from the switch on).
+/// Writes fig11..fig14 into `dir`, shaded by the phases of `timeline`.
 pub fn paper_figures(
     dir: &Path,
     ticks: &[TickRecord],
     period_us: u32,
+    timeline: &Timeline,
 ) -> Result<Vec<String>, OutputError> {
+    let end_s = ticks.last().map_or(0.0, |t| time_s(t, period_us));
+    let spans = phase_spans(timeline, period_us, end_s);
     let mm = 1e3;
     let s = |label: &str, f: &dyn Fn(&TickRecord) -> f64| series(ticks, period_us, label, f);
     let figs = [
@@ -186,6 +265,12 @@ pub fn paper_figures(
                     y_label: "z [mm]".into(),
                     series: vec![s("z (mutual distance)", &|t| t.plant.tip_task[2] * mm)],
                 },
+                // The wrist's accommodation: it turns the hole axis onto the peg's.
+                Panel {
+                    title: "Fig. 11c — mutual tilt (peg axis to hole axis)".into(),
+                    y_label: "tilt [°]".into(),
+                    series: vec![s("tilt", &|t| t.plant.tilt_rad.to_degrees())],
+                },
             ],
         ),
         (
@@ -205,6 +290,11 @@ pub fn paper_figures(
                     s("Fx", &|t| t.plant.wrench_task[0]),
                     s("Fy", &|t| t.plant.wrench_task[1]),
                     s("Fz", &|t| t.plant.wrench_task[2]),
+                    // What the run's peak force is taken from: the end-of-tick sample misses impacts a
+                    // few sub-steps long.
+                    s("|F|, peak over the tick's sub-steps", &|t| {
+                        t.plant.peak_force_n.max(t.plant.contact_force_n())
+                    }),
                 ],
             }],
         ),
@@ -234,9 +324,56 @@ pub fn paper_figures(
     ];
     let mut written = Vec::new();
     for (name, panels) in figs {
-        figure(&dir.join(name), &panels)?;
+        figure(&dir.join(name), &panels, &spans)?;
         written.push(format!("{name}.png"));
         written.push(format!("{name}.svg"));
     }
     Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::timeline::AgentView;
+    use host_plant::ContactState as C;
+    use protocol::AgentState as S;
+
+    #[test]
+    fn phase_spans_follow_first_entries_and_ignore_contact_chatter() {
+        let mut t = Timeline::default();
+        let v = |state| AgentView {
+            state,
+            ..AgentView::default()
+        };
+        let steps = [
+            (S::GrossMotion, C::Free),
+            (S::FineMotion, C::Free),
+            (S::FineMotion, C::Free),
+            (S::FineMotion, C::ChamferCrossing),
+            (S::FineMotion, C::Free),
+            (S::FineMotion, C::ChamferCrossing),
+            (S::FineMotion, C::OnePoint),
+            (S::Inserted, C::Free),
+        ];
+        for (k, (state, contact)) in (0u32..).zip(steps) {
+            t.update(k, &v(state), &v(state), contact);
+        }
+        let spans = phase_spans(&t, 1000, 0.010);
+        let got: Vec<(f64, f64, CellPhase)> = spans
+            .iter()
+            .map(|s| ((s.start_s * 1e3).round(), (s.end_s * 1e3).round(), s.phase))
+            .collect();
+        use CellPhase as P;
+        assert_eq!(
+            got,
+            vec![
+                (1.0, 2.0, P::GrossMotion),
+                (2.0, 3.0, P::Switch),
+                (3.0, 4.0, P::Approach),
+                (4.0, 7.0, P::ChamferCrossing),
+                (7.0, 8.0, P::OnePoint),
+                (8.0, 10.0, P::Inserted),
+            ]
+        );
+    }
 }
