@@ -816,3 +816,54 @@ fn stuck_inside_the_bore_is_a_jam_at_the_programmed_force_never_more() {
         "peak {peak} N after the impact, {programmed} N programmed"
     );
 }
+
+/// Issue 12, mechanism 4: a long stall let go at once threw the peg up to 3.5 mm past the
+/// programmed depth (the push held the set-point beyond the tip). Here a stop 5 mm inside the
+/// bore holds the peg until the push is at its strongest, then vanishes: the peg must end within
+/// 0.5 mm of the programmed depth and never pass it by more, measured on the plant.
+#[test]
+fn a_jam_released_at_full_push_stops_within_half_a_millimetre_of_the_programmed_depth() {
+    let cfg = RccAgentConfig::default();
+    let depth = f64::from(cfg.control.task.insertion_depth_m);
+    let mut c = armed(cfg, HOME);
+    let face = -0.005;
+    c.plant.face = Some(face);
+    c.command(Command::Start);
+    c.run_until(30_000, |c| c.plant.tip_w().z < face + 1e-4)
+        .unwrap();
+    let force = |c: &Cell| (face - c.plant.tip_w().z).max(0.0) * 1.0e6;
+    // Stall for 0.6 s (well short of the jam verdict; the push is relieved and comes back every
+    // 0.25 s), then let go at a tick where it pushes at ≥ 70 % of the stall's strongest push
+    // after the impact rang down (0.3 s).
+    c.run(300);
+    let mut strongest = 0.0f64;
+    for _ in 0..300 {
+        c.tick();
+        strongest = strongest.max(force(&c));
+    }
+    c.run_until(1_000, |c| force(c) >= 0.7 * strongest)
+        .expect("the push came back");
+    let released = force(&c);
+    assert_ne!(c.agent.state(), AgentState::Fault, "{:?}", c.agent.fault());
+    c.plant.face = None;
+    let mut deepest = 0.0f64;
+    let inserted = c.run_until(20_000, |c| c.agent.state() == AgentState::Inserted);
+    for _ in 0..500 {
+        deepest = deepest.max(-c.plant.tip_w().z);
+        c.tick();
+    }
+    assert!(
+        inserted.is_some(),
+        "not inserted after the release: {:?} {:?}",
+        c.agent.state(),
+        c.agent.fault()
+    );
+    let end = -c.plant.tip_w().z;
+    assert!(
+        (end - depth).abs() <= 5e-4 && deepest <= depth + 5e-4,
+        "released at {released:.1} N: ended {:.3} mm, deepest {:.3} mm, programmed {:.3} mm",
+        end * 1e3,
+        deepest * 1e3,
+        depth * 1e3
+    );
+}
