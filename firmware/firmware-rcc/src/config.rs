@@ -297,6 +297,11 @@ pub fn task_mass(g: &RccGeometry, p: &Vector3<f32>, m_act: f32, m_platform: f32)
     }
 }
 
+/// The leg-axis mass the drive's rotor and ball screw reflect, (2.09e-5 + 1.5e-5) kg·m² ×
+/// (2π / 5 mm)² \[kg\]: the acceleration feed-forward's (the gains are sized on the rotor's
+/// 33 kg alone).
+pub const DRIVE_INERTIA_MASS_KG: f32 = 56.7;
+
 /// The rate the z integral learns the gravity model's error at, while cruising \[N/(m·s)\]: the
 /// gross-motion PID's K_I (a corner at K_I/K_P = 10 rad/s, learned within the pre-mate move's
 /// and the approach's cruises).
@@ -349,7 +354,7 @@ impl Default for RccAgentConfig {
             chamfer_depth_m: 5.0e-4,
             moving_mass_kg,
             reflected_mass_kg,
-            task_mass_kg: m_eq,
+            task_mass_kg: task_mass(&geometry, &p, DRIVE_INERTIA_MASS_KG, moving_mass_kg),
             cruise_min_speed_m_s: 2.0e-3,
             cruise_max_accel_m_s2: 0.02,
             guard: GuardConfig {
