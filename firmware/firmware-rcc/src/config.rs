@@ -341,8 +341,8 @@ impl Default for RccAgentConfig {
         Self {
             geometry,
             control,
-            gross_limits: limits(0.1, 0.5),
-            approach_limits: limits(0.02, 0.2),
+            gross_limits: limits(0.1, 1.0),
+            approach_limits: limits(0.02, 0.4),
             stop_limits: limits(0.005, 0.2),
             approach_height_m: 0.012,
             premate_tolerance_m: 5.0e-4,
@@ -362,7 +362,7 @@ impl Default for RccAgentConfig {
                 speed_m_s: 6.5e-4,
                 chamfer_speed_m_s: 8.0e-4,
                 below_speed_m_s: 3.0e-3,
-                decel_m_s2: 0.1,
+                decel_m_s2: 0.2,
                 lag_m: 3.0e-4,
                 slow_lag_m: 5.0e-5,
                 slow_frac: 0.6,
@@ -388,7 +388,7 @@ impl Default for RccAgentConfig {
             },
             bore: BoreConfig {
                 speed_m_s: 0.025,
-                decel_m_s2: 0.1,
+                decel_m_s2: 0.2,
                 entry_rate_per_s: 5.0,
                 probe_min_slide_m: 5.0e-6,
                 probe_speed_m_s: 3.0e-4,
