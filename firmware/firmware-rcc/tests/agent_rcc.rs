@@ -22,7 +22,8 @@ const L: f64 = 0.08;
 const D0: f64 = 0.25;
 const COUNT: f64 = 0.005 / 16384.0;
 const PEAK: f64 = 2160.0;
-const M_ACT: f64 = 33.0;
+/// Each actuator's reflected mass: rotor and ball screw, (2.09e-5 + 1.5e-5) kg·m² × (2π / 5 mm)².
+const M_ACT: f64 = 56.7;
 const M_P: f64 = 3.0;
 
 fn thetas() -> [f64; 3] {
