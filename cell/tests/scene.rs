@@ -17,9 +17,9 @@ use std::collections::BTreeMap;
 use std::io::Cursor;
 use std::sync::OnceLock;
 
-/// Past the first contacts of the reference assembly (chamfer crossing at ≈ 2740 ticks, one-point
-/// contact in the bore at ≈ 3050, inserted at ≈ 4230).
-const TICKS: u32 = 4200;
+/// Past the first contacts of the reference assembly (chamfer crossing at ≈ 2480 ticks, one-point
+/// contact in the bore at ≈ 2720, inserted at ≈ 3880).
+const TICKS: u32 = 3800;
 
 fn shared() -> &'static (RunResult, Vec<u8>) {
     static RUN: OnceLock<(RunResult, Vec<u8>)> = OnceLock::new();
@@ -300,7 +300,7 @@ fn the_scene_shows_the_plants_poses_legs_and_contacts() {
         with_contacts += usize::from(!want.is_empty());
     }
     assert!(
-        sampled > 400 && with_contacts > 10,
+        sampled > 350 && with_contacts > 10,
         "{sampled} {with_contacts}"
     );
 }

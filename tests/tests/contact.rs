@@ -2,8 +2,10 @@
 //! how it stops when it cannot. The bounds are issue 12's targets; the forces are the plant's
 //! physical peak over its sub-steps (an impact lasts ≈ 3 ms, a per-tick sample misses most of it).
 
+use agent_core::io::{Agent, TickInput, TickOutput};
 use hal_sim::FaultInjection;
 use hil_tests::run_in_process;
+use host_plant::ContactState;
 use pkm_cell::lockstep::{RunOptions, RunResult};
 use pkm_cell::timeline::CellPhase;
 use pkm_cell::{Scenario, Verdict};
@@ -354,4 +356,250 @@ fn hole_higher_than_calibrated_stops_the_translator_at_the_impact() {
             "{end:?}"
         );
     }
+}
+
+/// The set-point's acceleration was fed forward with the rotor's reflected mass alone (33 kg per
+/// leg; the ball screw adds 24 kg): decelerating into the guard band the tip overshot its
+/// set-point by 0.1 mm and stuck there for 0.15 s (the reference's tip at 0.487 mm from 1.30 to
+/// 1.45 s) until the set-point caught up. From the band's top to the first contact the tip now
+/// descends at least 0.25 mm/s over every 100 ms (the slowest is the first, ≈ 0.4 mm/s, while
+/// the tip takes up the friction's lag of 0.03 mm at the guarded 0.65 mm/s).
+#[test]
+fn the_tip_does_not_stick_at_the_top_of_the_guard_band() {
+    let r = run(&bundled("reference"));
+    let contact = first_contact_tick(&r).unwrap();
+    let heights: Vec<(u32, f64)> = r
+        .recorder
+        .ticks
+        .iter()
+        .filter(|k| k.tick < contact && k.plant.tip_task[2] <= 0.5e-3)
+        .map(|k| (k.tick, k.plant.tip_task[2]))
+        .collect();
+    assert!(heights.len() > 500, "{} ticks in the band", heights.len());
+    for w in heights.windows(101) {
+        let ((t0, z0), (t1, z1)) = (w[0], w[100]);
+        let speed = (z0 - z1) / (f64::from(t1 - t0) * f64::from(r.period_us) * 1e-6);
+        assert!(
+            speed >= 0.25e-3,
+            "ticks {t0}–{t1}: the tip descends at {:.3} mm/s at {:.3} mm",
+            speed * 1e3,
+            z1 * 1e3
+        );
+    }
+}
+
+/// The longest two-point stall in `ticks` (time \[s\], the plant's contact state, the true depth
+/// \[m\]) \[s\]. A stall is a stretch of two-point contact — broken by no more than 5 ms of another
+/// state (the state flickers as the contacts chatter) — over which the true depth grows by less
+/// than 0.1 mm: slower than 0.33 mm/s over 0.3 s, against the 20 mm/s the bore allows.
+fn longest_two_point_stall_s(ticks: impl IntoIterator<Item = (f64, ContactState, f64)>) -> f64 {
+    const PROGRESS_M: f64 = 1.0e-4;
+    const FLICKER_S: f64 = 0.005;
+    let mut longest = 0.0f64;
+    // (when the stall began, its depth then, the last two-point tick)
+    let mut stall: Option<(f64, f64, f64)> = None;
+    for (t, contact, depth) in ticks {
+        if contact != ContactState::TwoPoint {
+            continue;
+        }
+        stall = match stall {
+            Some((t0, d0, last)) if t - last <= FLICKER_S && depth < d0 + PROGRESS_M => {
+                longest = longest.max(t - t0);
+                Some((t0, d0, t))
+            }
+            _ => Some((t, depth, t)),
+        };
+    }
+    longest
+}
+
+/// The plant's truth of run `r` for [`longest_two_point_stall_s`].
+fn two_point_truth(r: &RunResult) -> impl Iterator<Item = (f64, ContactState, f64)> + '_ {
+    r.recorder.ticks.iter().map(|k| {
+        let p = &k.plant;
+        (p.time_us as f64 * 1e-6, p.contact, p.depth_m)
+    })
+}
+
+#[test]
+fn the_stall_measure_counts_two_point_contact_without_depth_progress() {
+    use ContactState::{OnePoint, TwoPoint};
+    let at = |ms: u32, c, mm: f64| (f64::from(ms) * 1e-3, c, mm * 1e-3);
+    // 0.4 s wedged at 7 mm with one-tick flickers to one-point contact: one stall.
+    let wedged = (0..=400).map(|ms| at(ms, if ms % 50 == 25 { OnePoint } else { TwoPoint }, 7.0));
+    assert!((longest_two_point_stall_s(wedged) - 0.4).abs() < 2e-3);
+    // Sliding in two-point contact at 1 mm/s: progress, never longer than 0.1 s without 0.1 mm.
+    let sliding = (0..=1000).map(|ms| at(ms, TwoPoint, 5.0 + f64::from(ms) * 1e-3));
+    assert!(longest_two_point_stall_s(sliding) <= 0.101);
+    // Two 0.2 s stalls 20 ms apart in one-point contact: two stalls, not one of 0.42 s.
+    let apart = (0..=420).map(|ms| {
+        at(
+            ms,
+            if (200..220).contains(&ms) {
+                OnePoint
+            } else {
+                TwoPoint
+            },
+            3.0,
+        )
+    });
+    assert!((longest_two_point_stall_s(apart) - 0.2).abs() < 2e-3);
+}
+
+/// Issue 12's target: no two-point stall longer than 0.3 s in the bundled reference and
+/// paper-hardest runs, by the plant's contact state and true depth.
+#[test]
+fn the_bundled_insertions_never_stall_in_two_point_contact() {
+    for name in ["reference", "paper-hardest"] {
+        let r = run(&bundled(name));
+        let stall = longest_two_point_stall_s(two_point_truth(&r));
+        let two_point = r
+            .recorder
+            .ticks
+            .iter()
+            .filter(|k| k.plant.contact == ContactState::TwoPoint)
+            .count();
+        eprintln!(
+            "{name}: {}, two-point {two_point} ticks, longest stall {stall:.3} s",
+            summary(&r)
+        );
+        assert!(
+            matches!(r.verdict, Verdict::Inserted { .. }),
+            "{}",
+            summary(&r)
+        );
+        assert!(stall <= 0.3, "{name}: a two-point stall of {stall:.3} s");
+    }
+}
+
+/// The translator with its tilt estimate recorded after every tick: board time \[µs\], the
+/// estimate (W) \[rad\], and whether it was inserting in the bore (where it estimates).
+struct TiltProbe {
+    inner: firmware_rcc::RccAgent,
+    estimates: Vec<(u64, [f32; 3], bool)>,
+}
+
+impl Agent for TiltProbe {
+    fn tick(&mut self, input: &TickInput<'_>, out: &mut TickOutput) {
+        self.inner.tick(input, out);
+        let t = self.inner.machine().tilt_estimate();
+        let in_bore = self.inner.machine().stage() == firmware_rcc::plan::RccStage::Bore;
+        self.estimates
+            .push((input.now_us, [t.x, t.y, t.z], in_bore));
+    }
+    fn state(&self) -> protocol::AgentState {
+        self.inner.state()
+    }
+    fn phase(&self) -> protocol::Phase {
+        self.inner.phase()
+    }
+    fn fault(&self) -> protocol::FaultReason {
+        self.inner.fault()
+    }
+}
+
+/// Runs `sc` with the translator's tilt estimate recorded.
+fn run_probing_tilt(sc: &Scenario) -> (RunResult, Vec<(u64, [f32; 3], bool)>) {
+    let opts = RunOptions {
+        max_ticks: Some(hil_tests::TEST_MAX_TICKS),
+        ..RunOptions::default()
+    };
+    let make = |rcc, cpu| {
+        let probe = TiltProbe {
+            inner: firmware_rcc::RccAgent::new(rcc),
+            estimates: Vec::new(),
+        };
+        (probe, firmware_cpu::CpuAgent::new(cpu))
+    };
+    let (r, agents) =
+        pkm_cell::inprocess::run_with(sc, &opts, FaultInjection::NONE, make, &mut |_| {})
+            .expect("in-process run");
+    let estimates = std::mem::take(&mut agents.rcc.agent().estimates.clone());
+    (r, estimates)
+}
+
+/// Issue 12: the translator's tilt estimate against the plant's true relative tilt, over a run of
+/// the reference with the wrist's base tilted by `tilt` (x, y) \[°\]. The truth (the rotation
+/// that turns the hole onto the peg, W ≈ world axes) is the base's tilt error plus the wrist's
+/// true orientation, small-angle; it must agree with the plant's tilt angle. Where the geometry
+/// forces two-point contact (θ·ℓ ≥ 2·c_R at depth ℓ ≥ 2 mm: a straight peg cannot fit) while
+/// the translator inserts in the bore, the wall must be pushing the tip, so the estimate must
+/// see the tilt: within 30° of its direction, at least a quarter of its size and never more
+/// than it (the wrist is never asked to turn past alignment). Returns how many ticks were so
+/// judged.
+fn assert_tilt_estimate_sees_forced_contact(tilt: [f64; 2]) -> usize {
+    let mut sc = bundled("reference");
+    sc.placement.cpu_base_tilt_deg = [tilt[0], tilt[1], 0.0];
+    let c_r = (sc.parts.hole_diameter_m - sc.parts.peg_diameter_m) / 2.0;
+    let (r, estimates) = run_probing_tilt(&sc);
+    // Not asserted inserted: the estimate is judged wherever the peg goes.
+    eprintln!("tilt {tilt:?}°: {}", summary(&r));
+    let mut estimates = estimates.iter().peekable();
+    let (mut est, mut in_bore, mut judged) = ([0.0f32; 3], false, 0);
+    for (k, scene) in r.recorder.ticks.iter().zip(&r.recorder.scene.ticks) {
+        let p = &k.plant;
+        // The estimate of the tick that led to this plant state.
+        while let Some((_, e, b)) = estimates.next_if(|(t, ..)| *t < p.time_us) {
+            (est, in_bore) = (*e, *b);
+        }
+        let want = [
+            -(tilt[0].to_radians() + 2.0 * scene.q[0]),
+            -(tilt[1].to_radians() + 2.0 * scene.q[1]),
+        ];
+        let theta = want[0].hypot(want[1]);
+        assert!(
+            (theta - p.tilt_rad).abs() < 1e-4,
+            "tick {}: the truth {theta} rad is not the plant's {} rad",
+            k.tick,
+            p.tilt_rad
+        );
+        let lever = p.depth_m;
+        if !in_bore || lever < 2.0e-3 || theta * lever < 2.0 * c_r {
+            continue;
+        }
+        judged += 1;
+        let e = [f64::from(est[0]), f64::from(est[1])];
+        let size = e[0].hypot(e[1]);
+        let cos = (e[0] * want[0] + e[1] * want[1]) / (size * theta).max(1e-12);
+        let at = format!(
+            "tilt {tilt:?}°, depth {:.2} mm: estimate ({:.3}, {:.3})°, truth ({:.3}, {:.3})°",
+            lever * 1e3,
+            e[0].to_degrees(),
+            e[1].to_degrees(),
+            want[0].to_degrees(),
+            want[1].to_degrees()
+        );
+        assert!(cos >= 30f64.to_radians().cos(), "direction: {at}");
+        assert!(size >= 0.25 * theta && size <= theta, "size: {at}");
+    }
+    judged
+}
+
+/// The tilt estimate over tilts of 0.3–0.45° in six directions.
+#[test]
+fn the_tilt_estimate_points_along_the_true_tilt_wherever_the_peg_must_touch_the_wall() {
+    let judged: usize = [
+        [0.0, 0.3],
+        [-0.25, 0.25],
+        [0.0, 0.45],
+        [0.45, 0.0],
+        [0.3, 0.3],
+        [0.0, -0.4],
+    ]
+    .into_iter()
+    .map(assert_tilt_estimate_sees_forced_contact)
+    .sum();
+    assert!(judged >= 50, "only {judged} ticks forced two-point contact");
+}
+
+/// Known defect (main 05244aa too): with the wrist's base tilted (-0.3, -0.3)° the wrist turns
+/// the hole to 0.14° by 2 mm, then the estimate reads ≈ 0.01°, 80° off the truth (-0.14, 0.04)°,
+/// at 9.5 mm although the peg must touch the wall there; the wrist stops turning and the peg
+/// wedges at 14.7 mm (main's run slid through at 10 N). At (0.3, -0.3)° the same at 8.2 mm:
+/// ≈ 0.006° against (0.17, 0.03)°, wedged at 11.7 mm (main: at 10.2 mm).
+#[test]
+#[ignore = "known defect: the tilt estimate misses a residual 0.14° tilt (see the doc comment)"]
+fn the_tilt_estimate_sees_the_residual_tilt_after_the_first_turn() {
+    assert_tilt_estimate_sees_forced_contact([-0.3, -0.3]);
+    assert_tilt_estimate_sees_forced_contact([0.3, -0.3]);
 }

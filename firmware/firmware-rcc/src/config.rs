@@ -252,8 +252,10 @@ pub struct RccAgentConfig {
     pub moving_mass_kg: f32,
     /// Inertia each actuator reflects onto its limb axis \[kg\].
     pub reflected_mass_kg: f32,
-    /// The task-space mass at the working pose (x, y, z) \[kg\]: the set-point's acceleration
-    /// is fed forward with it where the set-point is a smooth move (gross motion, the approach),
+    /// The task-space mass at the working pose (x, y, z) \[kg\] of the rotor's and the ball
+    /// screw's reflected mass (`DRIVE_INERTIA_MASS_KG`; the gains are sized on the rotor's
+    /// `reflected_mass_kg`): the set-point's acceleration is fed forward with it where the
+    /// set-point is a smooth move (gross motion, the approach),
     /// so the tip does not lag by m·a/K (0.7 mm at 0.5 m/s² along z) and the integral, learning
     /// only while cruising, need not make up for it.
     pub task_mass_kg: [f32; 3],
