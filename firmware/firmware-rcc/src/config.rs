@@ -252,8 +252,10 @@ pub struct RccAgentConfig {
     pub moving_mass_kg: f32,
     /// Inertia each actuator reflects onto its limb axis \[kg\].
     pub reflected_mass_kg: f32,
-    /// The task-space mass at the working pose (x, y, z) \[kg\]: the set-point's acceleration
-    /// is fed forward with it where the set-point is a smooth move (gross motion, the approach),
+    /// The task-space mass at the working pose (x, y, z) \[kg\] of the rotor's and the ball
+    /// screw's reflected mass (`DRIVE_INERTIA_MASS_KG`; the gains are sized on the rotor's
+    /// `reflected_mass_kg`): the set-point's acceleration is fed forward with it where the
+    /// set-point is a smooth move (gross motion, the approach),
     /// so the tip does not lag by m·a/K (0.7 mm at 0.5 m/s² along z) and the integral, learning
     /// only while cruising, need not make up for it.
     pub task_mass_kg: [f32; 3],
@@ -297,6 +299,11 @@ pub fn task_mass(g: &RccGeometry, p: &Vector3<f32>, m_act: f32, m_platform: f32)
     }
 }
 
+/// The leg-axis mass the drive's rotor and ball screw reflect, (2.09e-5 + 1.5e-5) kg·m² ×
+/// (2π / 5 mm)² \[kg\]: the acceleration feed-forward's (the gains are sized on the rotor's
+/// 33 kg alone).
+pub const DRIVE_INERTIA_MASS_KG: f32 = 56.7;
+
 /// The rate the z integral learns the gravity model's error at, while cruising \[N/(m·s)\]: the
 /// gross-motion PID's K_I (a corner at K_I/K_P = 10 rad/s, learned within the pre-mate move's
 /// and the approach's cruises).
@@ -336,7 +343,7 @@ impl Default for RccAgentConfig {
         Self {
             geometry,
             control,
-            gross_limits: limits(0.1, 0.5),
+            gross_limits: limits(0.1, 1.0),
             approach_limits: limits(0.02, 0.2),
             stop_limits: limits(0.005, 0.2),
             approach_height_m: 0.012,
@@ -349,7 +356,7 @@ impl Default for RccAgentConfig {
             chamfer_depth_m: 5.0e-4,
             moving_mass_kg,
             reflected_mass_kg,
-            task_mass_kg: m_eq,
+            task_mass_kg: task_mass(&geometry, &p, DRIVE_INERTIA_MASS_KG, moving_mass_kg),
             cruise_min_speed_m_s: 2.0e-3,
             cruise_max_accel_m_s2: 0.02,
             guard: GuardConfig {
@@ -383,7 +390,7 @@ impl Default for RccAgentConfig {
             },
             bore: BoreConfig {
                 speed_m_s: 0.025,
-                decel_m_s2: 0.1,
+                decel_m_s2: 0.2,
                 entry_rate_per_s: 5.0,
                 probe_min_slide_m: 5.0e-6,
                 probe_speed_m_s: 3.0e-4,
