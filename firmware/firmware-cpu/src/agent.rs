@@ -60,6 +60,12 @@ pub struct CpuMachine {
     /// (relative to `start`, cleared when that moves): a set-point at rest (reached, held,
     /// inserted) is not exponentiated again every tick.
     setpoint_memo: Cell<Option<([u32; 3], Matrix3<f32>)>>,
+    /// The Euler angles (and their sines and cosines) of the orientation the warm Newton built
+    /// last, with that rotation's bits: the next tick's Newton starts from them when its guess
+    /// is that rotation, instead of re-deriving them from it.
+    /// (The bits of a NaN matrix when there is none: no guess matches them.)
+    euler_key: Cell<[[u32; 3]; 3]>,
+    euler_memo: Cell<(Vector3<f32>, kinematics::EulerTrig)>,
 }
 
 impl CpuMachine {
@@ -113,6 +119,11 @@ impl Machine for CpuMachine {
             goal: kinematics::orientation_error(&target, &start),
             aligned: false,
             setpoint_memo: Cell::new(None),
+            euler_key: Cell::new([[f32::NAN.to_bits(); 3]; 3]),
+            euler_memo: Cell::new((
+                Vector3::zeros(),
+                kinematics::EulerTrig::of(&Vector3::zeros()),
+            )),
         }
     }
 
@@ -129,7 +140,22 @@ impl Machine for CpuMachine {
     }
 
     fn forward_warm(&self, a: &[f32; 3], guess: &Matrix3<f32>) -> Result<Matrix3<f32>, KinError> {
-        kinematics::forward_warm(&self.config.geometry, a, guess)
+        let key = self.euler_key.get();
+        // Word by word: `==` on the arrays is a `memcmp` call.
+        let hit = key
+            .as_flattened()
+            .iter()
+            .zip(guess.data.0.as_flattened().iter())
+            .all(|(k, v)| *k == v.to_bits());
+        let start = if hit {
+            Some(self.euler_memo.get())
+        } else {
+            None
+        };
+        let w = kinematics::forward_warm_from(&self.config.geometry, a, guess, start)?;
+        self.euler_key.set(w.r.data.0.map(|c| c.map(f32::to_bits)));
+        self.euler_memo.set((w.e, w.trig));
+        Ok(w.r)
     }
 
     fn raw_rate(&self, r: &Matrix3<f32>, prev: &Matrix3<f32>, dt: f32) -> Vector3<f32> {
@@ -248,5 +274,38 @@ mod tests {
         m.latch(&exp_rotation(&Vector3::new(0.1, 0.0, -0.05)));
         assert_eq!(m.setpoint(&a), fresh(&m, &a));
         assert_ne!(m.setpoint(&a), exp_rotation(&a.pos));
+    }
+
+    /// The warm Newton started from the last result's kept Euler angles lands where the one
+    /// from the guess's own angles does (to f32 rounding, the slides' residual within Newton's
+    /// tolerance), tick after tick along a turn; a guess that is not the last result is solved
+    /// from its own angles, bit for bit as `kinematics::forward_warm`.
+    #[test]
+    fn the_kept_euler_angles_start_the_newton_of_the_last_result() {
+        let m = CpuMachine::new(CpuAgentConfig::default());
+        let g = m.config.geometry;
+        let mut pose = Matrix3::identity();
+        for i in 0..1_500 {
+            let t = i as f32 * 1.0e-3;
+            let phi = Vector3::new(
+                0.2 * (3.0 * t).sin(),
+                -0.15 * t,
+                0.1 * (2.0 * t).cos() - 0.1,
+            );
+            let a = kinematics::inverse(&g, &exp_rotation(&phi)).expect("inside the ball");
+            let kept = m.forward_warm(&a, &pose).expect("kept angles");
+            let fresh = kinematics::forward_warm(&g, &a, &pose).expect("guess's angles");
+            assert!((kept - fresh).amax() <= 2.0e-6, "tick {i}");
+            let back = kinematics::inverse(&g, &kept).expect("a measured pose");
+            let res = back.iter().zip(a.iter()).map(|(x, y)| (x - y).abs());
+            assert!(res.fold(0.0, f32::max) <= 1.0e-7, "tick {i}");
+            pose = kept;
+        }
+        let a = kinematics::inverse(&g, &exp_rotation(&Vector3::new(0.05, 0.0, 0.0))).unwrap();
+        let other = exp_rotation(&Vector3::new(0.04, 0.01, 0.0));
+        assert_eq!(
+            m.forward_warm(&a, &other),
+            kinematics::forward_warm(&g, &a, &other)
+        );
     }
 }

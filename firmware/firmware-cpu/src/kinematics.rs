@@ -30,6 +30,8 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod direct;
+pub(crate) use direct::forward_warm_from;
+pub(crate) use rotation::EulerTrig;
 mod error;
 mod geometry;
 mod inverse;

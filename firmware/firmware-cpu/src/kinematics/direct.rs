@@ -150,17 +150,41 @@ pub fn forward_warm(
     a: &[f32; 3],
     guess: &Matrix3<f32>,
 ) -> Result<Matrix3<f32>, KinError> {
+    forward_warm_from(g, a, guess, None).map(|w| w.r)
+}
+
+/// A rotation the warm Newton built from Euler angles: R = `trig.rotation()`, `trig` =
+/// `EulerTrig::of(&e)`. The next tick's Newton starts from these angles and their sines and
+/// cosines instead of re-deriving them from R (three `atan2f`, three `sin_cos`, R built again:
+/// ≈ 250 instructions on the M4F).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Warm {
+    pub(crate) r: Matrix3<f32>,
+    pub(crate) e: Vector3<f32>,
+    pub(crate) trig: EulerTrig,
+}
+
+/// [`forward_warm`], started from `start`'s angles when given (`guess` must be the rotation a
+/// [`Warm`] result built from them: the caller checks it; such a rotation is finite), else from
+/// those of `guess` ([`euler_from_rotation`]); with the result's angles.
+#[inline(always)]
+pub(crate) fn forward_warm_from(
+    g: &CpuGeometry,
+    a: &[f32; 3],
+    guess: &Matrix3<f32>,
+    start: Option<(Vector3<f32>, EulerTrig)>,
+) -> Result<Warm, KinError> {
     check_slides(g, a)?;
-    if !guess.iter().all(|v| v.is_finite()) {
+    if start.is_none() && !guess.iter().all(|v| v.is_finite()) {
         return Err(KinError::NonFinite);
     }
-    let (r, built) = newton(g, a, guess)?;
+    let (w, built) = newton_from(g, a, guess, start)?;
     if built {
-        check_built_rotation(g, &r)?;
+        check_built_rotation(g, &w.r)?;
     } else {
-        check_workspace(g, &r)?;
+        check_workspace(g, &w.r)?;
     }
-    Ok(r)
+    Ok(w)
 }
 
 /// Bounded Newton iteration on the Euler angles; no limits checked. With the rotation, whether
@@ -171,11 +195,27 @@ fn newton(
     a: &[f32; 3],
     guess: &Matrix3<f32>,
 ) -> Result<(Matrix3<f32>, bool), KinError> {
+    newton_from(g, a, guess, None).map(|(w, built)| (w.r, built))
+}
+
+/// [`newton`] from `start`'s angles (`guess` built from them) or, without, from `guess`'s.
+#[inline(always)]
+fn newton_from(
+    g: &CpuGeometry,
+    a: &[f32; 3],
+    guess: &Matrix3<f32>,
+    start: Option<(Vector3<f32>, EulerTrig)>,
+) -> Result<(Warm, bool), KinError> {
     let target = Vector3::new(a[0], a[1], a[2]);
-    let mut e = euler_from_rotation(guess);
     // The angles' sines and cosines once per iterate, for both R and the Jacobian.
-    let mut trig = EulerTrig::of(&e);
-    let mut r = trig.rotation();
+    let (mut e, mut trig, mut r) = match start {
+        Some((e, trig)) => (e, trig, *guess),
+        None => {
+            let e = euler_from_rotation(guess);
+            let trig = EulerTrig::of(&e);
+            (e, trig, trig.rotation())
+        }
+    };
     let mut converged = false;
     for _ in 0..NEWTON_MAX_ITER {
         let res = target - slides(g, &r);
@@ -199,5 +239,6 @@ fn newton(
     if !converged && !((target - slides(g, &r)).amax() <= RESIDUAL_TOL) {
         return Err(KinError::NotConverged);
     }
-    Ok((r, e.iter().all(|v| v.abs() <= BUILT_ANGLE_MAX)))
+    let built = e.iter().all(|v| v.abs() <= BUILT_ANGLE_MAX);
+    Ok((Warm { r, e, trig }, built))
 }
