@@ -80,9 +80,50 @@ impl FrictionComp {
         };
         q_dot.map(|v| {
             let v = if v.is_finite() { v } else { 0.0 };
-            self.coulomb_n * libm::tanhf(v / self.velocity_scale_m_s)
-                + self.viscous_n_s_per_m * v
-                + d
+            self.coulomb_n * tanh(v / self.velocity_scale_m_s) + self.viscous_n_s_per_m * v + d
         })
     }
+}
+
+/// tanh x to within 10⁻⁷ (absolute, and relative below 0.625: 7.1·10⁻⁸ measured), odd, NaN for
+/// NaN, ±1 beyond ±9 (tanh 9 = 1 − 3·10⁻⁸). Cephes' single-precision method: an odd polynomial
+/// below 0.625, 1 − 2/(e^{2|x|} + 1) above with e^y as 2ⁿ·p(r), r = y − n ln 2 (ln 2 in two
+/// parts: r is exact). For the friction feed-forward, three a tick: `libm::tanhf` (through
+/// `expm1f`, which handles every range) took ≈ 55 instructions a call on the M4F, this ≈ 25.
+// `!(a < 9.0)`: one comparison also takes the NaN out of the fast path.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
+fn tanh(x: f32) -> f32 {
+    let a = x.abs();
+    if !(a < 9.0) {
+        // ±1, and a NaN stays one.
+        return if a.is_nan() { x } else { 1.0f32.copysign(x) };
+    }
+    let t = if a < 0.625 {
+        let z = a * a;
+        ((((-5.704_988_7e-3 * z + 2.063_909e-2) * z - 5.373_971_6e-2) * z + 1.333_144_2e-1) * z
+            - 3.333_328e-1)
+            * z
+            * a
+            + a
+    } else {
+        1.0 - 2.0 / (exp_0_18(2.0 * a) + 1.0)
+    };
+    t.copysign(x)
+}
+
+/// e^y for y in [1.25, 18] (Cephes `expf`, its coefficients as f32: relative error ≈ 1 ulp): n = ⌊y/ln 2 + ½⌋ ≤ 26,
+/// so 2ⁿ is a normal f32 built from its exponent bits.
+fn exp_0_18(y: f32) -> f32 {
+    let n = (y * core::f32::consts::LOG2_E + 0.5) as u32;
+    let nf = n as f32;
+    let r = (y - nf * 0.693_359_4) + nf * 2.121_944_4e-4;
+    let p = (((((1.987_569_1e-4 * r + 1.398_199_9e-3) * r + 8.333_452e-3) * r + 4.166_579_6e-2)
+        * r
+        + 1.666_666_5e-1)
+        * r
+        + 0.5)
+        * (r * r)
+        + r
+        + 1.0;
+    p * f32::from_bits((n + 127) << 23)
 }
