@@ -60,11 +60,12 @@ pub struct CpuMachine {
     /// (relative to `start`, cleared when that moves): a set-point at rest (reached, held,
     /// inserted) is not exponentiated again every tick.
     setpoint_memo: Cell<Option<([u32; 3], Matrix3<f32>)>>,
-    /// The Euler angles (and their sines and cosines) of the orientation the warm Newton built
-    /// last, with that rotation's bits: the next tick's Newton starts from them when its guess
-    /// is that rotation, instead of re-deriving them from it.
-    /// (The bits of a NaN matrix when there is none: no guess matches them.)
+    /// The bits of the rotation the warm Newton built last (a NaN matrix's before the first: no
+    /// guess matches them).
     euler_key: Cell<[[u32; 3]; 3]>,
+    /// That rotation's Euler angles and their sines and cosines: the next tick's Newton starts
+    /// from them when its guess is that rotation, instead of re-deriving them from it (separate
+    /// cells, no `Option`: ≈ 60 instructions a tick less on the M4F).
     euler_memo: Cell<(Vector3<f32>, kinematics::EulerTrig)>,
 }
 
@@ -293,6 +294,10 @@ mod tests {
                 0.1 * (2.0 * t).cos() - 0.1,
             );
             let a = kinematics::inverse(&g, &exp_rotation(&phi)).expect("inside the ball");
+            if i > 0 {
+                // The guess is the last result: its kept angles start the Newton.
+                assert_eq!(m.euler_key.get(), pose.data.0.map(|c| c.map(f32::to_bits)));
+            }
             let kept = m.forward_warm(&a, &pose).expect("kept angles");
             let fresh = kinematics::forward_warm(&g, &a, &pose).expect("guess's angles");
             assert!((kept - fresh).amax() <= 2.0e-6, "tick {i}");
