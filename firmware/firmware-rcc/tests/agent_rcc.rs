@@ -762,17 +762,22 @@ fn a_gravity_model_error_learned_in_gross_motion_is_kept_in_fine_motion() {
         .unwrap();
 }
 
-#[test]
-fn stuck_inside_the_bore_is_a_jam_at_the_programmed_force_never_more() {
-    let cfg = RccAgentConfig::default();
+/// A stop 5 mm inside the bore (the mouth at 0, no chamfer in this plant): the peg enters without
+/// touching anything; returned as it meets the stop, with the stop's height.
+fn at_a_stop_in_the_bore(cfg: RccAgentConfig) -> (Cell, f64) {
     let mut c = armed(cfg, HOME);
-    // A stop 5 mm inside the bore (the mouth at 0, no chamfer in this plant): the peg enters
-    // without touching anything and meets it in the bore.
     let face = -0.005;
     c.plant.face = Some(face);
     c.command(Command::Start);
     c.run_until(30_000, |c| c.plant.tip_w().z < face + 1e-4)
         .unwrap();
+    (c, face)
+}
+
+#[test]
+fn stuck_inside_the_bore_is_a_jam_at_the_programmed_force_never_more() {
+    let cfg = RccAgentConfig::default();
+    let (mut c, face) = at_a_stop_in_the_bore(cfg);
     // Contact force from the face spring's deflection (1e6 N/m), every tick until the fault.
     let mut force = Vec::new();
     while c.agent.state() != AgentState::Fault && force.len() < 20_000 {
@@ -820,18 +825,14 @@ fn stuck_inside_the_bore_is_a_jam_at_the_programmed_force_never_more() {
 
 /// Issue 12, mechanism 4: a long stall let go at once threw the peg up to 3.5 mm past the
 /// programmed depth (the push held the set-point beyond the tip). Here a stop 5 mm inside the
-/// bore holds the peg until the push is at its strongest, then vanishes: the peg must end within
-/// 0.5 mm of the programmed depth and never pass it by more, measured on the plant.
+/// bore holds the peg in a stall, then vanishes while the push is near its strongest: the peg
+/// must end within 0.5 mm of the programmed depth and never pass it by more, measured on the
+/// plant.
 #[test]
 fn a_jam_released_at_full_push_stops_within_half_a_millimetre_of_the_programmed_depth() {
     let cfg = RccAgentConfig::default();
     let depth = f64::from(cfg.control.task.insertion_depth_m);
-    let mut c = armed(cfg, HOME);
-    let face = -0.005;
-    c.plant.face = Some(face);
-    c.command(Command::Start);
-    c.run_until(30_000, |c| c.plant.tip_w().z < face + 1e-4)
-        .unwrap();
+    let (mut c, face) = at_a_stop_in_the_bore(cfg);
     let force = |c: &Cell| (face - c.plant.tip_w().z).max(0.0) * 1.0e6;
     // Stall for 0.6 s (well short of the jam verdict; the push is relieved and comes back every
     // 0.25 s), then let go at a tick where it pushes at ≥ 70 % of the stall's strongest push
