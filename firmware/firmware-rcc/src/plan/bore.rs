@@ -53,7 +53,7 @@ impl RccMachine {
         let force = ctx.task().insertion_force_n;
         let depth = ctx.task().insertion_depth_m;
         // In a stall the push comes back slowly after each relief (stepped, it rings).
-        let stalled = self.fine.since_progress >= ticks(c.bore.relief_after_s, dt);
+        let stalled = self.stalled(dt);
         let ramp_s = if stalled {
             c.bore.relief_s
         } else {
@@ -97,12 +97,17 @@ impl RccMachine {
         }
     }
 
+    /// No progress for `relief_after_s`: a stall, relieved (see `BoreConfig::relief_s`).
+    fn stalled(&self, dt: f32) -> bool {
+        self.fine.since_progress >= ticks(self.config.bore.relief_after_s, dt)
+    }
+
     /// True while the push is off to relieve a wedge (see `BoreConfig::relief_s`).
     fn wedged(&self, dt: f32) -> bool {
         let b = &self.config.bore;
         let after = ticks(b.relief_after_s, dt);
         let cycle = after + ticks(b.relief_s, dt);
-        self.fine.since_progress >= after
+        self.stalled(dt)
             && self
                 .fine
                 .since_progress
@@ -122,12 +127,7 @@ impl RccMachine {
         let target = self.fine.centre + dir * gone;
         let t = self.frame.to_task(&ctx.pose().tip);
         let lat = Vector3::new(t.x, t.y, 0.0);
-        let (kp, _, kd) = self.config.control.gains.at(ctx.activation());
-        let servo_lag = if kp[0] > 0.0 {
-            kd[0] * b.probe_speed_m_s / kp[0]
-        } else {
-            0.0
-        };
+        let servo_lag = self.lateral_servo_lag_m(ctx, b.probe_speed_m_s);
         self.push_along_axis(ctx, b.probe_push_n, self.config.guard.speed_m_s);
         if (target - lat).dot(&dir) > servo_lag + b.probe_block_m || gone > b.probe_max_m {
             self.fine.centre = (self.fine.centre + lat) * 0.5;

@@ -8,7 +8,7 @@
 //! the axis and it drops into the bore, where the tilt servo takes over from the tilt the cone
 //! left. The cones' half-angles cover the tilt range in steps the chamfer tolerates.
 
-use super::RccStage;
+use super::{RccStage, rate_limited_tilt};
 use crate::agent::RccMachine;
 use agent_core::machine::PlanContext;
 use nalgebra::Vector3;
@@ -81,12 +81,8 @@ impl RccMachine {
         let (sin, cos) = agent_core::trig::sin_cos(cone.swept);
         let dir = cone.e1 * cos + cone.e2 * sin;
         let want = dir * half_angle;
-        let mut d = want - cone.asked;
-        let n = agent_core::norm(&d);
-        let step = k.radial_rate_rad_s * dt;
-        if n > step {
-            d *= step / n;
-        } else {
+        let (turn, on_cone) = rate_limited_tilt(&mut cone.asked, &want, k.radial_rate_rad_s, dt);
+        if on_cone {
             // On the cone: sweep around it.
             cone.swept += core::f32::consts::TAU * dt / k.period_s;
             if cone.swept >= core::f32::consts::TAU {
@@ -94,7 +90,6 @@ impl RccMachine {
                 cone.ring += 1;
             }
         }
-        cone.asked += d;
-        self.fine.turn = if dt > 0.0 { d / dt } else { Vector3::zeros() };
+        self.fine.turn = turn;
     }
 }

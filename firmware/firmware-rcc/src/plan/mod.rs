@@ -241,6 +241,13 @@ impl RccMachine {
         )
     }
 
+    /// How far the lateral servo's tip trails a set-point moving at `speed` (K_d·v/K_p): a tip
+    /// that trails by more is held back by something.
+    pub(crate) fn lateral_servo_lag_m(&self, ctx: &PlanContext<'_, Self>, speed: f32) -> f32 {
+        let (kp, _, kd) = self.config.control.gains.at(ctx.activation());
+        kd[0] * speed / kp[0].max(1.0)
+    }
+
     /// Force control along the axis: the set-point held push/K_z beyond the tip, so the peg
     /// pushes with `push` whatever K_z is; the push scaled down while the tip descends faster
     /// than `v_max` (to zero at 1.25 × it, a brake beyond), and damping only beyond `v_max` — a
@@ -329,4 +336,23 @@ impl RccMachine {
             ctx.to_inserted();
         }
     }
+}
+
+/// Moves the tilt asked of the wrist toward `want` by at most `rate`·dt (the wrist follows a
+/// rate, not a step); returns the turn rate to send and whether `want` is reached.
+pub(crate) fn rate_limited_tilt(
+    asked: &mut Vector3<f32>,
+    want: &Vector3<f32>,
+    rate: f32,
+    dt: f32,
+) -> (Vector3<f32>, bool) {
+    let mut d = want - *asked;
+    let n = agent_core::norm(&d);
+    let step = rate * dt;
+    if n > step {
+        d *= step / n;
+    }
+    *asked += d;
+    let turn = if dt > 0.0 { d / dt } else { Vector3::zeros() };
+    (turn, n <= step)
 }

@@ -16,7 +16,7 @@
 //! (`budget_s`) is spent; it first lifts the peg and has the wrist right the hole, so the safe
 //! stop leaves the hole part level.
 
-use super::{FineState, GOVERNOR_SPAN, RccStage, ticks};
+use super::{FineState, GOVERNOR_SPAN, RccStage, rate_limited_tilt, ticks};
 use crate::agent::RccMachine;
 use crate::config::{RccAgentConfig, SearchConfig};
 use agent_core::machine::PlanContext;
@@ -178,15 +178,9 @@ impl RccMachine {
     /// Asks the wrist for a step toward the wanted tilt, at most `rate`; true once there.
     fn ask_tilt(&mut self, dt: f32, rate: f32) -> bool {
         let f: &mut FineState = &mut self.fine;
-        let mut d = f.search.want - f.search.asked;
-        let n = agent_core::norm(&d);
-        let step = rate * dt;
-        if n > step {
-            d *= step / n;
-        }
-        f.search.asked += d;
-        f.turn = if dt > 0.0 { d / dt } else { Vector3::zeros() };
-        n <= step
+        let (turn, there) = rate_limited_tilt(&mut f.search.asked, &f.search.want, rate, dt);
+        f.turn = turn;
+        there
     }
 
     /// Moves the set-point to `goal` (task frame) at the search's move limits; true once there.
@@ -255,8 +249,7 @@ impl RccMachine {
         self.slide_lateral(ctx, &target);
         let t = self.frame.to_task(&ctx.pose().tip);
         let behind = (target - t).dot(&search.lead);
-        let (kp, _, kd) = c.control.gains.at(ctx.activation());
-        let servo_lag = kd[0] * s.slide_speed_m_s / kp[0].max(1.0);
+        let servo_lag = self.lateral_servo_lag_m(ctx, s.slide_speed_m_s);
         let v_along = self.frame.dir_to_task(ctx.rate()).dot(&search.lead);
         let blocked = behind > servo_lag + s.slide_block_m
             && v_along < s.slide_block_frac * s.slide_speed_m_s;
