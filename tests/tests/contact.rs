@@ -15,6 +15,23 @@ fn bundled(name: &str) -> Scenario {
     Scenario::load(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
 
+/// A bundled scenario with one sweep trial's draws: lateral offset of the translator's base
+/// (x, y) \[m\], tilt of the wrist's base (x, y) \[°\], diametral clearance \[m\], μ.
+fn trial(
+    base: &str,
+    offset_m: [f64; 2],
+    tilt_deg: [f64; 2],
+    clearance_m: f64,
+    mu: f64,
+) -> Scenario {
+    let mut sc = bundled(base);
+    sc.placement.rcc_base_offset_m = [offset_m[0], offset_m[1], 0.0];
+    sc.placement.cpu_base_tilt_deg = [tilt_deg[0], tilt_deg[1], 0.0];
+    sc.parts.peg_diameter_m = sc.parts.hole_diameter_m - clearance_m;
+    sc.friction.mu = mu;
+    sc
+}
+
 fn run(sc: &Scenario) -> RunResult {
     run_in_process(sc, &RunOptions::default(), FaultInjection::NONE)
 }
@@ -154,11 +171,13 @@ fn a_corner_slipping_off_the_rim_is_not_thrown_at_the_far_wall() {
     // on; when it slipped, the wound-up spring and the push on the rim's edge threw the peg at
     // the far wall (trial 193 of the chamfer-less mission sweep, seed 1: 435 N). The slide now pushes with at most 10 N
     // and brakes beyond its speed.
-    let mut sc = bundled("no-chamfer-offset");
-    sc.placement.rcc_base_offset_m = [4.026e-6, -2.1692e-4, 0.0];
-    sc.placement.cpu_base_tilt_deg = [-0.03277, 0.0612, 0.0];
-    sc.parts.peg_diameter_m = sc.parts.hole_diameter_m - 7.06e-6;
-    sc.friction.mu = 0.2693;
+    let sc = trial(
+        "no-chamfer-offset",
+        [4.026e-6, -2.1692e-4],
+        [-0.03277, 0.0612],
+        7.06e-6,
+        0.2693,
+    );
     let r = run(&sc);
     eprintln!("rim slip: {}", summary(&r));
     assert_inserted_to_depth(&sc, &r);
@@ -170,11 +189,13 @@ fn a_chamfer_less_peg_on_the_rim_edge_is_searched_once_the_cones_are_exhausted()
     // Issue 13: without a chamfer a tilted peg whose corner slid onto the rim's edge looked
     // ridge-stuck; the cones cannot free it and it ended "hole not found" (trial 88 of the
     // chamfer-less mission sweep, seed 1; 9 of its 200 trials). The search now follows the cones.
-    let mut sc = bundled("no-chamfer-offset");
-    sc.placement.rcc_base_offset_m = [7.833e-5, -1.9852e-4, 0.0];
-    sc.placement.cpu_base_tilt_deg = [0.28832, -0.00186, 0.0];
-    sc.parts.peg_diameter_m = sc.parts.hole_diameter_m - 1.4119e-5;
-    sc.friction.mu = 0.1785;
+    let sc = trial(
+        "no-chamfer-offset",
+        [7.833e-5, -1.9852e-4],
+        [0.28832, -0.00186],
+        1.4119e-5,
+        0.1785,
+    );
     let r = run(&sc);
     eprintln!("rim edge: {}", summary(&r));
     assert_inserted_to_depth(&sc, &r);
@@ -221,11 +242,13 @@ fn ridge_stuck_peg_is_freed_by_the_cone() {
     // peg r·θ off the axis, where its edge straddles the chamfer's lower ridge and friction holds
     // it: "hole not found" at 0.5 mm. The wrist sweeping the hole's axis around a cone takes the
     // relative tilt through ≈ 0 and the peg drops in.
-    let mut sc = bundled("reference");
-    sc.placement.rcc_base_offset_m = [-4.0e-5, -1.11e-4, 0.0];
-    sc.placement.cpu_base_tilt_deg = [0.388, -0.032, 0.0];
-    sc.parts.peg_diameter_m = sc.parts.hole_diameter_m - 8.4e-6;
-    sc.friction.mu = 0.257;
+    let sc = trial(
+        "reference",
+        [-4.0e-5, -1.11e-4],
+        [0.388, -0.032],
+        8.4e-6,
+        0.257,
+    );
     let r = run(&sc);
     eprintln!("ridge-stuck: {}", summary(&r));
     assert_inserted_to_depth(&sc, &r);
@@ -240,11 +263,13 @@ fn wedged_peg_near_the_axis_is_relieved_and_inserted() {
     // tilt estimate read zero while the peg wedged at 4.7 mm; it entered the bore at 25 mm/s,
     // faster than the wrist could turn. Now: the slide counted from the guard band, the speed
     // near the mouth bounded by the depth, the push taken off while wedged.
-    let mut sc = bundled("reference");
-    sc.placement.rcc_base_offset_m = [-1.2e-6, -2.3e-5, 0.0];
-    sc.placement.cpu_base_tilt_deg = [-0.299, -0.331, 0.0];
-    sc.parts.peg_diameter_m = sc.parts.hole_diameter_m - 13.7e-6;
-    sc.friction.mu = 0.298;
+    let sc = trial(
+        "reference",
+        [-1.2e-6, -2.3e-5],
+        [-0.299, -0.331],
+        13.7e-6,
+        0.298,
+    );
     let r = run(&sc);
     eprintln!("wedged near the axis: {}", summary(&r));
     assert_inserted_to_depth(&sc, &r);
@@ -258,11 +283,13 @@ fn a_tilt_at_a_small_clearance_is_estimated_before_the_peg_wedges_at_the_mouth()
     // at (D − d)/θ ≈ 0.9 mm, but the tilt estimate only began at a 1.5 mm lever: the peg wedged
     // at 1.4 mm with the wrist never asked to turn. Now the estimate starts at 0.5 mm (its noise,
     // a 0.3 µm count over that lever, is 0.6 mrad, a tenth of the tilt it must see).
-    let mut sc = bundled("reference");
-    sc.placement.rcc_base_offset_m = [-1.51e-4, 6.2e-6, 0.0];
-    sc.placement.cpu_base_tilt_deg = [0.475, 0.023, 0.0];
-    sc.parts.peg_diameter_m = sc.parts.hole_diameter_m - 7.4e-6;
-    sc.friction.mu = 0.247;
+    let sc = trial(
+        "reference",
+        [-1.51e-4, 6.2e-6],
+        [0.475, 0.023],
+        7.4e-6,
+        0.247,
+    );
     let r = run(&sc);
     eprintln!("small clearance, 0.48°: {}", summary(&r));
     assert_inserted_to_depth(&sc, &r);
@@ -277,11 +304,13 @@ fn a_stiff_wrist_does_not_jam_the_peg_deep_in_the_bore() {
     // moment outside Whitney's sliding parallelogram: jammed at 12–13 mm for 1.2 s. Now in the
     // bore the wrist's goal leads its measured orientation by ≤ 1 mrad (≈ 0.5 N·m) with the
     // integral frozen, and the peg slides.
-    let mut sc = bundled("reference");
-    sc.placement.rcc_base_offset_m = [-7.0e-6, -7.1e-6, 0.0];
-    sc.placement.cpu_base_tilt_deg = [-0.072, 0.438, 0.0];
-    sc.parts.peg_diameter_m = sc.parts.hole_diameter_m - 10.7e-6;
-    sc.friction.mu = 0.167;
+    let sc = trial(
+        "reference",
+        [-7.0e-6, -7.1e-6],
+        [-0.072, 0.438],
+        10.7e-6,
+        0.167,
+    );
     let r = run(&sc);
     eprintln!("deep two-point, stiff wrist: {}", summary(&r));
     assert_inserted_to_depth(&sc, &r);

@@ -25,6 +25,16 @@ proptest! {
     }
 }
 
+/// Marsaglia's xorshift64 from `seed`: reproducible pseudo-random words for the sweeps below.
+fn xorshift(seed: u64) -> impl Iterator<Item = u64> {
+    core::iter::successors(Some(seed), |&s| {
+        let s = s ^ (s << 13);
+        let s = s ^ (s >> 7);
+        Some(s ^ (s << 17))
+    })
+    .skip(1)
+}
+
 #[test]
 fn resolution_is_one_count() {
     let s = CountScale::reference(0.0).unwrap();
@@ -94,13 +104,11 @@ fn i64_to_f32_rounds_as_the_cast_does() {
             }
         }
     }
-    let mut s = 0x9E37_79B9_7F4A_7C15u64;
-    for _ in 0..200_000 {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        xs.push((s as i64) >> (s % 40));
-    }
+    xs.extend(
+        xorshift(0x9E37_79B9_7F4A_7C15)
+            .take(200_000)
+            .map(|s| (s as i64) >> (s % 40)),
+    );
     for x in xs {
         assert_eq!(i64_to_f32(x).to_bits(), (x as f32).to_bits(), "{x}");
     }
@@ -113,13 +121,11 @@ fn i64_to_f32_rounds_as_the_cast_does() {
 fn position_m_without_saturation_checks_is_the_checked_route() {
     use agent_core::units::i64_to_f32;
     let mut counts = vec![0i32, 1, -1, i32::MAX, i32::MIN, i32::MIN + 1, 16_384];
-    let mut s = 0x2545_F491_4F6C_DD1Du64;
-    for _ in 0..2_000 {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        counts.push((s as i32) >> (s % 31));
-    }
+    counts.extend(
+        xorshift(0x2545_F491_4F6C_DD1D)
+            .take(2_000)
+            .map(|s| (s as i32) >> (s % 31)),
+    );
     for lead in [1u32, 5000, 65_535, 1 << 20, u32::MAX] {
         for bits in [0u8, 8, 14, 15, 16, 17, 24] {
             for zero in [0.0f32, 0.25, -0.25, 3.0e7, -3.0e7] {
