@@ -40,6 +40,10 @@ pub struct GuardConfig {
     /// ... below the face's height, on a chamfer (45°: 0.8 mm/s meets it at ≈ 0.57 mm/s
     /// normal, ≈ 45 N) \[m/s\] ...
     pub chamfer_speed_m_s: f32,
+    /// ... on a hole without a chamfer, from the band's top to a band below the face's height,
+    /// where only the flat face can be met (0.3 mm/s meets it at ≈ 40 N, 0.65 mm/s at ≈ 90 N)
+    /// \[m/s\] ...
+    pub flat_speed_m_s: f32,
     /// ... and below the lowest first contact, where only the bore's wall can be met (at the
     /// tilt's angle: 0.5° turns 3 mm/s into 0.03 mm/s against it) \[m/s\].
     pub below_speed_m_s: f32,
@@ -52,6 +56,10 @@ pub struct GuardConfig {
     pub slow_lag_m: f32,
     pub slow_frac: f32,
     pub slow_s: f32,
+    /// ... once the tip has followed the set-point this far down behind it (before, a tip at
+    /// rest overshot the deceleration into the band and waits for its drives to break away:
+    /// ≈ 0.3 s at the flat face's speed, with the lag growing past `slow_lag_m`) \[m\] ...
+    pub follow_m: f32,
     /// ... or, laterally soft, it moves sideways faster than this (nothing but a contact moves a
     /// soft tip sideways) \[m/s\].
     pub sideways_m_s: f32,
@@ -173,6 +181,9 @@ pub struct SearchConfig {
     pub offset_ridge_m: f32,
     /// Set-point limits of the moves between steps.
     pub move_limits: MotionLimits,
+    /// The descent to the face slows to the flat face's guarded speed this far above the highest
+    /// the tilted face can be under the peg (the stuck point's height plus r·β) \[m\].
+    pub descend_band_m: f32,
     /// Touch: the tip lags the descending set-point by this \[m\] (5 N: the descent starts from
     /// rest, and the drives' breakaway lags by a few N's worth before the feed-forward carries
     /// their friction).
@@ -363,12 +374,14 @@ impl Default for RccAgentConfig {
                 band_m: 5.0e-4,
                 speed_m_s: 6.5e-4,
                 chamfer_speed_m_s: 8.0e-4,
+                flat_speed_m_s: 3.0e-4,
                 below_speed_m_s: 3.0e-3,
                 decel_m_s2: 0.1,
                 lag_m: 3.0e-4,
                 slow_lag_m: 5.0e-5,
                 slow_frac: 0.6,
                 slow_s: 0.005,
+                follow_m: 1.0e-5,
                 sideways_m_s: 3.0e-4,
                 collision_lag_m: 1.0e-3,
                 stop_speed_m_s: 3.0e-3,
@@ -419,6 +432,7 @@ impl Default for RccAgentConfig {
                 offset_face_m: 1.2e-3,
                 offset_ridge_m: 3.0e-4,
                 move_limits: limits(5.0e-3, 0.1),
+                descend_band_m: 1.0e-4,
                 touch_m: 1.0e-4,
                 push_n: 14.0,
                 slide_speed_m_s: 1.5e-3,
@@ -483,11 +497,13 @@ impl RccAgentConfig {
             && [
                 g.speed_m_s,
                 g.chamfer_speed_m_s,
+                g.flat_speed_m_s,
                 g.below_speed_m_s,
                 g.decel_m_s2,
                 g.lag_m,
                 g.slow_lag_m,
                 g.slow_s,
+                g.follow_m,
                 g.sideways_m_s,
                 g.collision_lag_m,
                 g.stop_speed_m_s,
@@ -538,6 +554,7 @@ impl RccAgentConfig {
                 s.right_rate_rad_s,
                 s.offset_face_m,
                 s.offset_ridge_m,
+                s.descend_band_m,
                 s.touch_m,
                 s.slide_speed_m_s,
                 s.drop_m,

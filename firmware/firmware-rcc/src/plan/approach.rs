@@ -78,6 +78,8 @@ impl RccMachine {
             g.below_speed_m_s
         } else if self.distance < 0.0 && c.chamfer_depth_m > 0.0 {
             g.chamfer_speed_m_s
+        } else if c.chamfer_depth_m <= 0.0 {
+            g.flat_speed_m_s
         } else {
             g.speed_m_s
         }
@@ -85,11 +87,15 @@ impl RccMachine {
 
     /// The contact criteria of the guarded descent (see the module's documentation).
     fn touched(&mut self, ctx: &PlanContext<'_, Self>, lag: f32) -> bool {
-        let g = &self.config.guard;
+        let g = self.config.guard;
         let axis = self.frame.axis();
         let v_sp = ctx.tracker().vel.dot(&axis);
         let v_tip = ctx.rate().dot(&axis);
-        let slow = v_sp < -0.5 * g.speed_m_s && v_tip > g.slow_frac * v_sp && lag > g.slow_lag_m;
+        // Descending at least half the guarded speed where it is (the flat face's is slower).
+        let descending = v_sp < -0.5 * minf(g.speed_m_s, self.guarded_speed());
+        self.note_following(lag);
+        let slow =
+            descending && self.fine.kept_up && v_tip > g.slow_frac * v_sp && lag > g.slow_lag_m;
         if slow {
             self.fine.slow_ticks += 1;
         } else {
@@ -113,6 +119,19 @@ impl RccMachine {
         let sideways =
             agent_core::norm(&(ctx.rate() - axis * v_tip)) > g.sideways_m_s && lag > g.slow_lag_m;
         lag > g.lag_m || sideways || self.fine.slow_ticks >= ticks(g.slow_s, ctx.dt())
+    }
+
+    /// Notes once the tip has followed the set-point down by `follow_m` (a distance: at the
+    /// flat face's speed the rate is one encoder count a tick, all noise).
+    fn note_following(&mut self, lag: f32) {
+        let follow_m = self.config.guard.follow_m;
+        let f = &mut self.fine;
+        // From the band's top, or from where the tip was last level with the set-point.
+        if lag <= 0.0 || f.band_lat.is_none() {
+            f.follow_from = self.distance;
+        } else if f.follow_from - self.distance > follow_m {
+            f.kept_up = true;
+        }
     }
 
     /// Contact: from now on the programmed force, starting from what the impedance pushes.

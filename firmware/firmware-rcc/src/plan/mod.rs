@@ -64,6 +64,12 @@ pub struct FineState {
     pub(crate) push: f32,
     /// Ticks the slow-tip contact criterion has held.
     pub(crate) slow_ticks: u32,
+    /// The tip has followed the descending set-point in the band: a tip at rest before that has
+    /// not been stopped by a contact (it overshot the deceleration into the band and waits,
+    /// held by the drives' friction, for the set-point to pass it). Followed from: the tip's
+    /// distance when it was last level with or ahead of the set-point.
+    pub(crate) kept_up: bool,
+    pub(crate) follow_from: f32,
     /// Ticks the tip has gone down without sliding sideways (dropped into the bore).
     pub(crate) dropped_ticks: u32,
     /// The tip slid sideways in the guarded descent (on a chamfer) without a detected contact.
@@ -95,6 +101,8 @@ impl Default for FineState {
         Self {
             push: 0.0,
             slow_ticks: 0,
+            kept_up: false,
+            follow_from: 0.0,
             dropped_ticks: 0,
             sliding: false,
             band_lat: None,

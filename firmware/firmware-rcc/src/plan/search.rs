@@ -29,7 +29,8 @@ const LEADS: [[f32; 2]; 4] = [[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]];
 
 /// The longest the search may take before the slide of its last lead ends \[s\]: per lead, the
 /// lift, the largest move to the next offset or tilt change (whichever is longer), a descent
-/// through twice the lift at the guarded speed and the whole slide, with a margin; a search still
+/// at the flat face's guarded speed from above the highest the tilted face can be to a lift
+/// below the lowest, and the whole slide, with a margin; a search still
 /// going then gives up.
 pub(crate) fn budget_s(c: &RccAgentConfig) -> f32 {
     let s: &SearchConfig = &c.search;
@@ -39,7 +40,8 @@ pub(crate) fn budget_s(c: &RccAgentConfig) -> f32 {
     let offset = s.offset_face_m.max(s.offset_ridge_m);
     let shift = (offset + s.reach_m) / v + ramp;
     let turn = 2.0 * s.tilt_rad / s.tilt_rate_rad_s;
-    let descend = 2.0 * s.lift_m / c.guard.speed_m_s;
+    let descend = (2.0 * c.peg_radius_m * s.tilt_rad + s.descend_band_m + s.lift_m)
+        / c.guard.flat_speed_m_s;
     let slide = (offset + s.reach_m) / s.slide_speed_m_s;
     let per_lead = lift + shift.max(turn) + descend + slide;
     BUDGET_MARGIN * per_lead * LEADS.len() as f32
@@ -215,23 +217,32 @@ impl RccMachine {
         }
     }
 
+    /// Down to the face: at the search's move speed to `descend_band_m` above the highest the
+    /// tilted face can be under the peg (the stuck point's height plus the rim's rise r·β), then
+    /// decelerating to the flat face's guarded speed (the touch's impact is v·√(k·m)).
     fn search_descend(&mut self, ctx: &mut PlanContext<'_, Self>) {
         let c = self.config;
+        let s = c.search;
         let (_, sp) = self.task_tip_and_setpoint(ctx);
-        let goal = sp - Vector3::new(0.0, 0.0, 4.0 * c.search.lift_m);
-        let dt = ctx.dt();
+        let origin = self.fine.search.origin.z;
+        let rise = c.peg_radius_m * s.tilt_rad;
+        let above = (sp.z - (origin + rise + s.descend_band_m)).max(0.0);
+        let v_max = c.guard.flat_speed_m_s + fpu_sqrt::sqrtf(2.0 * c.guard.decel_m_s2 * above);
         let lim = agent_core::config::MotionLimits {
-            v_max: c.guard.speed_m_s,
-            a_max: c.search.move_limits.a_max,
+            v_max: v_max.min(s.move_limits.v_max),
+            a_max: s.move_limits.a_max,
         };
-        let w = self.frame.to_world(&goal);
-        ctx.tracker_mut().step(&w, &lim, dt);
+        let goal = self.frame.to_world(&(sp - Vector3::new(0.0, 0.0, 4.0 * s.lift_m)));
+        let dt = ctx.dt();
+        ctx.tracker_mut().step(&goal, &lim, dt);
         let lag = (ctx.pose().tip - ctx.tracker().pos).dot(&self.frame.axis());
-        if lag > c.search.touch_m {
+        // Fast, the servo lags by about the touch's lag itself (≈ 0.09 mm at 7 mm/s).
+        let touch = if above > 0.0 { c.guard.lag_m } else { s.touch_m };
+        if lag > touch {
             self.fine.search.start = self.frame.to_task(&ctx.pose().tip);
-            self.fine.push = c.search.push_n.min(ctx.task().insertion_force_n);
+            self.fine.push = s.push_n.min(ctx.task().insertion_force_n);
             self.goto_step(SearchStep::Slide);
-        } else if self.fine.search.ticks > ticks(4.0 * c.search.lift_m / c.guard.speed_m_s, dt) {
+        } else if sp.z < origin - rise - s.lift_m {
             // Nothing under the peg where the face should be.
             self.next_attempt(ctx);
         }
