@@ -181,9 +181,11 @@ pub struct SearchConfig {
     pub offset_ridge_m: f32,
     /// Set-point limits of the moves between steps.
     pub move_limits: MotionLimits,
-    /// The descent to the face slows to the flat face's guarded speed this far above the highest
-    /// the tilted face can be under the peg (the stuck point's height plus r·β) \[m\].
+    /// The descent to the face: at the flat face's guarded speed up to this above the stuck
+    /// point's height (the calibration tilt's rise across the peg, 10 mm × 0.5° ≈ 87 µm) \[m\],
+    /// above it that speed plus this × the height above \[1/s\].
     pub descend_band_m: f32,
+    pub descend_grade_per_s: f32,
     /// Touch: the tip lags the descending set-point by this \[m\] (5 N: the descent starts from
     /// rest, and the drives' breakaway lags by a few N's worth before the feed-forward carries
     /// their friction).
@@ -195,10 +197,14 @@ pub struct SearchConfig {
     /// \[N\] (above the contact's and the drives' friction, far below a throw at the wall).
     pub slide_speed_m_s: f32,
     pub slide_force_n: f32,
+    /// The axial push's speed governor while sliding \[m/s\]: the edge riding over the rim
+    /// lets the peg down, and what stops it next is an impact (0.4 mm/s: ≈ 55 N).
+    pub slide_descent_m_s: f32,
     /// While sliding, the axial set-point stays above this below the touch point \[m\] (more
     /// than `drop_m`: the drop is seen; less than the leaning bore's wall below the rim).
     pub slide_floor_m: f32,
-    /// The corner has dropped into the mouth when the tip is this far below where it touched \[m\].
+    /// The corner has dropped into the mouth when the tip is this far below where it touched \[m\]
+    /// (at the slide's governed descent a corner can reach the far wall 55 µm down).
     pub drop_m: f32,
     /// The far wall: the tip falls behind the slide by this beyond the servo's lag \[m\] while its
     /// sideways speed is below `slide_block_frac` × the slide speed for `slide_block_s` \[s\].
@@ -433,12 +439,14 @@ impl Default for RccAgentConfig {
                 offset_ridge_m: 3.0e-4,
                 move_limits: limits(5.0e-3, 0.1),
                 descend_band_m: 1.0e-4,
+                descend_grade_per_s: 2.0,
                 touch_m: 1.0e-4,
                 push_n: 14.0,
                 slide_speed_m_s: 1.5e-3,
                 slide_force_n: 10.0,
+                slide_descent_m_s: 2.5e-4,
                 slide_floor_m: 2.5e-4,
-                drop_m: 6.0e-5,
+                drop_m: 4.0e-5,
                 slide_block_m: 1.5e-5,
                 slide_block_frac: 0.3,
                 slide_block_s: 0.02,
@@ -555,6 +563,8 @@ impl RccAgentConfig {
                 s.offset_face_m,
                 s.offset_ridge_m,
                 s.descend_band_m,
+                s.descend_grade_per_s,
+                s.slide_descent_m_s,
                 s.touch_m,
                 s.slide_speed_m_s,
                 s.drop_m,

@@ -28,9 +28,8 @@ use protocol::FaultReason;
 const LEADS: [[f32; 2]; 4] = [[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]];
 
 /// The longest the search may take before the slide of its last lead ends \[s\]: per lead, the
-/// lift, the largest move to the next offset or tilt change (whichever is longer), a descent
-/// at the flat face's guarded speed from above the highest the tilted face can be to a lift
-/// below the lowest, and the whole slide, with a margin; a search still
+/// lift, the largest move to the next offset or tilt change (whichever is longer), the descent
+/// (graded, then at the flat face's speed until nothing is under the peg) and the whole slide, with a margin; a search still
 /// going then gives up.
 pub(crate) fn budget_s(c: &RccAgentConfig) -> f32 {
     let s: &SearchConfig = &c.search;
@@ -40,11 +39,20 @@ pub(crate) fn budget_s(c: &RccAgentConfig) -> f32 {
     let offset = s.offset_face_m.max(s.offset_ridge_m);
     let shift = (offset + s.reach_m) / v + ramp;
     let turn = 2.0 * s.tilt_rad / s.tilt_rate_rad_s;
-    let descend = (2.0 * c.peg_radius_m * s.tilt_rad + s.descend_band_m + s.lift_m)
-        / c.guard.flat_speed_m_s;
+    let flat = c.guard.flat_speed_m_s;
+    let g = s.descend_grade_per_s;
+    let graded = libm::logf(1.0 + g * (s.lift_m - s.descend_band_m).max(0.0) / flat) / g;
+    let descend = graded + nothing_below(c) / flat;
     let slide = (offset + s.reach_m) / s.slide_speed_m_s;
     let per_lead = lift + shift.max(turn) + descend + slide;
     BUDGET_MARGIN * per_lead * LEADS.len() as f32
+}
+
+/// How far below the slow zone's top the descent goes before there is nothing under the peg:
+/// the zone and as far below the stuck point as the tilted face can fall across the peg, r·β.
+fn nothing_below(c: &RccAgentConfig) -> f32 {
+    let s = &c.search;
+    2.0 * s.descend_band_m + c.peg_radius_m * s.tilt_rad
 }
 
 /// The budget's margin over the sum of the steps' nominal times.
@@ -217,17 +225,18 @@ impl RccMachine {
         }
     }
 
-    /// Down to the face: at the search's move speed to `descend_band_m` above the highest the
-    /// tilted face can be under the peg (the stuck point's height plus the rim's rise r·β), then
-    /// decelerating to the flat face's guarded speed (the touch's impact is v·√(k·m)).
+    /// Down to the face, at the flat face's guarded speed (the touch's impact is v·√(k·m)) where
+    /// the face is when the corner is over the mouth: within `descend_band_m` of the stuck
+    /// point's height (the calibration tilt's rise across the peg). Above that the speed grows
+    /// with the height, `descend_grade_per_s`: a face met there (the tilted rim, up to r·β
+    /// higher: the hole is elsewhere) is met no faster than the 0.65 mm/s of the band's top.
     fn search_descend(&mut self, ctx: &mut PlanContext<'_, Self>) {
         let c = self.config;
         let s = c.search;
         let (_, sp) = self.task_tip_and_setpoint(ctx);
         let origin = self.fine.search.origin.z;
-        let rise = c.peg_radius_m * s.tilt_rad;
-        let above = (sp.z - (origin + rise + s.descend_band_m)).max(0.0);
-        let v_max = c.guard.flat_speed_m_s + fpu_sqrt::sqrtf(2.0 * c.guard.decel_m_s2 * above);
+        let above = (sp.z - (origin + s.descend_band_m)).max(0.0);
+        let v_max = c.guard.flat_speed_m_s + s.descend_grade_per_s * above;
         let lim = agent_core::config::MotionLimits {
             v_max: v_max.min(s.move_limits.v_max),
             a_max: s.move_limits.a_max,
@@ -237,12 +246,16 @@ impl RccMachine {
         ctx.tracker_mut().step(&goal, &lim, dt);
         let lag = (ctx.pose().tip - ctx.tracker().pos).dot(&self.frame.axis());
         // Fast, the servo lags by about the touch's lag itself (≈ 0.09 mm at 7 mm/s).
-        let touch = if above > 0.0 { c.guard.lag_m } else { s.touch_m };
+        let touch = if v_max > c.guard.speed_m_s {
+            c.guard.lag_m
+        } else {
+            s.touch_m
+        };
         if lag > touch {
             self.fine.search.start = self.frame.to_task(&ctx.pose().tip);
             self.fine.push = s.push_n.min(ctx.task().insertion_force_n);
             self.goto_step(SearchStep::Slide);
-        } else if sp.z < origin - rise - s.lift_m {
+        } else if sp.z < origin + s.descend_band_m - nothing_below(&c) {
             // Nothing under the peg where the face should be.
             self.next_attempt(ctx);
         }
@@ -252,7 +265,7 @@ impl RccMachine {
         let c = self.config;
         let s = c.search;
         let dt = ctx.dt();
-        self.push_along_axis(ctx, self.fine.push, c.contact.speed_m_s);
+        self.push_along_axis(ctx, self.fine.push, s.slide_descent_m_s);
         let search = self.fine.search;
         self.hold_above(ctx, search.start.z - s.slide_floor_m);
         let gone = s.slide_speed_m_s * dt * search.ticks as f32;
