@@ -331,6 +331,63 @@ fn no_chamfer_offset_is_found_by_the_tilt_and_slide_search() {
     assert!(contact_to_inserted_s(&r).unwrap() <= 8.0, "{}", summary(&r));
 }
 
+/// The largest physical force before the translator starts the search (the first touch).
+fn peak_before_search_n(r: &RunResult) -> f64 {
+    r.recorder
+        .ticks
+        .iter()
+        .take_while(|t| t.rcc.phase != protocol::Phase::Search)
+        .map(|t| t.plant.peak_force_n.max(t.plant.contact_force_n()))
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn a_flat_face_is_touched_at_the_flat_speed_under_fifty_newtons() {
+    // Issue 13: without a chamfer the face was met at the guarded 0.65 mm/s, ≈ 90 N (the
+    // chamfer-less median peak of the mission sweep). A hole without a chamfer is now approached
+    // at 0.3 mm/s through the band; before the search, the touch alone.
+    for name in ["hole-not-found", "no-chamfer-offset"] {
+        let r = run(&bundled(name));
+        let peak = peak_before_search_n(&r);
+        eprintln!("{name}: first touch {peak:.1} N, {}", summary(&r));
+        let searched = r
+            .recorder
+            .ticks
+            .iter()
+            .any(|t| t.rcc.phase == protocol::Phase::Search);
+        assert!(searched, "{name}: no search, {}", summary(&r));
+        assert!(peak <= 50.0, "{name}: first touch {peak:.1} N");
+    }
+}
+
+#[test]
+fn a_slow_guarded_descent_waits_out_the_drives_breakaway_without_a_false_contact() {
+    // Issue 13: at 0.3 mm/s the tip, which overshoots the deceleration into the band, waits
+    // ≈ 0.3 s at its top for its drives to break away while the set-point passes it; the
+    // slow-tip criterion (a lag and a tip slower than the set-point) read that as a contact and
+    // the agents entered the bore in the air ("disagree: jammed at 0.000 mm"). It now counts only
+    // once the tip has followed the set-point down. Paper-hardest: into the bore untouched.
+    let sc = bundled("paper-hardest");
+    let r = run(&sc);
+    eprintln!("paper-hardest: {}", summary(&r));
+    assert_inserted_to_depth(&sc, &r);
+    assert!(r.peak_force_n <= 50.0, "{}", summary(&r));
+}
+
+#[test]
+fn the_search_touches_and_slides_on_the_face_at_governed_speeds() {
+    // Issue 13: the search's descent met the tilted face at 0.65 mm/s (≈ 70-90 N), and sliding,
+    // the edge riding over the rim let the peg down at 0.5 mm/s into the next contact (≈ 60-70 N).
+    // Now the descent is at 0.3 mm/s near the stuck point's height and the slide's descent is
+    // governed at 0.25 mm/s; what is left is the far wall met at the slide's 1.5 mm/s.
+    let sc = bundled("no-chamfer-offset");
+    let r = run(&sc);
+    eprintln!("no-chamfer-offset: {}", summary(&r));
+    assert_inserted_to_depth(&sc, &r);
+    assert!(r.peak_force_n <= 60.0, "{}", summary(&r));
+    assert!(contact_to_inserted_s(&r).unwrap() <= 5.0, "{}", summary(&r));
+}
+
 #[test]
 fn the_reference_inserts_at_a_200_us_period_as_at_1_ms() {
     // Issue 11: limits counted in ticks made a shorter control period time out or jam; every

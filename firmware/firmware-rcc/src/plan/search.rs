@@ -241,7 +241,9 @@ impl RccMachine {
             v_max: v_max.min(s.move_limits.v_max),
             a_max: s.move_limits.a_max,
         };
-        let goal = self.frame.to_world(&(sp - Vector3::new(0.0, 0.0, 4.0 * s.lift_m)));
+        let goal = self
+            .frame
+            .to_world(&(sp - Vector3::new(0.0, 0.0, 4.0 * s.lift_m)));
         let dt = ctx.dt();
         ctx.tracker_mut().step(&goal, &lim, dt);
         let lag = (ctx.pose().tip - ctx.tracker().pos).dot(&self.frame.axis());
