@@ -40,10 +40,16 @@ pub struct GuardConfig {
     /// ... below the face's height, on a chamfer (45°: 0.8 mm/s meets it at ≈ 0.57 mm/s
     /// normal, ≈ 45 N) \[m/s\] ...
     pub chamfer_speed_m_s: f32,
-    /// ... on a hole without a chamfer, from the band's top to a band below the face's height,
-    /// where only the flat face can be met (0.3 mm/s meets it at ≈ 40 N, 0.65 mm/s at ≈ 90 N)
-    /// \[m/s\] ...
+    /// ... on a hole without a chamfer, within `flat_zone_m` of the face's believed height,
+    /// where the flat face is met: the calibration tilt's rise across the peg, ≤ 10 mm × 0.5° +
+    /// 0.5 mm × 0.5° ≈ 91 µm \[m\]; the impact is v·√(k·m), 82–117 N per mm/s measured
+    /// (0.35 mm/s: ≈ 29–41 N) \[m/s\] ...
     pub flat_speed_m_s: f32,
+    pub flat_zone_m: f32,
+    /// ... and in the rest of the band above the chamfer, or without one, where the face is only
+    /// if the calibration is off by more than that tilt (0.9 mm/s meets it at ≈ 75–105 N)
+    /// \[m/s\] ...
+    pub outer_speed_m_s: f32,
     /// ... and below the lowest first contact, where only the bore's wall can be met (at the
     /// tilt's angle: 0.5° turns 3 mm/s into 0.03 mm/s against it) \[m/s\].
     pub below_speed_m_s: f32,
@@ -88,6 +94,11 @@ pub struct ContactConfig {
     /// Speed governor along the axis before the bore \[m/s\] (a peg that slips off the chamfer's
     /// edge must not hit the bore's wall fast).
     pub speed_m_s: f32,
+    /// ... and within this of the chamfer's bottom \[m\] (the tilt moves where the peg's edge
+    /// meets it: 10 mm × 0.5° ≈ 87 µm; measured within 20 µm) this speed \[m/s\]: at 0.6 mm/s
+    /// that edge's impact peaked at 45–70 N.
+    pub ridge_zone_m: f32,
+    pub ridge_speed_m_s: f32,
     /// Lateral stiffness toward the nominal axis \[N/m\] ...
     pub soft_xy_n_per_m: f32,
     /// ... with the x-y set-point following the tip no faster than this \[m/s\] (a chamfer slides the
@@ -354,7 +365,7 @@ impl Default for RccAgentConfig {
         // may saturate early: at the guard band's 0.65 mm/s it carries 86 % of the drive friction
         // and the slow descent does not stick and lurch.
         control.friction = FrictionComp {
-            velocity_scale_m_s: 5.0e-4,
+            velocity_scale_m_s: 2.0e-4,
             ..FrictionComp::default()
         };
         Self {
@@ -381,6 +392,8 @@ impl Default for RccAgentConfig {
                 speed_m_s: 6.5e-4,
                 chamfer_speed_m_s: 8.0e-4,
                 flat_speed_m_s: 3.0e-4,
+                flat_zone_m: 1.0e-4,
+                outer_speed_m_s: 9.0e-4,
                 below_speed_m_s: 3.0e-3,
                 decel_m_s2: 0.1,
                 lag_m: 3.0e-4,
@@ -398,6 +411,8 @@ impl Default for RccAgentConfig {
             contact: ContactConfig {
                 force_ramp_s: 0.03,
                 speed_m_s: 5.0e-4,
+                ridge_zone_m: 6.0e-5,
+                ridge_speed_m_s: 3.0e-4,
                 soft_xy_n_per_m: 2.0e3,
                 lateral_speed_m_s: 4.0e-4,
                 entry_drop_m: 5.0e-5,
@@ -506,6 +521,8 @@ impl RccAgentConfig {
                 g.speed_m_s,
                 g.chamfer_speed_m_s,
                 g.flat_speed_m_s,
+                g.flat_zone_m,
+                g.outer_speed_m_s,
                 g.below_speed_m_s,
                 g.decel_m_s2,
                 g.lag_m,
@@ -525,6 +542,8 @@ impl RccAgentConfig {
             && [
                 c.force_ramp_s,
                 c.speed_m_s,
+                c.ridge_zone_m,
+                c.ridge_speed_m_s,
                 c.lateral_speed_m_s,
                 c.entry_drop_m,
                 c.settled_sideways_m_s,

@@ -28,9 +28,9 @@ impl RccMachine {
         let axis = self.frame.axis();
         // The set-point leads the tip by the servo's lag: slow it down by the nearer of the two,
         // so the tip, not only the set-point, arrives at the band at the guarded speed.
-        let sp_distance = self.distance + (ctx.tracker().pos - ctx.pose().tip).dot(&axis);
+        let sp_distance = self.setpoint_distance(ctx);
         let above = maxf(minf(self.distance, sp_distance) - g.band_m, 0.0);
-        let v_max = self.guarded_speed() + fpu_sqrt::sqrtf(2.0 * g.decel_m_s2 * above);
+        let v_max = self.guarded_speed(sp_distance) + fpu_sqrt::sqrtf(2.0 * g.decel_m_s2 * above);
         let lim = MotionLimits {
             v_max: minf(v_max, c.approach_limits.v_max),
             a_max: c.approach_limits.a_max,
@@ -70,19 +70,29 @@ impl RccMachine {
     /// The set-point's speed in the band where the tip is: on the face's height the flat face may
     /// be met; below it, with a chamfer, only the chamfer (its 45° lowers the normal speed); below
     /// the lowest first contact (the chamfer's bottom, the hole a band lower than believed)
-    /// nothing but the bore's wall, met at the tilt's angle.
-    fn guarded_speed(&self) -> f32 {
+    /// nothing but the bore's wall, met at the tilt's angle. Without a chamfer the flat face is
+    /// met where it is believed to be, give or take its tilt across the peg: slowest there, from
+    /// where the set-point (it leads the tip) enters that zone to where the tip leaves it.
+    fn guarded_speed(&self, sp_distance: f32) -> f32 {
         let c = &self.config;
         let g = &c.guard;
+        let chamfered = c.chamfer_depth_m > 0.0;
+        let in_flat_zone =
+            minf(self.distance, sp_distance) < g.flat_zone_m && self.distance > -g.flat_zone_m;
         if self.distance < -(g.band_m + c.chamfer_depth_m) {
             g.below_speed_m_s
-        } else if self.distance < 0.0 && c.chamfer_depth_m > 0.0 {
+        } else if self.distance < 0.0 && chamfered {
             g.chamfer_speed_m_s
-        } else if c.chamfer_depth_m <= 0.0 {
+        } else if !chamfered && in_flat_zone {
             g.flat_speed_m_s
         } else {
-            g.speed_m_s
+            g.outer_speed_m_s
         }
+    }
+
+    /// The set-point's distance above the mouth along the hole axis (the tip's plus its lag).
+    fn setpoint_distance(&self, ctx: &PlanContext<'_, Self>) -> f32 {
+        self.distance + (ctx.tracker().pos - ctx.pose().tip).dot(&self.frame.axis())
     }
 
     /// The contact criteria of the guarded descent (see the module's documentation).
@@ -92,7 +102,7 @@ impl RccMachine {
         let v_sp = ctx.tracker().vel.dot(&axis);
         let v_tip = ctx.rate().dot(&axis);
         // Descending at least half the guarded speed where it is (the flat face's is slower).
-        let descending = v_sp < -0.5 * minf(g.speed_m_s, self.guarded_speed());
+        let descending = v_sp < -0.5 * minf(g.speed_m_s, self.guarded_speed(self.setpoint_distance(ctx)));
         self.note_following(lag);
         let slow =
             descending && self.fine.kept_up && v_tip > g.slow_frac * v_sp && lag > g.slow_lag_m;
@@ -126,9 +136,11 @@ impl RccMachine {
     fn note_following(&mut self, lag: f32) {
         let follow_m = self.config.guard.follow_m;
         let f = &mut self.fine;
-        // From the band's top, or from where the tip was last level with the set-point.
+        // From the band's top, or from where the tip was last level with the set-point (it
+        // overshoots each slowing, the flat face's zone's too, and may rest there).
         if lag <= 0.0 || f.band_lat.is_none() {
             f.follow_from = self.distance;
+            f.kept_up = false;
         } else if f.follow_from - self.distance > follow_m {
             f.kept_up = true;
         }

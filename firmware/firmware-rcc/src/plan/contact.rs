@@ -19,7 +19,7 @@ impl RccMachine {
         let dt = ctx.dt();
         let force = ctx.task().insertion_force_n;
         self.fine.push = minf(self.fine.push + force * dt / c.contact.force_ramp_s, force);
-        self.push_along_axis(ctx, self.fine.push, c.contact.speed_m_s);
+        self.push_along_axis(ctx, self.fine.push, self.contact_speed());
         self.soften_lateral(ctx);
         if self.dropped_in(ctx) || self.distance < -self.bore_floor() {
             self.enter_bore(ctx, true);
@@ -49,6 +49,18 @@ impl RccMachine {
             } else {
                 ctx.trip(FaultReason::HoleNotFound);
             }
+        }
+    }
+
+    /// The governor's speed on the chamfer: slower where the peg's edge meets the chamfer's
+    /// lower ridge, the bore's edge (an impact, v·√(k·m), of the whole tilted face's edge).
+    fn contact_speed(&self) -> f32 {
+        let c = &self.config;
+        let at_ridge = (self.distance + c.chamfer_depth_m).abs() < c.contact.ridge_zone_m;
+        if c.chamfer_depth_m > 0.0 && at_ridge {
+            c.contact.ridge_speed_m_s
+        } else {
+            c.contact.speed_m_s
         }
     }
 
