@@ -1,17 +1,14 @@
 #!/usr/bin/env bash
-# The NUCLEO-G474RE board images (boards/nucleo-g474: one per machine, embassy-stm32): builds
+# The NUCLEO-G474RE board images (boards/nucleo-g474: one per machine, on the part's PAC): builds
 # both in release (fat LTO), then for each
 #   - fails if it contains f64 soft-float routines (`__aeabi_d*`: the M4F FPU is single precision);
 #   - fails if it uses a heap allocator;
 #   - prints flash (.vector_table + .text + .rodata + .data) and RAM (.data + .bss + .uninit) and
 #     fails above 64 KiB of flash;
-# and then tries the panic-never link (`--features panic-never`). That link fails with
-# embassy-stm32 0.6.0 — its driver, executor and time code keep panic paths (RefCell borrows,
-# slice indexing in the FDCAN message RAM, unwraps in the pin and clock set-up) — so its outcome
-# is printed with the panic call sites the image keeps, not failed on; the agents' own code is
-# proved panic-free by scripts/panic-audit.sh (the same code linked with panic-never). If the
-# link ever succeeds, that is printed too. Setting BOARD_IMAGES_REQUIRE_PANIC_NEVER=1 fails
-# the run when it does not.
+#   - lists the panic call sites it keeps (none expected);
+# and then fails unless both images (and the board-only example) link with panic-never
+# (`--features panic-never`: the link fails if any panic path survives), as the audit image does
+# in scripts/panic-audit.sh.
 #
 #   bash scripts/board-images.sh
 set -euo pipefail
@@ -67,13 +64,11 @@ done
 ((fail == 0)) || exit 1
 
 echo "board-images: the panic-never link (--features panic-never)"
-if log="$(cargo build --release --target "$target" --bins --features panic-never 2>&1)"; then
-    echo "board-images: panic-never: link OK: no panic path survives in either image"
+if log="$(cargo build --release --target "$target" --bins --examples --features panic-never 2>&1)"; then
+    echo "board-images: panic-never: link OK: no panic path survives in rcc, cpu or board_only"
 else
-    echo "board-images: panic-never: the link FAILS (expected with embassy-stm32 0.6.0, see the README):"
-    echo "$log" | grep -E "panic-never|undefined symbol|error:" | sort -u | head -n 6 | sed 's/^/    /'
-    if [[ "${BOARD_IMAGES_REQUIRE_PANIC_NEVER:-0}" == 1 ]]; then
-        exit 1
-    fi
+    echo "board-images: FAILED: the panic-never link (the panic call sites above are the paths left):" >&2
+    echo "$log" | grep -E "panic-never|undefined symbol|error" | sort -u | head -n 8 | sed 's/^/    /' >&2
+    exit 1
 fi
 echo "board-images: OK"

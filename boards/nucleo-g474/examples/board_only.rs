@@ -1,6 +1,7 @@
-//! The board without an agent (one that keeps the drives off and sends nothing): what embassy
-//! and this crate's board code alone link to. `cargo build --release --example board_only
-//! --features panic-never` shows whether panic-never can link without any agent code.
+//! The board without an agent (one that keeps the drives off and sends nothing): what this
+//! crate's board code alone links to (`cargo build --release --example board_only`), the board's
+//! share of the images' size and, with `--features panic-never`, its panic audit apart from the
+//! agents'.
 #![no_std]
 #![no_main]
 
@@ -10,7 +11,7 @@ use defmt_rtt as _;
 use panic_never as _;
 
 use agent_core::io::{Agent, TickInput, TickOutput};
-use embassy_executor::Spawner;
+use cortex_m_rt::entry;
 use protocol::{AgentState, FaultReason, Phase};
 
 /// Drives off, nothing sent.
@@ -31,7 +32,7 @@ impl Agent for Idle {
     }
 }
 
-#[embassy_executor::main]
-async fn main(_spawner: Spawner) {
-    nucleo_g474::control::serve(&mut Idle).await
+#[entry]
+fn main() -> ! {
+    nucleo_g474::control::serve(&mut Idle)
 }

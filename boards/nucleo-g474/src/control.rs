@@ -1,30 +1,45 @@
-//! The control loop: one [`run_tick`] per millisecond on an embassy `Ticker` (embassy-time's
-//! hardware timer), the same board step as in the HIL.
+//! The control loop: one [`run_tick`] per millisecond of the hardware clock (TIM5,
+//! [`crate::clock`]), the same board step as in the HIL. Between ticks the loop serves the CAN
+//! port ([`crate::fdcan::FdcanPort::poll`]); there are no interrupts.
 
 use crate::pins::NucleoIo;
 use agent_core::board::{BoardError, run_tick};
 use agent_core::io::Agent;
-use embassy_time::{Duration, Ticker};
 
-/// An image's main: the clock tree, the board's peripherals, then `agent` for ever.
-pub async fn serve<A: Agent>(agent: &mut A) -> ! {
-    let p = embassy_stm32::init(crate::clocks::config());
-    let Some(mut io) = crate::pins::board(p) else {
-        // unreachable: `board` is called once; the drives are off
+/// An image's main: the clock tree, the board's peripherals, then `agent` for ever. Inlined, as
+/// is [`run`], into the image's `main` with the agent's construction: LLVM then folds the
+/// agent's default configuration into its set-up (out of line, the `rcc` image is 10.8 KB
+/// larger).
+#[inline(always)]
+pub fn serve<A: Agent>(agent: &mut A) -> ! {
+    crate::clocks::init();
+    let Some(mut io) = crate::pins::board() else {
+        // FDCAN1 did not start: the drives are off
         loop {
             cortex_m::asm::wfi();
         }
     };
-    run(&mut io, agent).await
+    run(&mut io, agent)
+}
+
+/// The next tick's time after `now_us` \[µs\]: the next multiple of the period. A tick that
+/// comes late by more than a period is skipped, not caught up with: the agent sees the gap in
+/// the sample stamps (`TickSampler` numbers them by the clock), as a lost sensor frame in the HIL.
+fn next_tick(now_us: u64) -> u64 {
+    let period = u64::from(crate::PERIOD_US);
+    (now_us / period + 1) * period
 }
 
 /// Runs `agent` on the board for ever. A tick the board could not complete (an encoder or a
 /// drive refused) has disabled the drives; the next tick tries again (the agent's supervision
 /// decides what the machine does).
-pub async fn run<A: Agent>(io: &mut NucleoIo, agent: &mut A) -> ! {
-    let mut ticker = Ticker::every(Duration::from_micros(u64::from(crate::PERIOD_US)));
+#[inline(always)]
+pub fn run<A: Agent>(io: &mut NucleoIo, agent: &mut A) -> ! {
+    let mut due = next_tick(io.clock.read());
     loop {
-        ticker.next().await;
+        while io.clock.read() < due {
+            io.can.poll();
+        }
         match run_tick(io, agent) {
             Ok(_report) =>
             {
@@ -48,6 +63,7 @@ pub async fn run<A: Agent>(io: &mut NucleoIo, agent: &mut A) -> ! {
                 defmt::error!("drive {} refused its command: drives off", index);
             }
         }
+        due = next_tick(io.clock.read());
     }
 }
 
@@ -57,12 +73,10 @@ pub async fn run<A: Agent>(io: &mut NucleoIo, agent: &mut A) -> ! {
 #[panic_handler]
 fn panic(_info: &core::panic::PanicInfo<'_>) -> ! {
     cortex_m::interrupt::disable();
-    // PC6, PC7, PC8: the drives' enable outputs (pins.rs)
-    embassy_stm32::pac::GPIOC.bsrr().write(|w| {
-        w.set_br(6, true);
-        w.set_br(7, true);
-        w.set_br(8, true);
-    });
+    // PC6, PC7, PC8: the drives' enable outputs (pins.rs); BSRR bits 16 + n reset pin n
+    stm32_metapac::GPIOC
+        .bsrr()
+        .write_value(stm32_metapac::gpio::regs::Bsrr(0b111 << (16 + 6)));
     #[cfg(feature = "defmt")]
     defmt::error!("panic: drives disabled");
     loop {

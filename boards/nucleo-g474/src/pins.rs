@@ -13,130 +13,94 @@
 //!
 //! Kept free: PA2/PA3 (the ST-LINK's virtual COM port), PA5 (LD2), PA13/PA14 (SWD), PB3 (SWO),
 //! PC13 (B1), PF0/PF1 (the HSE crystal). The header positions are from the NUCLEO-64 user
-//! manual's pinout and have not been checked on a board; the compiler checks each pin's
-//! alternate function against the part (embassy's `TimerPin`/`RxPin` bounds).
+//! manual's pinout and have not been checked on a board. The alternate-function numbers are
+//! those of embassy-stm32 0.6.0's pin tables for the part (generated from ST's data; its
+//! `TimerPin`/`RxPin` bounds checked them when this crate was on embassy's HAL).
 
-use crate::encoder::QeiEncoder;
-use crate::fdcan::{self, FdcanPort, RX_BUF, TX_BUF};
-use agent_core::board::{ActiveLow, BoardIo, Drive, TickClock, TickSampler};
-use embassy_stm32::can::{CanConfigurator, RxFdBuf, TxFdBuf};
-use embassy_stm32::gpio::{Input, Level, Output, OutputType, Pull, Speed};
-use embassy_stm32::peripherals::{FDCAN1, TIM1, TIM2, TIM3, TIM4};
-use embassy_stm32::time::khz;
-use embassy_stm32::timer::low_level::CountingMode;
-use embassy_stm32::timer::qei::{self, Qei};
-use embassy_stm32::timer::simple_pwm::{PwmPin, SimplePwm, SimplePwmChannel};
-use embassy_stm32::{Peripherals, bind_interrupts, can};
-use static_cell::StaticCell;
+use crate::clock::{ClockSampler, MicrosClock};
+use crate::encoder::{self, QeiEncoder};
+use crate::fdcan::{self, FdcanPort};
+use crate::gpio::{Input, Output, Pin};
+use crate::pwm::{self, PwmChannel};
+use agent_core::board::{ActiveLow, BoardIo, Drive};
+use stm32_metapac::{GPIOA, GPIOB, GPIOC, RCC};
 
-bind_interrupts!(struct Irqs {
-    FDCAN1_IT0 => can::IT0InterruptHandler<FDCAN1>;
-    FDCAN1_IT1 => can::IT1InterruptHandler<FDCAN1>;
-});
-
-/// PWM frequency of the drives' current command.
-pub const PWM_KHZ: u32 = 20;
+/// Alternate functions (RM0440 / the datasheet's AF table).
+const AF_TIM2: u8 = 1;
+const AF_TIM3_TIM4: u8 = 2;
+const AF_TIM1: u8 = 6;
+const AF_FDCAN1: u8 = 9;
 
 /// One drive: a TIM1 channel, direction and enable outputs, an active-low fault input.
-pub type NucleoDrive = Drive<
-    SimplePwmChannel<'static, TIM1>,
-    Output<'static>,
-    Output<'static>,
-    ActiveLow<Input<'static>>,
->;
+pub type NucleoDrive = Drive<PwmChannel, Output, Output, ActiveLow<Input>>;
 
-/// The three encoders (each its own timer type).
-pub type NucleoEncoders = (QeiEncoder<TIM2>, QeiEncoder<TIM3>, QeiEncoder<TIM4>);
+/// The board as the agents see it. Its encoders are sampled by each control tick itself.
+pub type NucleoIo =
+    BoardIo<[NucleoDrive; 3], [QeiEncoder; 3], FdcanPort, MicrosClock, ClockSampler>;
 
-/// The control clock: embassy-time's (TIM15 through its time driver), in µs since boot.
-pub struct EmbassyClock;
-
-impl TickClock for EmbassyClock {
-    fn now_us(&mut self) -> u64 {
-        embassy_time::Instant::now().as_micros()
+fn drive(pwm: PwmChannel, dir: Pin, enable: Pin, fault: Pin) -> NucleoDrive {
+    Drive {
+        pwm,
+        dir: dir.output_low(),
+        enable: enable.output_low(),
+        fault: ActiveLow(fault.input_pull_up()),
     }
 }
 
-/// The board as the agents see it. Its encoders are sampled by each control tick itself.
-pub type NucleoIo = BoardIo<[NucleoDrive; 3], NucleoEncoders, FdcanPort, EmbassyClock, TickSampler>;
-
-static TX: StaticCell<TxFdBuf<TX_BUF>> = StaticCell::new();
-static RX: StaticCell<RxFdBuf<RX_BUF>> = StaticCell::new();
-
-fn out(pin: embassy_stm32::Peri<'static, impl embassy_stm32::gpio::Pin>) -> Output<'static> {
-    Output::new(pin, Level::Low, Speed::Low)
-}
-
-fn fault(
-    pin: embassy_stm32::Peri<'static, impl embassy_stm32::gpio::Pin>,
-) -> ActiveLow<Input<'static>> {
-    ActiveLow(Input::new(pin, Pull::Up))
-}
-
-/// Builds the board from the part's peripherals (after `embassy_stm32::init` with
-/// [`crate::clocks::config`]). The drives start disabled: enable pins low, duty 0. `None` if the
-/// CAN buffers were taken already (a second call: there is one board).
-pub fn board(p: Peripherals) -> Option<NucleoIo> {
-    let pwm = SimplePwm::new(
-        p.TIM1,
-        Some(PwmPin::new(p.PA8, OutputType::PushPull)),
-        Some(PwmPin::new(p.PA9, OutputType::PushPull)),
-        Some(PwmPin::new(p.PA10, OutputType::PushPull)),
-        None,
-        khz(PWM_KHZ),
-        CountingMode::EdgeAlignedUp,
-    );
-    let mut ch = pwm.split();
-    ch.ch1.enable();
-    ch.ch2.enable();
-    ch.ch3.enable();
+/// Builds the board (after [`crate::clocks::init`]). The drives start disabled: enable pins
+/// low, duty 0. `None` if FDCAN1 could not be started (the drives stay off).
+pub fn board() -> Option<NucleoIo> {
+    RCC.ahb2enr().modify(|w| {
+        w.set_gpioaen(true);
+        w.set_gpioben(true);
+        w.set_gpiocen(true);
+    });
+    // read back: the clocks are on before the first register access
+    let _ = RCC.ahb2enr().read();
     let drives = [
-        Drive {
-            pwm: ch.ch1,
-            dir: out(p.PB0),
-            enable: out(p.PC6),
-            fault: fault(p.PC9),
-        },
-        Drive {
-            pwm: ch.ch2,
-            dir: out(p.PB1),
-            enable: out(p.PC7),
-            fault: fault(p.PC10),
-        },
-        Drive {
-            pwm: ch.ch3,
-            dir: out(p.PB2),
-            enable: out(p.PC8),
-            fault: fault(p.PC11),
-        },
+        drive(
+            PwmChannel::ch1(),
+            Pin::new(GPIOB, 0),
+            Pin::new(GPIOC, 6),
+            Pin::new(GPIOC, 9),
+        ),
+        drive(
+            PwmChannel::ch2(),
+            Pin::new(GPIOB, 1),
+            Pin::new(GPIOC, 7),
+            Pin::new(GPIOC, 10),
+        ),
+        drive(
+            PwmChannel::ch3(),
+            Pin::new(GPIOB, 2),
+            Pin::new(GPIOC, 8),
+            Pin::new(GPIOC, 11),
+        ),
     ];
+    pwm::init();
+    for n in [8, 9, 10] {
+        Pin::new(GPIOA, n).alternate(AF_TIM1);
+    }
 
-    let qc = qei::Config::default();
-    let encoders = (
-        QeiEncoder::new(Qei::new(p.TIM2, p.PA0, p.PA1, qc)),
-        QeiEncoder::new(Qei::new(p.TIM3, p.PA6, p.PA7, qc)),
-        QeiEncoder::new(Qei::new(p.TIM4, p.PB6, p.PB7, qc)),
-    );
+    for n in [0, 1] {
+        Pin::new(GPIOA, n).alternate(AF_TIM2);
+    }
+    for (port, n) in [(GPIOA, 6), (GPIOA, 7), (GPIOB, 6), (GPIOB, 7)] {
+        Pin::new(port, n).alternate(AF_TIM3_TIM4);
+    }
+    let (e1, e2, e3) = encoder::init();
 
-    let mut cfg = CanConfigurator::new(p.FDCAN1, p.PA11, p.PA12, Irqs);
-    let config = cfg
-        .config()
-        .set_nominal_bit_timing(fdcan::nominal_timing())
-        .set_data_bit_timing(fdcan::data_timing())
-        .set_frame_transmit(can::config::FrameTransmissionConfig::AllowFdCanAndBRS)
-        .set_automatic_bus_off_recovery(true);
-    cfg.set_config(config);
-    let tx = TX.try_init(TxFdBuf::new())?;
-    let rx = RX.try_init(RxFdBuf::new())?;
-    let can = cfg.into_normal_mode();
-    fdcan::enable_tdc();
-    let can = can.buffered_fd(tx, rx);
+    Pin::new(GPIOA, 11).alternate(AF_FDCAN1);
+    Pin::new(GPIOA, 12).alternate(AF_FDCAN1);
+    if !fdcan::init() {
+        return None;
+    }
 
     Some(BoardIo {
         drives,
-        encoders,
-        can: FdcanPort::new(can),
-        clock: EmbassyClock,
-        sampler: TickSampler::new(crate::PERIOD_US),
+        encoders: [e1, e2, e3],
+        can: FdcanPort::new(),
+        clock: MicrosClock::start(),
+        sampler: ClockSampler,
     })
 }

@@ -7,12 +7,12 @@ use defmt_rtt as _;
 #[cfg(feature = "panic-never")]
 use panic_never as _;
 
-use embassy_executor::Spawner;
+use cortex_m_rt::entry;
 use firmware_cpu::{CpuAgent, CpuAgentConfig};
 
-#[embassy_executor::main]
-async fn main(_spawner: Spawner) {
+#[entry]
+fn main() -> ! {
     #[cfg(feature = "defmt")]
     defmt::info!("3-CPU agent: 1 kHz, FDCAN1 1/5 Mbit/s");
-    nucleo_g474::control::serve(&mut CpuAgent::new(CpuAgentConfig::default())).await
+    nucleo_g474::control::serve(&mut CpuAgent::new(CpuAgentConfig::default()))
 }
