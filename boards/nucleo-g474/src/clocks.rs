@@ -9,13 +9,13 @@
 //! (hal-sim's `PWM_MAX_DUTY`). The FDCAN runs from PLLQ, not the HSE: 24 MHz gives 4.8 time quanta
 //! per 5 Mbit/s data bit, 85 MHz gives 17 ([`crate::fdcan`]).
 //!
-//! Written on the PAC in the order of RM0440 §6.1.5 (range 1 normal → boost) and embassy-stm32
-//! 0.6.0's `rcc/g4.rs` (which does the same with asserts on the ranges; here the ranges are
-//! checked at compile time).
+//! Written on the PAC in the order of RM0440's range-1 boost-mode sequence (as quoted in
+//! embassy-stm32 0.6.0's `rcc/g4.rs`, which does the same with run-time asserts on the ranges;
+//! here the ranges are checked at compile time).
 
 use stm32_metapac::flash::vals::Latency;
 use stm32_metapac::rcc::vals::{Fdcansel, Hpre, Pllm, Plln, Pllq, Pllr, Pllsrc, Sw};
-use stm32_metapac::{FLASH, PWR, RCC};
+use stm32_metapac::{DBGMCU, FLASH, PWR, RCC};
 
 /// The crystal \[Hz\].
 pub const HSE_HZ: u32 = 24_000_000;
@@ -41,6 +41,13 @@ const _: () = {
 /// Sets up the clock tree, the flash wait states and the power settings the board needs. Runs
 /// once, first thing after reset (on the HSI 16 MHz reset clock).
 pub fn init() {
+    // the debugger keeps its connection while the core sleeps (the stop paths wait in WFI), as
+    // embassy's start-up set it
+    DBGMCU.cr().modify(|w| {
+        w.set_dbg_sleep(true);
+        w.set_dbg_stop(true);
+        w.set_dbg_standby(true);
+    });
     RCC.apb1enr1().modify(|w| w.set_pwren(true));
     RCC.apb2enr().modify(|w| w.set_syscfgen(true));
     // read back: the clocks are on before the first register access
@@ -69,7 +76,7 @@ pub fn init() {
     RCC.cr().modify(|w| w.set_pllon(true));
     while !RCC.cr().read().pllrdy() {}
 
-    // Boost (RM0440 §6.1.5): AHB /2 before the switch, R1MODE = 0, wait states for 170 MHz
+    // Boost (RM0440): AHB /2 before the switch, R1MODE = 0, wait states for 170 MHz
     // (4 in boost mode), switch, ≥ 1 µs, then AHB /1.
     RCC.cfgr().modify(|w| w.set_hpre(Hpre::DIV2));
     PWR.cr5().modify(|w| w.set_r1mode(false));

@@ -28,24 +28,30 @@
 //!
 //! # Bus-off
 //!
-//! The controller sets `CCCR.INIT` on bus-off; [`FdcanPort::state`] (read every tick) clears it
-//! again, which starts the recovery sequence (as embassy's interrupt handler did with automatic
-//! bus-off recovery): the controller rejoins after 128 × 11 recessive bits (1.4 ms at 1 Mbit/s)
-//! and reports bus-off (`PSR.BO`) until then.
+//! The controller sets `CCCR.INIT` on bus-off; [`FdcanPort::poll`] (called all the time between
+//! ticks) clears it again, which starts the recovery sequence at once (as embassy's interrupt
+//! handler did with automatic bus-off recovery, and the HIL's bus models): the controller rejoins
+//! after 128 × 11 recessive bits (1.4 ms at 1 Mbit/s) and reports bus-off (`PSR.BO`, the agent's
+//! `CanState::BusOff`) until then.
 //!
 //! # The driver
 //!
 //! Polled, no interrupts: the control loop calls [`FdcanPort::poll`] while it waits for the next
 //! tick, which moves received frames from the 3-element RX FIFO 0 into a software queue and
-//! queued frames into the 3 TX buffers (priority queue mode: the lowest identifier pending is sent
-//! first, as with embassy's default). The message RAM has the G4's fixed layout (RM0440 §44.3.3:
-//! 28 standard and 8 extended filter elements, 3 + 3 RX FIFO elements, 3 TX event FIFO elements,
-//! 3 TX buffers, each RX/TX element 18 words for 64-byte payloads; the PAC's `fdcanram` block has
-//! the same offsets, checked below); it is accessed by 32-bit volatile reads and writes at word
-//! offsets checked against its size, so no access can leave it or panic. No acceptance filter is
-//! set: all standard data frames go to RX FIFO 0; extended-identifier and remote frames, which
-//! the cell does not use, are rejected by the global filter (embassy's driver passed them up and
-//! the port answered them with errors).
+//! queued frames into the 3 TX buffers (priority queue mode: the lowest identifier pending is
+//! sent first, as with embassy's default); `run_tick`'s receive and transmit poll it too. The
+//! longest the FIFO goes unserved is the agent's tick (≈ 6 000 instructions at most in the QEMU
+//! measurement: ≈ 40 µs), while three of the shortest FD frames take ≈ 100 µs on the bus
+//! (≈ 35 µs each: arbitration and end at 1 Mbit/s).
+//!
+//! The message RAM has the G4's fixed layout (RM0440, FDCAN message RAM: 28 standard and 8
+//! extended filter elements, 3 + 3 RX FIFO elements, 3 TX event FIFO elements, 3 TX buffers,
+//! each RX/TX element 18 words for 64-byte payloads; the PAC's `fdcanram` block has the same
+//! offsets, checked below). It is accessed by 32-bit volatile reads and writes at word offsets
+//! checked against its size, so no access can leave it or panic. No acceptance filter is set:
+//! all standard data frames go to RX FIFO 0; extended-identifier and remote frames, which the
+//! cell does not use, are rejected by the global filter (embassy's driver passed them up, and
+//! the port answered an extended one with an error).
 
 use agent_core::board::{CanController, CanTransport};
 use agent_core::io::CanState;
@@ -89,7 +95,7 @@ const _: () = {
     assert!(DATA.0 <= 2 && TDCO <= 127 && TDCF <= 127);
 };
 
-/// FDCAN1's message RAM (RM0440 §44.3.3), in 32-bit words from its start.
+/// FDCAN1's message RAM, in 32-bit words from its start.
 mod ram {
     /// Start of FDCAN1's message RAM (SRAMCAN).
     const BASE: usize = 0x4000_A400;
@@ -274,9 +280,11 @@ impl FdcanPort {
         }
     }
 
-    /// Moves received frames into the RX queue (while it has room) and queued frames into free
-    /// TX buffers. Bounded: at most the FIFO's and the buffers' elements each.
+    /// Starts the bus-off recovery if the controller is off the bus, moves received frames into
+    /// the RX queue (while it has room) and queued frames into free TX buffers. Bounded: at most
+    /// the FIFO's and the buffers' elements each.
     pub fn poll(&mut self) {
+        recover_bus_off();
         for _ in 0..ram::ELEMENTS {
             if self.rx.is_full() || !self.receive_one() {
                 break;
@@ -390,16 +398,20 @@ impl CanTransport for FdcanPort {
     }
 }
 
+/// Clears the `CCCR.INIT` the controller sets on bus-off, which starts its recovery sequence
+/// (after [`init`], `INIT` is set only by a bus-off).
+fn recover_bus_off() {
+    let r = FDCAN1;
+    if r.cccr().read().init() && r.psr().read().bo() {
+        r.cccr().modify(|w| w.set_init(false));
+    }
+}
+
 impl CanController for FdcanPort {
-    /// `PSR.BO`/`PSR.EP`; on bus-off also starts the recovery (clears the `CCCR.INIT` the
-    /// controller set).
+    /// `PSR.BO`/`PSR.EP`.
     fn state(&mut self) -> CanState {
-        let r = FDCAN1;
-        let psr = r.psr().read();
+        let psr = FDCAN1.psr().read();
         if psr.bo() {
-            if r.cccr().read().init() {
-                r.cccr().modify(|w| w.set_init(false));
-            }
             CanState::BusOff
         } else if psr.ep() {
             CanState::ErrorPassive
