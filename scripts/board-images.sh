@@ -56,7 +56,7 @@ for image in rcc cpu; do
     # Panic calls the image keeps, by the source line the compiler attributes each to (the
     # innermost inlined frame; in LTO-merged code only an indication of where they come from).
     sites="$(elf_panic_calls "$elf" "$root" | cut -f2 | sed -E 's/:[0-9]+(:[0-9]+)?$//' |
-        sed "s|.*/registry/src/[^/]*/||; s|^target/.*/out/|embassy-stm32 (generated) |" |
+        sed "s|.*/registry/src/[^/]*/||; s|^target/.*/out/|(generated) |" |
         sort | uniq -c | sort -rn)"
     echo "board-images: $image: panic call sites kept, by attributed source file:"
     echo "${sites:-      (none)}" | sed 's/^/    /'

@@ -8,7 +8,7 @@ use agent_core::io::Agent;
 
 /// An image's main: the clock tree, the board's peripherals, then `agent` for ever. Inlined, as
 /// is [`run`], into the image's `main` with the agent's construction: LLVM then folds the
-/// agent's default configuration into its set-up (out of line, the `rcc` image is 10.8 KB
+/// agent's default configuration into its set-up (out of line, the `rcc` image is ≈ 10.8 KB
 /// larger).
 #[inline(always)]
 pub fn serve<A: Agent>(agent: &mut A) -> ! {
@@ -22,9 +22,10 @@ pub fn serve<A: Agent>(agent: &mut A) -> ! {
     run(&mut io, agent)
 }
 
-/// The next tick's time after `now_us` \[µs\]: the next multiple of the period. A tick that
-/// comes late by more than a period is skipped, not caught up with: the agent sees the gap in
-/// the sample stamps (`TickSampler` numbers them by the clock), as a lost sensor frame in the HIL.
+/// The next tick's time after `now_us` \[µs\]: the next multiple of the period. When a tick
+/// ends after the next one's time, that one is skipped, not caught up with: the agent sees the
+/// gap in the sample stamps (`ClockSampler` numbers them by the clock), as a lost sensor frame in
+/// the HIL.
 fn next_tick(now_us: u64) -> u64 {
     let period = u64::from(crate::PERIOD_US);
     (now_us / period + 1) * period
