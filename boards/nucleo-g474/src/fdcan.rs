@@ -157,22 +157,41 @@ const _: () = {
 };
 
 /// The length of a received frame's DLC: an FD frame's from the table, a classic one's at most 8.
-fn dlc_len(dlc: u32, fd: bool) -> usize {
+const fn dlc_len(dlc: u32, fd: bool) -> usize {
+    // masked to 0–15: the index is in the table (no bounds-check panic survives)
     let dlc = (dlc & 0xF) as usize;
     if fd {
-        DLC_LEN.get(dlc).map_or(0, |&l| usize::from(l))
+        DLC_LEN[dlc] as usize
+    } else if dlc < 8 {
+        dlc
     } else {
-        dlc.min(8)
+        8
     }
 }
 
 /// The DLC of an FD payload length (`None`: not a valid FD length).
-fn len_dlc(len: usize) -> Option<u32> {
-    DLC_LEN
-        .iter()
-        .position(|&l| usize::from(l) == len)
-        .map(|d| d as u32)
+const fn len_dlc(len: usize) -> Option<u32> {
+    let mut d = 0;
+    while d < DLC_LEN.len() {
+        if DLC_LEN[d] as usize == len {
+            return Some(d as u32);
+        }
+        d += 1;
+    }
+    None
 }
+
+const _: () = {
+    // every DLC round-trips; lengths between the table's are none; classic DLCs stop at 8
+    let mut d = 0;
+    while d < 16 {
+        assert!(matches!(len_dlc(dlc_len(d, true)), Some(x) if x == d));
+        d += 1;
+    }
+    assert!(len_dlc(10).is_none() && len_dlc(33).is_none() && len_dlc(65).is_none());
+    assert!(dlc_len(5, false) == 5 && dlc_len(9, false) == 8 && dlc_len(15, false) == 8);
+    assert!(dlc_len(0x1F, true) == 64);
+};
 
 /// Sets up FDCAN1 and starts it (kernel clock from [`crate::clocks::init`], pins PA11/PA12 on
 /// AF9 by the caller): bit timing and TDC, FD with bit-rate switching, automatic

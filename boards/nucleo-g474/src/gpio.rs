@@ -27,6 +27,16 @@ const fn field(reg: u32, n: u8, width: u32, value: u32) -> u32 {
     (reg & !mask) | ((value << shift) & mask)
 }
 
+const _: () = {
+    assert!(field(0, 0, 2, MODE_AF) == 0b10);
+    assert!(field(u32::MAX, 15, 2, MODE_INPUT) == 0x3FFF_FFFF);
+    // AFR: pin 7's field is bits 31:28
+    assert!(field(0, 7, 4, 9) == 0x9000_0000);
+    assert!(field(0xFFFF_FFFF, 12, 1, 0) == !(1 << 12));
+    // a value wider than the field does not spill into the next pin's
+    assert!(field(0, 3, 2, 0b111) == 0b11 << 6);
+};
+
 /// One pin of a port: the port's registers and the pin number (0–15).
 #[derive(Clone, Copy)]
 pub struct Pin {
