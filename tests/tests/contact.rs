@@ -88,12 +88,12 @@ fn assert_inserted_to_depth(sc: &Scenario, r: &RunResult) {
 }
 
 #[test]
-fn the_reference_inserts_within_five_seconds_at_under_sixty_newtons() {
+fn the_reference_inserts_within_four_seconds_at_under_sixty_newtons() {
     let sc = bundled("reference");
     let r = run(&sc);
     eprintln!("reference: {}", summary(&r));
     assert_inserted_to_depth(&sc, &r);
-    assert!(r.insertion_time_s().unwrap() <= 5.0, "{}", summary(&r));
+    assert!(r.insertion_time_s().unwrap() <= 4.0, "{}", summary(&r));
     assert!(contact_to_inserted_s(&r).unwrap() <= 1.5, "{}", summary(&r));
     assert!(r.peak_force_n <= 60.0, "{}", summary(&r));
 }
@@ -344,8 +344,9 @@ fn peak_before_search_n(r: &RunResult) -> f64 {
 #[test]
 fn a_flat_face_is_touched_at_the_flat_speed_under_fifty_newtons() {
     // Issue 13: without a chamfer the face was met at the guarded 0.65 mm/s, ≈ 90 N (the
-    // chamfer-less median peak of the mission sweep). A hole without a chamfer is now approached
-    // at 0.3 mm/s through the band; before the search, the touch alone.
+    // chamfer-less median peak of the mission sweep). It is now met at 0.3 mm/s: within 0.1 mm
+    // of its believed height, where the calibration tilt puts it; before the search, the touch
+    // alone.
     for name in ["hole-not-found", "no-chamfer-offset"] {
         let r = run(&bundled(name));
         let peak = peak_before_search_n(&r);
@@ -361,17 +362,39 @@ fn a_flat_face_is_touched_at_the_flat_speed_under_fifty_newtons() {
 }
 
 #[test]
-fn a_slow_guarded_descent_waits_out_the_drives_breakaway_without_a_false_contact() {
-    // Issue 13: at 0.3 mm/s the tip, which overshoots the deceleration into the band, waits
-    // ≈ 0.3 s at its top for its drives to break away while the set-point passes it; the
-    // slow-tip criterion (a lag and a tip slower than the set-point) read that as a contact and
-    // the agents entered the bore in the air ("disagree: jammed at 0.000 mm"). It now counts only
-    // once the tip has followed the set-point down. Paper-hardest: into the bore untouched.
+fn paper_hardest_slows_into_the_flat_zone_without_a_false_contact_within_four_seconds() {
+    // Issue 13: where the set-point slowed from the band's 0.9 mm/s into the face's zone at
+    // 0.3 mm/s, the tip stopped in the drives' friction (the feed-forward's tanh at a 0.5 mm/s
+    // scale carried 54 % of it) and lagged past the slow-tip criterion: the agents "touched" in
+    // the air and ended "disagree: jammed at 0.000 mm". The scale is now 0.2 mm/s (90 %), and
+    // the criterion counts only once the tip has followed the set-point down again. And issue
+    // 12's bound: a peg inside the clearance crosses the whole band within 4 s from the start.
     let sc = bundled("paper-hardest");
     let r = run(&sc);
     eprintln!("paper-hardest: {}", summary(&r));
     assert_inserted_to_depth(&sc, &r);
     assert!(r.peak_force_n <= 50.0, "{}", summary(&r));
+    assert!(r.insertion_time_s().unwrap() <= 4.0, "{}", summary(&r));
+}
+
+#[test]
+fn a_tilted_peg_meets_the_chamfers_lower_ridge_at_the_ridge_speed() {
+    // Issue 13: on the chamfer the push was governed at 0.5 mm/s down to the chamfer's bottom,
+    // where the tilted peg's edge meets the bore's edge: 69.9 N (trial 449 of the mission sweep,
+    // seed 1; the chamfered trials' peaks above 45 N were all there). Within 60 µm of that ridge
+    // the governor is now 0.3 mm/s.
+    let sc = trial(
+        "reference",
+        [1.8355e-4, 6.314e-5],
+        [0.18307, 0.15181],
+        1.2771e-5,
+        0.23478,
+    );
+    let r = run(&sc);
+    eprintln!("ridge: {}", summary(&r));
+    assert_inserted_to_depth(&sc, &r);
+    assert!(r.peak_force_n <= 50.0, "{}", summary(&r));
+    assert!(contact_to_inserted_s(&r).unwrap() <= 2.0, "{}", summary(&r));
 }
 
 #[test]

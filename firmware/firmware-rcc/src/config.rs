@@ -34,16 +34,17 @@ pub struct GuardConfig {
     /// The band: contact is expected from this far above the nominal mouth down to the bottom of
     /// its chamfer (the height calibration's uncertainty plus the stopping distance) \[m\].
     pub band_m: f32,
-    /// Set-point speed inside the band \[m/s\]: 0.65 mm/s meets a 45° chamfer at ≈ 40–57 N and a
-    /// flat face at ≈ 95 N (the plant's physical peaks, the reference and hole-not-found).
+    /// The guarded speed the contact criteria and the bore's slow moves are sized on \[m/s\]
+    /// (0.65 mm/s meets a flat face at ≈ 55–75 N); in the band the set-point's speed is by
+    /// where the tip is, below.
     pub speed_m_s: f32,
     /// ... below the face's height, on a chamfer (45°: 0.8 mm/s meets it at ≈ 0.57 mm/s
     /// normal, ≈ 45 N) \[m/s\] ...
     pub chamfer_speed_m_s: f32,
     /// ... on a hole without a chamfer, within `flat_zone_m` of the face's believed height,
     /// where the flat face is met: the calibration tilt's rise across the peg, ≤ 10 mm × 0.5° +
-    /// 0.5 mm × 0.5° ≈ 91 µm \[m\]; the impact is v·√(k·m), 82–117 N per mm/s measured
-    /// (0.35 mm/s: ≈ 29–41 N) \[m/s\] ...
+    /// 0.5 mm × 0.5° ≈ 91 µm \[m\]; the impact is v·√(k·m), 82–117 N per mm/s measured,
+    /// more where the whole face lands at once (0.3 mm/s: ≈ 25–45 N) \[m/s\] ...
     pub flat_speed_m_s: f32,
     pub flat_zone_m: f32,
     /// ... and in the rest of the band above the chamfer, or without one, where the face is only
@@ -362,8 +363,9 @@ impl Default for RccAgentConfig {
             0.25,
         );
         // The feed-forward acts on the set-point's (noise-free) velocity, so its Coulomb term
-        // may saturate early: at the guard band's 0.65 mm/s it carries 86 % of the drive friction
-        // and the slow descent does not stick and lurch.
+        // may saturate early: at the flat face's 0.3 mm/s it carries 90 % of the drive friction
+        // and the slow descent does not stick and lurch (at a 0.5 mm/s scale, 54 %: the tip
+        // stopped where the set-point slowed to it, and the P term needed a contact's lag).
         control.friction = FrictionComp {
             velocity_scale_m_s: 2.0e-4,
             ..FrictionComp::default()
