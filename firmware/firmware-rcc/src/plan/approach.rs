@@ -102,7 +102,8 @@ impl RccMachine {
         let v_sp = ctx.tracker().vel.dot(&axis);
         let v_tip = ctx.rate().dot(&axis);
         // Descending at least half the guarded speed where it is (the flat face's is slower).
-        let descending = v_sp < -0.5 * minf(g.speed_m_s, self.guarded_speed(self.setpoint_distance(ctx)));
+        let descending =
+            v_sp < -0.5 * minf(g.speed_m_s, self.guarded_speed(self.setpoint_distance(ctx)));
         self.note_following(lag);
         let slow =
             descending && self.fine.kept_up && v_tip > g.slow_frac * v_sp && lag > g.slow_lag_m;
