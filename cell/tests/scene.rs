@@ -101,7 +101,13 @@ fn without_the_scene_there_are_no_scene_channels() {
 
 #[test]
 fn every_message_validates_against_its_channels_schema() {
-    let (_, bytes) = shared();
+    let (r, bytes) = shared();
+    // One transform a tick of the run (it may end before the cap), the scene every few.
+    let ticks = u32::try_from(r.recorder.ticks.len()).expect("ticks");
+    assert!(
+        ticks > 3000,
+        "the run is the whole reference assembly ({ticks} ticks)"
+    );
     let mut validators: BTreeMap<u16, jsonschema::Validator> = BTreeMap::new();
     let mut per_topic: BTreeMap<String, usize> = BTreeMap::new();
     for m in mcap::MessageStream::new(bytes).unwrap() {
@@ -122,10 +128,10 @@ fn every_message_validates_against_its_channels_schema() {
         }
         *per_topic.entry(m.channel.topic.clone()).or_default() += 1;
     }
-    assert_eq!(per_topic[scene3d::TF_TOPIC], TICKS as usize);
+    assert_eq!(per_topic[scene3d::TF_TOPIC], ticks as usize);
     assert_eq!(per_topic[scene3d::TF_STATIC_TOPIC], 1);
     assert_eq!(per_topic[scene3d::PARTS_TOPIC], 1);
-    let sampled = TICKS.div_ceil(SCENE_PERIOD_TICKS) as usize;
+    let sampled = ticks.div_ceil(SCENE_PERIOD_TICKS) as usize;
     assert_eq!(per_topic[scene3d::MACHINES_TOPIC], sampled);
     assert_eq!(per_topic[scene3d::CONTACTS_TOPIC], sampled);
 }
