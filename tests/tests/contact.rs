@@ -701,14 +701,19 @@ fn the_tilt_estimate_points_along_the_true_tilt_wherever_the_peg_must_touch_the_
     assert!(judged >= 50, "only {judged} ticks forced two-point contact");
 }
 
-/// Known defect (main 05244aa too): with the wrist's base tilted (-0.3, -0.3)° the wrist turns
-/// the hole to 0.14° by 2 mm, then the estimate reads ≈ 0.01°, 80° off the truth (-0.14, 0.04)°,
-/// at 9.5 mm although the peg must touch the wall there; the wrist stops turning and the peg
-/// wedges at 14.7 mm (main's run slid through at 10 N). At (0.3, -0.3)° the same at 8.2 mm:
-/// ≈ 0.006° against (0.17, 0.03)°, wedged at 11.7 mm (main: at 10.2 mm).
+/// The mouth's centre the probe across the mouth found was off by up to 8 µm (⅔ of the
+/// clearance) across the probe's line: the peg enters at the mouth's edge wherever the tilted
+/// chamfer drops it, and the stiff probe kept that entry's coordinate across. Off toward the
+/// tilt, it hid the offset the wall forces: at (−0.172, −0.416)° the estimate read (−0.009,
+/// 0.006)° against (−0.065, 0.033)° at 18.9 mm in two-point contact. Now across the probe the
+/// set-point follows the tip and the round far wall slides it level with the centre (the error
+/// over 32 tilts of 0.35–0.45°: median 5.4 → 2.1 µm, largest 8.4 → 6.7 µm, that one along the
+/// probe). At (±0.3, −0.3)° (main 05244aa: the
+/// estimate read ≈ 0.01° against 0.14°, wedged at 14.7 / 11.7 mm) main 1b01b3a already slid
+/// through without forced contact.
 #[test]
-#[ignore = "known defect: the tilt estimate misses a residual 0.14° tilt (see the doc comment)"]
 fn the_tilt_estimate_sees_the_residual_tilt_after_the_first_turn() {
     assert_tilt_estimate_sees_forced_contact([-0.3, -0.3]);
     assert_tilt_estimate_sees_forced_contact([0.3, -0.3]);
+    assert_tilt_estimate_sees_forced_contact([-0.172, -0.416]);
 }

@@ -1,8 +1,9 @@
 //! In the bore. First the mouth's centre: a peg that slid in off the chamfer entered at the
 //! mouth's edge on the side it came from, so a slow probe across the mouth along the slide
-//! (until the tip stops following: the far wall) finds the centre half-way. Then the insertion:
-//! the programmed force, governed to the insertion speed and slowing toward the programmed depth;
-//! laterally stiff about that centre.
+//! (until the tip stops following: the far wall; across the slide the set-point follows the tip,
+//! so the round wall slides it level with the centre) finds the centre half-way. Then the
+//! insertion: the programmed force, governed to the insertion speed and slowing toward the
+//! programmed depth; laterally stiff about that centre.
 //!
 //! The tilt. The wrist turns about its centre P at the mouth, and the peg can only translate. If
 //! the hole's axis is tilted by θ from the peg's, the bore's wall pushes the peg's tip sideways by
@@ -117,20 +118,37 @@ impl RccMachine {
 
     /// The probe across the mouth: the x-y set-point moves along the slide direction until the
     /// tip stops following it (it lags by more than the servo's own lag at the probe speed plus
-    /// `probe_block`); the mouth's centre is half-way. True while probing.
+    /// `probe_block`); the mouth's centre is half-way along it. Across it the set-point follows
+    /// the tip: the peg enters at the mouth's edge wherever the chamfer drops it (a tilt moves
+    /// that point round the edge), and the far wall slides it across to the centre's line.
+    /// True while probing.
     fn probe_step(&mut self, ctx: &mut PlanContext<'_, Self>) -> bool {
         let Some((dir, gone)) = self.fine.probe else {
             return false;
         };
         let b = self.config.bore;
         let gone = gone + b.probe_speed_m_s * ctx.dt();
-        let target = self.fine.centre + dir * gone;
         let t = self.frame.to_task(&ctx.pose().tip);
         let lat = Vector3::new(t.x, t.y, 0.0);
+        // Across the probe the set-point follows the tip: the round far wall slides it to its
+        // point farthest along `dir`, level with the centre across it.
+        let ahead = (self.fine.centre - lat).dot(&dir) + gone;
+        let target = lat + dir * ahead;
         let servo_lag = self.lateral_servo_lag_m(ctx, b.probe_speed_m_s);
         self.push_along_axis(ctx, b.probe_push_n, self.config.guard.speed_m_s);
-        if (target - lat).dot(&dir) > servo_lag + b.probe_block_m || gone > b.probe_max_m {
-            self.fine.centre = (self.fine.centre + lat) * 0.5;
+        if ahead > servo_lag + b.probe_block_m || gone > b.probe_max_m {
+            // Along the probe half-way between the walls; across it where the far wall put the
+            // tip. A round wall slides it across by at most the clearance, and it went along at
+            // least that far: a tilted bore that pushes it further across is not the mouth.
+            let moved = lat - self.fine.centre;
+            let along = moved.dot(&dir);
+            let mut across = moved - dir * along;
+            let n = agent_core::norm(&across);
+            let bound = maxf(along, 0.0);
+            if n > bound {
+                across *= bound / n;
+            }
+            self.fine.centre += dir * (along * 0.5) + across;
             self.fine.probe = None;
             return false;
         }
