@@ -17,9 +17,9 @@ use std::collections::BTreeMap;
 use std::io::Cursor;
 use std::sync::OnceLock;
 
-/// Past the first contacts of the reference assembly (chamfer crossing at ≈ 2480 ticks, one-point
-/// contact in the bore at ≈ 2720, inserted at ≈ 3880).
-const TICKS: u32 = 3800;
+/// Past the first contacts of the reference assembly (first contact at ≈ 2230 ticks, the bore by
+/// ≈ 2600), before it is inserted (≈ 3710: the run ends there, and the test counts every tick).
+const TICKS: u32 = 3700;
 
 fn shared() -> &'static (RunResult, Vec<u8>) {
     static RUN: OnceLock<(RunResult, Vec<u8>)> = OnceLock::new();
