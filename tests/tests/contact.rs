@@ -297,6 +297,26 @@ fn a_tilt_at_a_small_clearance_is_estimated_before_the_peg_wedges_at_the_mouth()
 }
 
 #[test]
+fn the_tilt_is_not_estimated_while_the_tip_returns_from_the_far_wall() {
+    // Mission trial 559 (seed 1): 14.7 µm clearance, 0.14° tilt, 0.41 mm off, μ 0.29, freed
+    // from the chamfer's ridge by the cone. Right after the probe the tip is still at the far
+    // wall, half the mouth from its centre: over a 0.65 mm lever the estimate read 0.42° (the
+    // wrong way), the wrist turned the hole from 0.24° to 0.35° and the peg jammed at 4.1 mm
+    // (3.7 mm with these rounded draws).
+    // Now the set-point returns to the centre at the probe's speed, unestimated.
+    let sc = trial(
+        "reference",
+        [-2.416e-4, 3.296e-4],
+        [-0.0951, 0.1021],
+        14.713e-6,
+        0.2927,
+    );
+    let r = run(&sc);
+    eprintln!("trial 559: {}", summary(&r));
+    assert_inserted_to_depth(&sc, &r);
+}
+
+#[test]
 fn a_stiff_wrist_does_not_jam_the_peg_deep_in_the_bore() {
     // Mission trial 221 (seed 1): 10.7 µm clearance, 0.44° tilt, μ 0.17. The wrist turned the
     // hole to within 0.06° by 12 mm, where two-point contact held the hole off the wrist's

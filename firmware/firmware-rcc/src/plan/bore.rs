@@ -37,6 +37,7 @@ impl RccMachine {
         };
         f.best_distance = self.distance;
         f.since_progress = 0;
+        f.returning = false;
         f.push = maxf(
             f.push,
             minf(c.bore.probe_push_n, ctx.task().insertion_force_n),
@@ -81,8 +82,17 @@ impl RccMachine {
         }
         self.push_along_axis(ctx, self.fine.push, v);
         let centre = self.fine.centre;
-        self.move_lateral_toward(ctx, &centre, f32::INFINITY);
-        self.estimate_tilt(ctx);
+        let step = if self.fine.returning {
+            c.bore.probe_speed_m_s * dt
+        } else {
+            f32::INFINITY
+        };
+        if self.move_lateral_toward(ctx, &centre, step) {
+            self.fine.returning = false;
+        }
+        if !self.fine.returning {
+            self.estimate_tilt(ctx);
+        }
         if -self.distance >= depth - c.end.depth_tolerance_m {
             self.begin_stop(ctx);
             return;
@@ -150,6 +160,9 @@ impl RccMachine {
             }
             self.fine.centre += dir * (along * 0.5) + across;
             self.fine.probe = None;
+            // Back to the centre from the tip, at the probe's speed.
+            self.move_lateral_toward(ctx, &lat, f32::INFINITY);
+            self.fine.returning = true;
             return false;
         }
         self.fine.probe = Some((dir, gone));

@@ -83,6 +83,9 @@ pub struct FineState {
     pub(crate) centre: Vector3<f32>,
     /// Probing across the mouth: direction (task frame, unit) and how far the set-point went.
     pub(crate) probe: Option<(Vector3<f32>, f32)>,
+    /// After the probe the lateral set-point returns from the far wall to the centre; the tip's
+    /// offset is the return's, not the wall's, so the tilt is not estimated until it is there.
+    pub(crate) returning: bool,
     /// Stuck and jam detection: the deepest distance so far and the ticks since it last improved.
     pub(crate) best_distance: f32,
     pub(crate) since_progress: u32,
@@ -110,6 +113,7 @@ impl Default for FineState {
             contact_lat: Vector3::zeros(),
             centre: Vector3::zeros(),
             probe: None,
+            returning: false,
             best_distance: 0.0,
             since_progress: 0,
             settle_ticks: 0,
@@ -308,17 +312,18 @@ impl RccMachine {
     }
 
     /// Moves the set-point's lateral part toward `target`'s (task frame) by at most `step`, with
-    /// no lateral velocity; its axial part stays.
+    /// no lateral velocity; its axial part stays. True when it is there.
     pub(crate) fn move_lateral_toward(
         &self,
         ctx: &mut PlanContext<'_, Self>,
         target: &Vector3<f32>,
         step: f32,
-    ) {
+    ) -> bool {
         let (_, s) = self.task_tip_and_setpoint(ctx);
         let mut d = Vector3::new(target.x - s.x, target.y - s.y, 0.0);
         let n = agent_core::norm(&d);
-        if n > step && n > 0.0 {
+        let there = n <= step;
+        if !there && n > 0.0 {
             d *= step / n;
         }
         let vel = self.frame.dir_to_task(&ctx.tracker().vel);
@@ -326,6 +331,7 @@ impl RccMachine {
         let sp = ctx.tracker_mut();
         sp.pos = pos;
         sp.vel = self.frame.dir_to_world(&Vector3::new(0.0, 0.0, vel.z));
+        there
     }
 
     /// The controlled stop at the programmed depth: settled → inserted (the loop then holds the
