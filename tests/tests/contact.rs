@@ -297,6 +297,26 @@ fn a_tilt_at_a_small_clearance_is_estimated_before_the_peg_wedges_at_the_mouth()
 }
 
 #[test]
+fn the_tilt_is_not_estimated_while_the_tip_returns_from_the_far_wall() {
+    // Mission trial 559 (seed 1): 14.7 µm clearance, 0.14° tilt, 0.41 mm off, μ 0.29, freed
+    // from the chamfer's ridge by the cone. Right after the probe the tip is still at the far
+    // wall, half the mouth from its centre: over a 0.65 mm lever the estimate read 0.42° (the
+    // wrong way), the wrist turned the hole from 0.24° to 0.35° and the peg jammed at 4.1 mm
+    // (3.7 mm with these rounded draws).
+    // Now the set-point returns to the centre at the probe's speed, unestimated.
+    let sc = trial(
+        "reference",
+        [-2.416e-4, 3.296e-4],
+        [-0.0951, 0.1021],
+        14.713e-6,
+        0.2927,
+    );
+    let r = run(&sc);
+    eprintln!("trial 559: {}", summary(&r));
+    assert_inserted_to_depth(&sc, &r);
+}
+
+#[test]
 fn a_stiff_wrist_does_not_jam_the_peg_deep_in_the_bore() {
     // Mission trial 221 (seed 1): 10.7 µm clearance, 0.44° tilt, μ 0.17. The wrist turned the
     // hole to within 0.06° by 12 mm, where two-point contact held the hole off the wrist's
@@ -701,14 +721,19 @@ fn the_tilt_estimate_points_along_the_true_tilt_wherever_the_peg_must_touch_the_
     assert!(judged >= 50, "only {judged} ticks forced two-point contact");
 }
 
-/// Known defect (main 05244aa too): with the wrist's base tilted (-0.3, -0.3)° the wrist turns
-/// the hole to 0.14° by 2 mm, then the estimate reads ≈ 0.01°, 80° off the truth (-0.14, 0.04)°,
-/// at 9.5 mm although the peg must touch the wall there; the wrist stops turning and the peg
-/// wedges at 14.7 mm (main's run slid through at 10 N). At (0.3, -0.3)° the same at 8.2 mm:
-/// ≈ 0.006° against (0.17, 0.03)°, wedged at 11.7 mm (main: at 10.2 mm).
+/// The mouth's centre the probe across the mouth found was off by up to 8 µm (⅔ of the
+/// clearance) across the probe's line: the peg enters at the mouth's edge wherever the tilted
+/// chamfer drops it, and the stiff probe kept that entry's coordinate across. Off toward the
+/// tilt, it hid the offset the wall forces: at (−0.172, −0.416)° the estimate read (−0.009,
+/// 0.006)° against (−0.065, 0.033)° at 18.9 mm in two-point contact. Now across the probe the
+/// set-point follows the tip and the round far wall slides it level with the centre (the error
+/// over 32 tilts of 0.35–0.45°: median 5.4 → 2.1 µm, largest 8.4 → 6.7 µm, that one along the
+/// probe). At (±0.3, −0.3)° (main 05244aa: the
+/// estimate read ≈ 0.01° against 0.14°, wedged at 14.7 / 11.7 mm) main 1b01b3a already slid
+/// through without forced contact.
 #[test]
-#[ignore = "known defect: the tilt estimate misses a residual 0.14° tilt (see the doc comment)"]
 fn the_tilt_estimate_sees_the_residual_tilt_after_the_first_turn() {
     assert_tilt_estimate_sees_forced_contact([-0.3, -0.3]);
     assert_tilt_estimate_sees_forced_contact([0.3, -0.3]);
+    assert_tilt_estimate_sees_forced_contact([-0.172, -0.416]);
 }
