@@ -101,9 +101,9 @@ impl RccMachine {
         let axis = self.frame.axis();
         let v_sp = ctx.tracker().vel.dot(&axis);
         let v_tip = ctx.rate().dot(&axis);
-        // Descending at least half the guarded speed where it is (the flat face's is slower).
-        let descending =
-            v_sp < -0.5 * minf(g.speed_m_s, self.guarded_speed(self.setpoint_distance(ctx)));
+        // Descending at least half the guarded speed where it is (the flat face's is slower);
+        // the set-point is `lag` below the tip.
+        let descending = v_sp < -0.5 * minf(g.speed_m_s, self.guarded_speed(self.distance - lag));
         self.note_following(lag);
         let slow =
             descending && self.fine.kept_up && v_tip > g.slow_frac * v_sp && lag > g.slow_lag_m;

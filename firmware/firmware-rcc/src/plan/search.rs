@@ -229,7 +229,7 @@ impl RccMachine {
     /// the face is when the corner is over the mouth: within `descend_band_m` of the stuck
     /// point's height (the calibration tilt's rise across the peg). Above that the speed grows
     /// with the height, `descend_grade_per_s`: a face met there (the tilted rim, up to r·β
-    /// higher: the hole is elsewhere) is met no faster than the 0.65 mm/s of the band's top.
+    /// higher: the hole is elsewhere) is met no faster than the guarded 0.65 mm/s.
     fn search_descend(&mut self, ctx: &mut PlanContext<'_, Self>) {
         let c = self.config;
         let s = c.search;
